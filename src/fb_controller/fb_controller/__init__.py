@@ -1,0 +1,1 @@
+"""fb_controller: pure library (no rclpy import); the ROS 2 nodes live in fb_controller.nodes."""

@@ -1,0 +1,202 @@
+"""NSGA-II survival: fast non-dominated sorting, crowding distance, selection and tournaments.
+
+Everything here MINIMISES every objective (Deb et al. 2002); a caller whose objectives are to be
+maximised negates them first. One objective is the same algorithm: the fronts are then the
+groups of equal values, so ranking is sorting, and the single-objective (ESO) runs of the paper
+use exactly this code with ``m = 1``.
+
+Ties are broken deterministically (by index, i.e. by order in ``F``) wherever Deb's algorithm
+leaves the order open, except in the binary tournament, where Deb's coin toss is kept and drawn
+from the explicit generator.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "binary_tournament",
+    "crowding_distance",
+    "dominates",
+    "non_dominated_fronts",
+    "non_dominated_rank",
+    "rank_and_crowding",
+    "select_best",
+    "tournament_winners",
+]
+
+
+def _as_objectives(F: ArrayLike) -> NDArray[np.float64]:
+    """Validate objectives: shape (n, m) (a 1-D array is one objective), finite values."""
+    arr = np.asarray(F, dtype=np.float64)
+    if arr.ndim == 1:
+        arr = arr[:, None]
+    if arr.ndim != 2 or arr.shape[1] < 1:
+        raise ValueError(f"objectives must have shape (n, m) with m >= 1, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError("objectives must be finite (no NaN or inf)")
+    return arr
+
+
+def dominates(F: ArrayLike) -> NDArray[np.bool_]:
+    """Domination matrix: ``D[i, j]`` is True when i dominates j (minimising).
+
+    i dominates j when it is no worse in every objective and better in at least one.
+    F: (n, m) -> D: (n, n) bool.
+    """
+    arr = _as_objectives(F)
+    a = arr[:, None, :]
+    b = arr[None, :, :]
+    return np.all(a <= b, axis=2) & np.any(a < b, axis=2)
+
+
+def non_dominated_fronts(F: ArrayLike) -> list[NDArray[np.intp]]:
+    """Fast non-dominated sorting (Deb et al. 2002): the fronts, best first.
+
+    F: (n, m) -> list of index arrays; front 0 is the non-dominated set, front r holds the points
+    dominated only by points of fronts < r. Each front's indices are in increasing order.
+    """
+    arr = _as_objectives(F)
+    n = arr.shape[0]
+    if n == 0:
+        return []
+    if arr.shape[1] == 1:
+        # One objective: a point dominates exactly the points with a larger value, so the fronts
+        # are the groups of equal values in increasing order (same result, O(n log n)).
+        _, inverse = np.unique(arr[:, 0], return_inverse=True)
+        return [np.flatnonzero(inverse == r) for r in range(int(inverse.max()) + 1)]
+    dom = dominates(arr)
+    # How many points dominate each point; a front is the set whose count has reached zero.
+    dominated_by = dom.sum(axis=0)
+    assigned = np.zeros(n, dtype=bool)
+    fronts: list[NDArray[np.intp]] = []
+    while not assigned.all():
+        front = np.flatnonzero((dominated_by == 0) & ~assigned)
+        assigned[front] = True
+        dominated_by = dominated_by - dom[front].sum(axis=0)
+        fronts.append(front)
+    return fronts
+
+
+def non_dominated_rank(F: ArrayLike) -> NDArray[np.intp]:
+    """Non-domination rank of every point (0 = non-dominated). F: (n, m) -> rank: (n,)."""
+    arr = _as_objectives(F)
+    rank = np.empty(arr.shape[0], dtype=np.intp)
+    for r, front in enumerate(non_dominated_fronts(arr)):
+        rank[front] = r
+    return rank
+
+
+def crowding_distance(F: ArrayLike) -> NDArray[np.float64]:
+    """Crowding distance of the points of ONE front (Deb et al. 2002). F: (n, m) -> (n,).
+
+    For each objective the front is sorted (stable, so equal values keep index order); the first
+    and last points get +inf, every other point adds (f[next] - f[prev]) / (f_max - f_min). An
+    objective whose values are all equal adds 0 to the interior points (its boundary points are
+    still +inf). Contributions are summed over objectives, not averaged (Deb's definition; pymoo
+    divides by m, which orders the points the same way). Fronts of one or two points are all +inf.
+    """
+    arr = _as_objectives(F)
+    n, m = arr.shape
+    distance = np.zeros(n, dtype=np.float64)
+    if n <= 2:
+        distance[:] = np.inf
+        return distance
+    for j in range(m):
+        order = np.argsort(arr[:, j], kind="stable")
+        values = arr[order, j]
+        span = values[-1] - values[0]
+        if span > 0:
+            distance[order[1:-1]] += (values[2:] - values[:-2]) / span
+        distance[order[0]] = np.inf
+        distance[order[-1]] = np.inf
+    return distance
+
+
+def rank_and_crowding(F: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+    """Non-domination rank and per-front crowding distance of every point.
+
+    F: (n, m) -> (rank (n,) int, crowding (n,) float; +inf at each front's boundary points).
+    """
+    arr = _as_objectives(F)
+    n = arr.shape[0]
+    rank = np.empty(n, dtype=np.intp)
+    crowding = np.empty(n, dtype=np.float64)
+    for r, front in enumerate(non_dominated_fronts(arr)):
+        rank[front] = r
+        crowding[front] = crowding_distance(arr[front])
+    return rank, crowding
+
+
+def _best_first(rank: NDArray[np.intp], crowding: NDArray[np.float64]) -> NDArray[np.intp]:
+    """Order by rank ascending, then crowding descending, then index ascending."""
+    index = np.arange(rank.shape[0])
+    return np.lexsort((index, -crowding, rank))
+
+
+def select_best(F: ArrayLike, k: int) -> NDArray[np.intp]:
+    """NSGA-II survival: the k best points by rank, then by crowding distance (larger first).
+
+    F: (n, m), k <= n -> indices (k,), best first. Crowding is computed over each whole front
+    (also the front that is split), as in Deb's NSGA-II; remaining ties go to the lower index.
+    """
+    arr = _as_objectives(F)
+    if not 0 <= k <= arr.shape[0]:
+        raise ValueError(f"k must be in [0, {arr.shape[0]}], got {k}")
+    rank, crowding = rank_and_crowding(arr)
+    return _best_first(rank, crowding)[:k]
+
+
+def tournament_winners(
+    rank: ArrayLike,
+    crowding: ArrayLike,
+    a: ArrayLike,
+    b: ArrayLike,
+    coin: ArrayLike,
+) -> NDArray[np.intp]:
+    """Crowded-comparison tournaments between given competitors (no randomness of its own).
+
+    rank, crowding: (n,); a, b: (t,) competitor indices; coin: (t,) uniforms in [0, 1).
+    -> winners (t,): the lower rank wins; at equal rank the larger crowding distance wins; at
+    equal rank and crowding ``a`` wins when ``coin < 0.5``, else ``b``.
+    """
+    r = np.asarray(rank)
+    c = np.asarray(crowding, dtype=np.float64)
+    ia = np.asarray(a, dtype=np.intp)
+    ib = np.asarray(b, dtype=np.intp)
+    u = np.asarray(coin, dtype=np.float64)
+    a_wins = (r[ia] < r[ib]) | ((r[ia] == r[ib]) & (c[ia] > c[ib]))
+    tie = (r[ia] == r[ib]) & (c[ia] == c[ib])
+    a_wins = a_wins | (tie & (u < 0.5))
+    return np.where(a_wins, ia, ib)
+
+
+def binary_tournament(
+    rank: ArrayLike,
+    crowding: ArrayLike,
+    n_winners: int,
+    rng: np.random.Generator,
+) -> NDArray[np.intp]:
+    """Binary tournament selection on (rank, then crowding): indices of n_winners parents.
+
+    rank, crowding: (n,) -> (n_winners,). As in Deb's NSGA-II code, the competitors come from
+    shuffled permutations of the population laid end to end and taken two by two, so every
+    individual enters the same number of tournaments (two when n_winners == n).
+
+    Draws from ``rng``, in this order: ``ceil(2 * n_winners / n)`` permutations of n, then
+    ``n_winners`` uniforms for the coin tosses that settle ties.
+    """
+    r = np.asarray(rank)
+    n = r.shape[0]
+    if n == 0:
+        raise ValueError("cannot run a tournament on an empty population")
+    if n_winners < 0:
+        raise ValueError(f"n_winners must be >= 0, got {n_winners}")
+    if n_winners == 0:
+        return np.empty(0, dtype=np.intp)
+    n_competitors = 2 * n_winners
+    n_perm = -(-n_competitors // n)
+    order = np.concatenate([rng.permutation(n) for _ in range(n_perm)])[:n_competitors]
+    coin = rng.random(n_winners)
+    return tournament_winners(r, crowding, order[0::2], order[1::2], coin)

@@ -1,0 +1,1 @@
+"""fb_sim: pure library (no rclpy import); the ROS 2 nodes live in fb_sim.nodes."""

@@ -1,0 +1,1 @@
+"""Helpers shared by fb's system tests (process and ROS-domain isolation)."""
