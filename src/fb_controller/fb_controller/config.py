@@ -35,12 +35,14 @@ def field_path(parent: str, key: str | int) -> str:
 
 
 def load_yaml(path: str | Path) -> Any:
-    """Read a YAML file into plain data; a missing, unreadable or unparsable file is a ConfigError."""
+    """Read a YAML file into plain data; a missing, unreadable or unparsable file: ConfigError."""
     source = str(path)
     try:
         text = Path(path).read_text(encoding="utf-8")
     except OSError as error:
-        raise ConfigError(source, "", f"cannot read the file ({error.strerror or error})") from error
+        raise ConfigError(
+            source, "", f"cannot read the file ({error.strerror or error})"
+        ) from error
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError as error:
@@ -156,7 +158,9 @@ class ConfigReader:
     def numbers(self, value: Any, path: str, length: int, **bounds: Any) -> tuple[float, ...]:
         """A list of exactly `length` finite numbers, each within `bounds` (as for `number`)."""
         items = self.sequence(value, path, length=length)
-        return tuple(self.number(item, field_path(path, i), **bounds) for i, item in enumerate(items))
+        return tuple(
+            self.number(item, field_path(path, i), **bounds) for i, item in enumerate(items)
+        )
 
     def _check_range(
         self,
@@ -173,7 +177,9 @@ class ConfigReader:
             return
         low = "-inf" if minimum is None else f"{minimum:g}"
         high = "inf" if maximum is None else f"{maximum:g}"
-        interval = ("[" if min_inclusive else "(") + f"{low}, {high}" + ("]" if max_inclusive else ")")
+        interval = (
+            ("[" if min_inclusive else "(") + f"{low}, {high}" + ("]" if max_inclusive else ")")
+        )
         raise self.error(path, f"must be in {interval}, got {number:g}")
 
 

@@ -13,7 +13,7 @@ import numpy as np
 from fb_controller.units import CM
 
 NETWORK_OUTPUT_UNIT = CM
-"""A network output of 1 would be 1 cm/s: outputs in (-0.5, 0.5) are wheel speeds in cm/s (DESIGN)."""
+"""Network outputs in (-0.5, 0.5) are wheel speeds in cm/s (DESIGN): output * CM is m/s."""
 
 
 def wheels_to_twist(left: Any, right: Any, wheelbase: float) -> tuple[Any, Any]:
@@ -24,7 +24,7 @@ def wheels_to_twist(left: Any, right: Any, wheelbase: float) -> tuple[Any, Any]:
 
 
 def twist_to_wheels(linear: Any, angular: Any, wheelbase: float) -> tuple[Any, Any]:
-    """(linear m/s, angular rad/s) -> (left, right) wheel speeds, m/s; inverse of wheels_to_twist."""
+    """(linear m/s, angular rad/s) -> (left, right) wheel speeds, m/s (wheels_to_twist inverse)."""
     half_difference = angular * wheelbase / 2.0
     return linear - half_difference, linear + half_difference
 
