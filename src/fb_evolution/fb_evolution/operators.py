@@ -53,7 +53,7 @@ def _bounds(xl: ArrayLike, xu: ArrayLike, n_var: int) -> tuple[NDArray, NDArray]
     return lo, hi
 
 
-def _population(X: ArrayLike, name: str, lo: NDArray | None = None) -> NDArray[np.float64]:
+def _population(X: ArrayLike, name: str) -> NDArray[np.float64]:
     arr = np.asarray(X, dtype=np.float64)
     if arr.ndim != 2:
         raise ValueError(f"{name} must have shape (n, n_var), got {arr.shape}")
