@@ -15,6 +15,7 @@ setup(
         ("share/" + package_name + "/config", glob(package_name + "/config/*.yaml")),
     ],
     install_requires=["setuptools"],
+    extras_require={"test": ["pytest"]},
     zip_safe=True,
     maintainer="fb developers",
     maintainer_email="fb@example.org",
