@@ -40,6 +40,11 @@ command -v cc >/dev/null 2>&1 || command -v gcc >/dev/null 2>&1 ||
   die "a C compiler is required to build fb_msgs (on Debian: apt-get install gcc)."
 command -v make >/dev/null 2>&1 || die "make is required by CMake (on Debian: apt-get install make)."
 
+# One set-up at a time in this workspace (two shells running ./run at once would collide).
+mkdir -p "$ROOT/build"
+exec {build_lock}>"$ROOT/build/.fb-setup.lock"
+flock "$build_lock"
+
 # --- virtual environment with pinned versions ------------------------------------------------
 if [ ! -x "$VENV/bin/python" ] || ! "$VENV/bin/python" -c 'import sys' 2>/dev/null; then
   say "creating the virtual environment in .venv/"
@@ -104,3 +109,5 @@ if [ ${#changed[@]} -gt 0 ]; then
   fi
   for pkg in "${changed[@]}"; do echo "${pkg_hash[$pkg]}" > "$STAMPS/$pkg"; done
 fi
+flock -u "$build_lock"
+exec {build_lock}>&-
