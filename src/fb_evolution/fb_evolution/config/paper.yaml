@@ -1,0 +1,23 @@
+# The paper's protocol (Moshaiov & Tal, Table 1 and section IV). Every number can be overridden
+# with `evolve --config FILE` (a partial file of the same shape) or `evolve --set key=value`.
+seed: 2015                 # master seed: every run's generator is derived from it
+arena_file: null           # null: the arena shipped with fb_sim
+source:                    # stage 1: the common source task, all lights on
+  task: source
+  runs: 10                 # per ancestry (ESO: F2 alone; EMO: F1 and F2)
+  population: 56
+  generations: 300
+  ancestors: 86            # family ancestors kept per ancestry
+target:                    # stage 2: the family of target tasks, seeded with the ancestors
+  tasks: [T1, T2, T3, T4, T5, T6]
+  ancestries: [EMO, ESO, random]   # random: the bootstrap-problem baseline, no ancestors
+  runs: 10
+  population: 86
+  generations: 500
+nsga2:
+  eta_c: 15.0              # SBX distribution index (ours to choose: DESIGN.md)
+  eta_m: 20.0              # polynomial mutation distribution index
+  p_crossover: 1.0         # Table 1: crossover rate 1
+  p_mutation: null         # null: 1 / genome length per gene (Table 1: 1/55)
+record:
+  best_paths: true         # drive each best genome through the node graph and record MCAP

@@ -1,0 +1,192 @@
+"""The experiment's configuration: a preset, a partial override file and `key=value` overrides,
+merged and validated into a frozen `ExperimentConfig`."""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+from fb_controller.config import ConfigError, ConfigReader, load_yaml
+
+PRESETS = ("paper", "smoke")
+ANCESTRIES = ("EMO", "ESO", "random")
+
+
+@dataclass(frozen=True)
+class SourceStage:
+    """Stage 1: `runs` ESO and `runs` EMO runs on the source task; `ancestors` kept per ancestry."""
+
+    task: str
+    runs: int
+    population: int
+    generations: int
+    ancestors: int
+
+
+@dataclass(frozen=True)
+class TargetStage:
+    """Stage 2: `runs` runs per task and ancestry, the population seeded with the ancestors."""
+
+    tasks: tuple[str, ...]
+    ancestries: tuple[str, ...]
+    runs: int
+    population: int
+    generations: int
+
+
+@dataclass(frozen=True)
+class OperatorSettings:
+    """NSGA-II operator settings (SBX and polynomial mutation)."""
+
+    eta_c: float
+    eta_m: float
+    p_crossover: float
+    p_mutation: float | None
+
+
+@dataclass(frozen=True)
+class ExperimentConfig:
+    """Everything that defines a Family Bootstrapping experiment (recorded in the run directory)."""
+
+    seed: int
+    arena_file: str | None
+    source: SourceStage
+    target: TargetStage
+    nsga2: OperatorSettings
+    record_best_paths: bool
+
+    def to_dict(self) -> dict[str, Any]:
+        """The plain data of the config file (loads back to the same config)."""
+        data = asdict(self)
+        data["target"]["tasks"] = list(self.target.tasks)
+        data["target"]["ancestries"] = list(self.target.ancestries)
+        data["record"] = {"best_paths": data.pop("record_best_paths")}
+        return data
+
+
+def preset_path(name: str) -> Path:
+    """The YAML file of a shipped preset."""
+    if name not in PRESETS:
+        raise ValueError(f"unknown preset {name!r}; presets: {', '.join(PRESETS)}")
+    return Path(str(resources.files("fb_evolution") / "config" / f"{name}.yaml"))
+
+
+def merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
+    """A deep merge: mappings merge key by key, anything else in `override` replaces."""
+    merged = copy.deepcopy(dict(base))
+    for key, value in override.items():
+        if isinstance(value, Mapping) and isinstance(merged.get(key), Mapping):
+            merged[key] = merge(merged[key], value)
+        else:
+            merged[key] = copy.deepcopy(value)
+    return merged
+
+
+def parse_assignment(text: str) -> dict[str, Any]:
+    """`target.generations=50` -> {"target": {"generations": 50}} (the value is read as YAML)."""
+    key, sep, value = text.partition("=")
+    if not sep or not key.strip():
+        raise ValueError(f"an override is key=value (e.g. target.generations=50), got {text!r}")
+    data: Any = yaml.safe_load(value) if value.strip() else None
+    for part in reversed(key.strip().split(".")):
+        data = {part: data}
+    return data
+
+
+def load_experiment(
+    preset: str = "paper",
+    config_file: Path | None = None,
+    assignments: Sequence[str] = (),
+    seed: int | None = None,
+) -> ExperimentConfig:
+    """The preset, then the config file, then each `key=value`, then `seed` if given."""
+    data = load_yaml(preset_path(preset))
+    source = f"preset {preset}"
+    if config_file is not None:
+        override = load_yaml(config_file)
+        if override is not None:
+            ConfigReader(config_file).mapping(override, "", any_keys=True)
+            data = merge(data, override)
+        source = str(config_file)
+    for text in assignments:
+        data = merge(data, parse_assignment(text))
+        source = f"{source} with --set overrides"
+    if seed is not None:
+        data["seed"] = seed
+    return parse_experiment(data, source)
+
+
+def load_run_config(path: Path) -> ExperimentConfig:
+    """The config.yaml a run directory holds."""
+    return parse_experiment(load_yaml(path), str(path))
+
+
+def parse_experiment(data: Any, source: str) -> ExperimentConfig:
+    """Validate plain data into an ExperimentConfig; ConfigError names `source` and the field."""
+    check = ConfigReader(source)
+    top = check.mapping(data, "", required=("seed", "source", "target", "nsga2", "record"),
+                        optional=("arena_file",))
+    src = check.mapping(top["source"], "source",
+                        required=("task", "runs", "population", "generations", "ancestors"))
+    tgt = check.mapping(top["target"], "target",
+                        required=("tasks", "ancestries", "runs", "population", "generations"))
+    ops = check.mapping(top["nsga2"], "nsga2",
+                        required=("eta_c", "eta_m", "p_crossover", "p_mutation"))
+    rec = check.mapping(top["record"], "record", required=("best_paths",))
+    arena_file = top.get("arena_file")
+    if arena_file is not None:
+        arena_file = check.string(arena_file, "arena_file")
+    source_stage = SourceStage(
+        task=check.string(src["task"], "source.task"),
+        runs=check.integer(src["runs"], "source.runs", 1, 1000),
+        population=check.integer(src["population"], "source.population", 4, 100_000),
+        generations=check.integer(src["generations"], "source.generations", 1, 1_000_000),
+        ancestors=check.integer(src["ancestors"], "source.ancestors", 1, 100_000),
+    )
+    tasks = tuple(check.string(t, f"target.tasks[{i}]")
+                  for i, t in enumerate(check.sequence(tgt["tasks"], "target.tasks", min_length=1)))
+    ancestries = tuple(
+        check.string(a, f"target.ancestries[{i}]", ANCESTRIES)
+        for i, a in enumerate(check.sequence(tgt["ancestries"], "target.ancestries",
+                                             min_length=1)))
+    target_stage = TargetStage(
+        tasks=tasks, ancestries=ancestries,
+        runs=check.integer(tgt["runs"], "target.runs", 1, 1000),
+        population=check.integer(tgt["population"], "target.population", 4, 100_000),
+        generations=check.integer(tgt["generations"], "target.generations", 1, 1_000_000),
+    )
+    if len(set(tasks)) != len(tasks):
+        raise check.error("target.tasks", "must not name a task twice")
+    if len(set(ancestries)) != len(ancestries):
+        raise check.error("target.ancestries", "must not name an ancestry twice")
+    seeded = {"EMO", "ESO"} & set(ancestries)
+    if seeded and source_stage.ancestors > target_stage.population:
+        raise check.error("source.ancestors",
+                          f"must be <= target.population ({target_stage.population}): the "
+                          f"ancestors seed the target population, got {source_stage.ancestors}")
+    if seeded and source_stage.ancestors > source_stage.runs * source_stage.population:
+        raise check.error("source.ancestors",
+                          f"must be <= source.runs x source.population "
+                          f"({source_stage.runs * source_stage.population}), "
+                          f"got {source_stage.ancestors}")
+    p_mutation = ops["p_mutation"]
+    operators = OperatorSettings(
+        eta_c=check.number(ops["eta_c"], "nsga2.eta_c", 0.0, 1000.0),
+        eta_m=check.number(ops["eta_m"], "nsga2.eta_m", 0.0, 1000.0),
+        p_crossover=check.number(ops["p_crossover"], "nsga2.p_crossover", 0.0, 1.0),
+        p_mutation=None if p_mutation is None else check.number(p_mutation, "nsga2.p_mutation",
+                                                                0.0, 1.0),
+    )
+    seed = check.integer(top["seed"], "seed", 0, 2**63 - 1)
+    return ExperimentConfig(seed=seed, arena_file=arena_file, source=source_stage,
+                            target=target_stage, nsga2=operators,
+                            record_best_paths=check.boolean(rec["best_paths"], "record.best_paths"))
+
+
+__all__ = ["ANCESTRIES", "PRESETS", "ConfigError", "ExperimentConfig", "load_experiment",
+           "load_run_config", "parse_experiment", "preset_path"]

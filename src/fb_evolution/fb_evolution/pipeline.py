@@ -1,0 +1,389 @@
+"""The Family Bootstrapping pipeline: source stage (ESO, EMO) -> family ancestors -> target stage.
+
+The work is a list of *groups*, each one setting (stage, task, ancestry) evolved as `runs`
+independent NSGA-II runs. A group's runs advance in lockstep so that one generation of all of them
+is one evaluation batch (runs x population genomes: few, large service calls). Runs stay
+independent: each has its own NSGA-II state and random generator, derived from the master seed,
+the group's name and the run index, so a seed reproduces every run whatever evaluates it.
+
+Everything lands in a run directory (layout in the package README). After every generation the
+group's states are checkpointed atomically; a finished group writes its final populations, and
+an interrupted pipeline continues from the files (`resume`) to exactly the uninterrupted result.
+Evaluation is injected (`Evaluator`): the evolve node sends batches to simulator nodes over DDS,
+tests and benchmarks may evaluate in-process.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+import zlib
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+import yaml
+from fb_controller.genome import GENE_LOWER, GENE_UPPER
+from fb_sim.arena import Arena, default_arena_path, load_arena
+from fb_sim.engine import EpisodeResults, evaluate_genomes
+
+from fb_evolution.ancestors import emo_ancestors, eso_ancestors
+from fb_evolution.experiment import ExperimentConfig
+from fb_evolution.nsga2 import NSGA2Config, NSGA2State, ask, initialize, tell
+
+OBJECTIVES = {
+    "EMO": ("f1_obstacle_avoidance", "f2_light_reaching"),
+    "ESO": ("f2_light_reaching",),
+    "target": ("target_time",),
+}
+MAXIMISED = {"f1_obstacle_avoidance": True, "f2_light_reaching": True, "target_time": False}
+
+
+class Evaluator(Protocol):
+    """Evaluates a batch of genomes (N, 55) on a task: one full episode each."""
+
+    def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults: ...
+
+
+class LocalEvaluator:
+    """In-process evaluation with fb_sim's batched engine (tests, benchmarks, `report`)."""
+
+    def __init__(self, arena: Arena) -> None:
+        self.arena = arena
+
+    def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
+        return evaluate_genomes(self.arena, task, genomes)
+
+
+@dataclass(frozen=True)
+class Group:
+    """One evolution setting of the pipeline, evolved as `runs` independent runs."""
+
+    name: str  # "source-ESO", "source-EMO", "target-T1-EMO", ...
+    stage: str  # "source" | "target"
+    task: str
+    ancestry: str  # "EMO" | "ESO" | "random"
+    runs: int
+    population: int
+    generations: int
+
+    @property
+    def objectives(self) -> tuple[str, ...]:
+        return OBJECTIVES[self.ancestry] if self.stage == "source" else OBJECTIVES["target"]
+
+
+def plan(config: ExperimentConfig) -> list[Group]:
+    """The groups in the order they run: source ESO, source EMO, then every task x ancestry."""
+    src, tgt = config.source, config.target
+    groups = [Group(f"source-{a}", "source", src.task, a, src.runs, src.population,
+                    src.generations) for a in ("ESO", "EMO")]
+    groups += [Group(f"target-{task}-{a}", "target", task, a, tgt.runs, tgt.population,
+                     tgt.generations) for task in tgt.tasks for a in tgt.ancestries]
+    return groups
+
+
+def run_seed(master_seed: int, group: str, run: int) -> np.random.SeedSequence:
+    """The seed of one run: independent of the order and place the runs are evaluated in."""
+    return np.random.SeedSequence([master_seed, zlib.crc32(group.encode()), run])
+
+
+def minimised_objectives(results: EpisodeResults, names: Sequence[str]) -> np.ndarray:
+    """The objectives NSGA-II minimises, (N, m): maximised ones negated."""
+    columns = [getattr(results, "f1" if n == "f1_obstacle_avoidance" else
+                       "f2" if n == "f2_light_reaching" else n) for n in names]
+    return np.stack([-c if MAXIMISED[n] else c for c, n in zip(columns, names, strict=True)],
+                    axis=1).astype(np.float64)
+
+
+def reported_objectives(F: np.ndarray, names: Sequence[str]) -> np.ndarray:
+    """Minimised objectives (..., m) in the paper's sign, and back: the function is its own
+    inverse (maximised objectives change sign)."""
+    signs = np.array([-1.0 if MAXIMISED[n] else 1.0 for n in names])
+    return F * signs
+
+
+@dataclass(frozen=True)
+class GenerationReport:
+    """What one generation of a group gives the outside (progress bar, statistics topic)."""
+
+    group: Group
+    generation: int  # 1-based: tells done
+    best: np.ndarray  # (runs, m) best per objective per run, paper's sign
+    mean: np.ndarray  # (runs, m)
+    solved_fraction: np.ndarray  # (runs,) target stage: share with target_time < 1
+
+
+# --- files of a run directory ------------------------------------------------------------------
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write a file so that it is either the old or the new one, never half (rename, fsync)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    dir_fd = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(dir_fd)
+    finally:
+        os.close(dir_fd)
+
+
+def atomic_write_npz(path: Path, **arrays: np.ndarray) -> None:
+    """np.savez to a file, atomically."""
+    import io
+
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    atomic_write_bytes(path, buffer.getvalue())
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    atomic_write_bytes(path, text.encode())
+
+
+def file_sha256(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+class RunDirectory:
+    """The files of one experiment (layout in the fb_evolution README)."""
+
+    def __init__(self, root: Path) -> None:
+        self.root = Path(root)
+
+    @property
+    def config_file(self) -> Path:
+        return self.root / "config.yaml"
+
+    def checkpoint(self, group: str) -> Path:
+        return self.root / "checkpoints" / f"{group}.npz"
+
+    def population(self, group: str) -> Path:
+        return self.root / "populations" / f"{group}.npz"
+
+    def ancestors(self, ancestry: str) -> Path:
+        return self.root / "ancestors" / f"{ancestry}.npz"
+
+    def results(self, group: str) -> Path:
+        return self.root / "results" / f"{group}.json"
+
+    def best_genome(self, task: str, ancestry: str) -> Path:
+        return self.root / "best" / f"{task}-{ancestry}.json"
+
+    def bag(self, task: str, ancestry: str) -> Path:
+        return self.root / "bags" / f"{task}-{ancestry}"
+
+    @property
+    def figures(self) -> Path:
+        return self.root / "figures"
+
+
+def _states_to_npz(states: Sequence[NSGA2State], history: dict[str, np.ndarray]) -> dict:
+    arrays: dict[str, np.ndarray] = {
+        "generation": np.array([s.generation for s in states]),
+        "X": np.stack([s.X for s in states]),
+        "F": np.stack([s.F for s in states]),
+        "rank": np.stack([s.rank for s in states]),
+        "crowding": np.stack([s.crowding for s in states]),
+        # Large Python ints in the bit generator's state survive JSON exactly.
+        "rng_states": np.array(json.dumps([s.rng_state for s in states])),
+    }
+    arrays.update({f"history_{k}": v for k, v in history.items()})
+    return arrays
+
+
+def _states_from_npz(data: Any) -> tuple[list[NSGA2State], dict[str, np.ndarray]]:
+    rng_states = json.loads(str(data["rng_states"]))
+    states = [NSGA2State(int(data["generation"][i]), data["X"][i], data["F"][i],
+                         data["rank"][i], data["crowding"][i], rng_states[i])
+              for i in range(len(rng_states))]
+    history = {k.removeprefix("history_"): np.array(data[k]) for k in data.files
+               if k.startswith("history_")}
+    return states, history
+
+
+# --- the pipeline ------------------------------------------------------------------------------
+
+class Pipeline:
+    """Runs (or resumes) the whole experiment in a run directory."""
+
+    def __init__(
+        self,
+        config: ExperimentConfig,
+        run_dir: Path,
+        evaluator: Evaluator,
+        on_generation: Callable[[GenerationReport], None] | None = None,
+        on_group_start: Callable[[Group, int], None] | None = None,
+    ) -> None:
+        self.config = config
+        self.files = RunDirectory(run_dir)
+        self.evaluator = evaluator
+        self.on_generation = on_generation or (lambda report: None)
+        self.on_group_start = on_group_start or (lambda group, done: None)
+        self.groups = plan(config)
+
+    def nsga2_config(self, group: Group) -> NSGA2Config:
+        ops = self.config.nsga2
+        return NSGA2Config(pop_size=group.population, xl=tuple(GENE_LOWER),
+                           xu=tuple(GENE_UPPER), n_obj=len(group.objectives), eta_c=ops.eta_c,
+                           eta_m=ops.eta_m, p_crossover=ops.p_crossover,
+                           p_mutation=ops.p_mutation)
+
+    def run(self) -> None:
+        """Every group not yet finished, in order; ancestors once the source stage is done."""
+        for group in self.groups:
+            if group.stage == "target" and group.ancestry != "random":
+                self.ensure_ancestors()
+            self.run_group(group)
+        if any(g.stage == "source" for g in self.groups):
+            self.ensure_ancestors()
+
+    def done(self, group: Group) -> bool:
+        return self.files.population(group.name).exists()
+
+    def run_group(self, group: Group) -> None:
+        """Evolve a group to its last generation (from its checkpoint if there is one)."""
+        if self.done(group):
+            return
+        cfg = self.nsga2_config(group)
+        checkpoint = self.files.checkpoint(group.name)
+        if checkpoint.exists():
+            with np.load(checkpoint) as data:
+                states, history = _states_from_npz(data)
+        else:
+            seeds = None
+            if group.stage == "target" and group.ancestry != "random":
+                with np.load(self.files.ancestors(group.ancestry)) as data:
+                    seeds = np.array(data["X"])
+            states = [initialize(cfg, run_seed(self.config.seed, group.name, r), X0=seeds)
+                      for r in range(group.runs)]
+            m = len(group.objectives)
+            history = {"best": np.zeros((0, group.runs, m)), "mean": np.zeros((0, group.runs, m)),
+                       "solved": np.zeros((0, group.runs))}
+        self.on_group_start(group, states[0].generation)
+        while states[0].generation < group.generations:
+            states, report = self.generation(group, cfg, states)
+            history = {
+                "best": np.concatenate([history["best"], report.best[np.newaxis]]),
+                "mean": np.concatenate([history["mean"], report.mean[np.newaxis]]),
+                "solved": np.concatenate([history["solved"],
+                                          report.solved_fraction[np.newaxis]]),
+            }
+            atomic_write_npz(checkpoint, **_states_to_npz(states, history))
+            self.on_generation(report)
+        self.finish_group(group, states, history)
+        checkpoint.unlink(missing_ok=True)
+
+    def generation(self, group: Group, cfg: NSGA2Config,
+                   states: list[NSGA2State]) -> tuple[list[NSGA2State], GenerationReport]:
+        """One generation of every run of a group: one evaluation batch."""
+        asked = [ask(state, cfg) for state in states]
+        batch = np.vstack([X for X, _ in asked])
+        results = self.evaluator.evaluate(group.task, batch)
+        F = minimised_objectives(results, group.objectives)
+        n = group.population
+        new_states = [tell(s, cfg, X, F[r * n:(r + 1) * n])
+                      for r, (X, s) in enumerate(asked)]
+        population_F = np.stack([reported_objectives(s.F, group.objectives)
+                                 for s in new_states])  # (runs, n, m)
+        best = np.where([MAXIMISED[o] for o in group.objectives],
+                        population_F.max(axis=1), population_F.min(axis=1))
+        solved = (population_F[..., 0] < 1.0).mean(axis=1) if group.stage == "target" else \
+            np.zeros(group.runs)
+        report = GenerationReport(group, new_states[0].generation, best,
+                                  population_F.mean(axis=1), solved)
+        return new_states, report
+
+    def finish_group(self, group: Group, states: list[NSGA2State],
+                     history: dict[str, np.ndarray]) -> None:
+        X = np.stack([s.X for s in states])
+        F = np.stack([reported_objectives(s.F, group.objectives) for s in states])
+        summary: dict[str, Any] = {
+            "group": group.name, "stage": group.stage, "task": group.task,
+            "ancestry": group.ancestry, "objectives": list(group.objectives),
+            "runs": group.runs, "population": group.population,
+            "generations": group.generations,
+            "best_per_run": F.max(axis=1).tolist() if group.stage == "source"
+            else F[..., 0].min(axis=1).tolist(),
+        }
+        if group.stage == "target":
+            summary["solved_fraction_per_run"] = (F[..., 0] < 1.0).mean(axis=1).tolist()
+            solved_at = [int(np.argmax(h > 0)) + 1 if (h > 0).any() else None
+                         for h in history["solved"].T]
+            summary["first_solver_generation_per_run"] = solved_at
+        atomic_write_text(self.files.results(group.name), json.dumps(summary, indent=1))
+        # Written last: its presence marks the group done.
+        atomic_write_npz(self.files.population(group.name), X=X, F=F,
+                         objectives=np.array(group.objectives), **{
+                             f"history_{k}": v for k, v in history.items()})
+
+    def ensure_ancestors(self) -> None:
+        """Family ancestors from the finished source groups (DESIGN.md's definitions)."""
+        k = self.config.source.ancestors
+        for ancestry, select in (("EMO", emo_ancestors), ("ESO", eso_ancestors)):
+            path = self.files.ancestors(ancestry)
+            if path.exists():
+                continue
+            group = f"source-{ancestry}"
+            with np.load(self.files.population(group)) as data:
+                X, F = np.array(data["X"]), np.array(data["F"])
+            minimised = [reported_objectives(f, OBJECTIVES[ancestry]) for f in F]  # back to minimised
+            chosen_X, chosen_F = select(list(X), minimised, k=k)
+            atomic_write_npz(path, X=chosen_X,
+                             F=reported_objectives(chosen_F, OBJECTIVES[ancestry]),
+                             objectives=np.array(OBJECTIVES[ancestry]))
+
+    # --- results ---------------------------------------------------------------------------
+
+    def final_target_times(self) -> dict[str, dict[str, list[np.ndarray]]]:
+        """ancestry -> task -> per run the final population's target times (for Table 2)."""
+        times: dict[str, dict[str, list[np.ndarray]]] = {}
+        for group in self.groups:
+            if group.stage != "target" or not self.done(group):
+                continue
+            with np.load(self.files.population(group.name)) as data:
+                F = np.array(data["F"])
+            times.setdefault(group.ancestry, {})[group.task] = [f[:, 0] for f in F]
+        return times
+
+    def best_genomes(self) -> list[tuple[Group, np.ndarray, float]]:
+        """Per finished target group: its best genome over all runs and its target time."""
+        best = []
+        for group in self.groups:
+            if group.stage != "target" or not self.done(group):
+                continue
+            with np.load(self.files.population(group.name)) as data:
+                X, F = np.array(data["X"]), np.array(data["F"])
+            run, index = np.unravel_index(np.argmin(F[..., 0]), F.shape[:2])
+            best.append((group, X[run, index], float(F[run, index, 0])))
+        return best
+
+
+def write_config(config: ExperimentConfig, run_dir: Path, provenance: dict[str, Any]) -> None:
+    """The run's config.yaml and provenance.json (seed, arena file and hash, commit, command)."""
+    files = RunDirectory(run_dir)
+    atomic_write_text(files.config_file, yaml.safe_dump(config.to_dict(), sort_keys=False))
+    arena_path = Path(config.arena_file) if config.arena_file else default_arena_path()
+    provenance = {**provenance, "seed": config.seed, "arena_file": str(arena_path),
+                  "arena_sha256": file_sha256(arena_path)}
+    atomic_write_text(run_dir / "provenance.json", json.dumps(provenance, indent=1))
+
+
+def load_config_arena(config: ExperimentConfig) -> Arena:
+    """The arena the config names (the shipped one if none)."""
+    return load_arena(config.arena_file) if config.arena_file else load_arena()
+
+
+def group_names(groups: Iterable[Group]) -> list[str]:
+    return [g.name for g in groups]
