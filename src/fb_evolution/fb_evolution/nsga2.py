@@ -160,8 +160,27 @@ def _readonly(a: ArrayLike | None, dtype: type) -> NDArray | None:
     return arr
 
 
+def _encode_state(value: Any) -> Any:
+    """A bit generator's state as plain Python: arrays become {"__ndarray__": [...], "dtype"}."""
+    if isinstance(value, np.ndarray):
+        return {"__ndarray__": value.tolist(), "dtype": str(value.dtype)}
+    if isinstance(value, Mapping):
+        return {str(k): _encode_state(v) for k, v in value.items()}
+    if isinstance(value, np.integer):
+        return int(value)
+    return value
+
+
+def _decode_state(value: Any) -> Any:
+    if isinstance(value, Mapping):
+        if "__ndarray__" in value:
+            return np.asarray(value["__ndarray__"], dtype=value["dtype"])
+        return {k: _decode_state(v) for k, v in value.items()}
+    return value
+
+
 def _generator(rng_state: Mapping[str, Any]) -> np.random.Generator:
-    """A fresh Generator positioned at a bit-generator state (the state dict is not touched)."""
+    """A fresh Generator positioned at a (plain or encoded) bit-generator state."""
     name = rng_state.get("bit_generator")
     bit_generator_cls = getattr(np.random, str(name), None)
     if bit_generator_cls is None or not isinstance(bit_generator_cls, type) or not issubclass(
@@ -169,7 +188,10 @@ def _generator(rng_state: Mapping[str, Any]) -> np.random.Generator:
     ):
         raise NSGA2Error(f"unknown bit generator {name!r} in the state")
     bit_generator = bit_generator_cls()
-    bit_generator.state = dict(rng_state)
+    try:
+        bit_generator.state = _decode_state(rng_state)
+    except (TypeError, ValueError, KeyError) as exc:
+        raise NSGA2Error(f"invalid {name} state: {exc}") from exc
     return np.random.Generator(bit_generator)
 
 
@@ -181,7 +203,8 @@ class NSGA2State:
     X: (pop_size, n_var) the population (before the first tell: the initial population).
     F: (pop_size, n_obj) minimised objectives of X, or None before the first tell.
     rank, crowding: (pop_size,) non-domination rank and crowding distance, or None.
-    rng_state: the numpy bit generator's ``state`` dict (a PCG64 state by default).
+    rng_state: the numpy bit generator's ``state`` dict (PCG64 by default) as plain Python: any
+    numpy array in it (MT19937, Philox, SFC64 states) stored as {"__ndarray__": list, "dtype"}.
     """
 
     generation: int
@@ -196,7 +219,7 @@ class NSGA2State:
         object.__setattr__(self, "F", _readonly(self.F, np.float64))
         object.__setattr__(self, "rank", _readonly(self.rank, np.intp))
         object.__setattr__(self, "crowding", _readonly(self.crowding, np.float64))
-        object.__setattr__(self, "rng_state", _copy_state(self.rng_state))
+        object.__setattr__(self, "rng_state", _encode_state(self.rng_state))
 
     @property
     def evaluated(self) -> bool:
@@ -208,8 +231,8 @@ class NSGA2State:
 
         Arrays become nested lists of Python floats/ints (JSON keeps every float64 bit through
         Python's shortest-repr floats); an infinite crowding distance is written as ``null``; the
-        bit generator's state keeps its (large) Python ints, which Python's json reads back
-        exactly.
+        bit generator's state keeps its (128-bit for PCG64) Python ints, which Python's json
+        reads back exactly.
         """
         crowding = None
         if self.crowding is not None:
@@ -221,7 +244,7 @@ class NSGA2State:
             "F": None if self.F is None else self.F.tolist(),
             "rank": None if self.rank is None else self.rank.tolist(),
             "crowding": crowding,
-            "rng_state": _copy_state(self.rng_state),
+            "rng_state": _encode_state(self.rng_state),
         }
 
     @classmethod
@@ -242,10 +265,6 @@ class NSGA2State:
             raise NSGA2Error("state arrays X and F have inconsistent shapes")
         _generator(data["rng_state"])  # validate now, not at the next ask
         return cls(int(data["generation"]), X, F, rank, crowding, data["rng_state"])
-
-
-def _copy_state(state: Mapping[str, Any]) -> dict[str, Any]:
-    return {k: _copy_state(v) if isinstance(v, Mapping) else v for k, v in state.items()}
 
 
 def _make_rng(rng_or_seed: int | np.random.Generator | np.random.SeedSequence | None,

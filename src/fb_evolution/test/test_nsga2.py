@@ -190,3 +190,17 @@ def test_tell_validation():
         non_dominated(s)
     with pytest.raises(NSGA2Error):
         minimize(two_objectives, CONFIG, 0, seed=0)
+
+
+@pytest.mark.parametrize("bit_generator", ["MT19937", "Philox", "SFC64", "PCG64DXSM"])
+def test_checkpoint_with_other_bit_generators(bit_generator):
+    def rng():
+        return np.random.Generator(getattr(np.random, bit_generator)(3))
+
+    uninterrupted = minimize(two_objectives, CONFIG, 6, seed=rng())
+    state = initialize(CONFIG, rng())
+    for _ in range(6):
+        X, state = ask(state, CONFIG)
+        state = NSGA2State.from_dict(json.loads(json.dumps(state.to_dict(), allow_nan=False)))
+        state = tell(state, CONFIG, X, two_objectives(X))
+    assert same_state(state, uninterrupted)
