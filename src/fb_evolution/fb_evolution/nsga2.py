@@ -261,8 +261,14 @@ class NSGA2State:
             crowding = np.array(
                 [np.inf if c is None else float(c) for c in data["crowding"]], dtype=np.float64
             )
-        if X.ndim != 2 or (F is not None and F.shape[0] != X.shape[0]):
-            raise NSGA2Error("state arrays X and F have inconsistent shapes")
+        n = X.shape[0] if X.ndim == 2 else -1
+        if (
+            n < 0
+            or (F is not None and (F.ndim != 2 or F.shape[0] != n))
+            or any(a is not None and a.shape != (n,) for a in (rank, crowding))
+            or (F is None) != (rank is None) or (F is None) != (crowding is None)
+        ):
+            raise NSGA2Error("state arrays X, F, rank and crowding have inconsistent shapes")
         _generator(data["rng_state"])  # validate now, not at the next ask
         return cls(int(data["generation"]), X, F, rank, crowding, data["rng_state"])
 

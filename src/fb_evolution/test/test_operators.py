@@ -191,3 +191,28 @@ def test_operators_reject_out_of_bounds():
         sbx(np.array([[0.5]]), np.array([[1.5]]), [0.0], [1.0], 15.0, np.random.default_rng(0))
     with pytest.raises(ValueError):
         sbx(np.zeros((2, 3)), np.zeros((3, 3)), 0.0, 1.0, 15.0, np.random.default_rng(0))
+
+
+def test_same_child_distributions_as_pymoo():
+    """Two-sample KS tests: our SBX and PM children vs pymoo's, parents near a bound."""
+    pytest.importorskip("pymoo")
+    from pymoo.operators.crossover.sbx import cross_sbx
+    from pymoo.operators.mutation.pm import mut_pm
+    from scipy.stats import ks_2samp
+
+    n = 20000
+    lo, hi = np.zeros(1), np.ones(1)
+    a = np.full((n, 1), 0.05)
+    b = np.full((n, 1), 0.35)
+    rng = np.random.default_rng(0)
+    ours_a, ours_b = sbx(a, b, lo, hi, 15.0, rng, p_var=1.0)
+    theirs = cross_sbx(np.stack([a, b]), lo, hi, np.full((n, 1), 15.0), np.full((n, 1), 1.0),
+                       np.full((n, 1), 0.5), random_state=np.random.default_rng(1))
+    for ours_c, their_c in ((ours_a, theirs[0]), (ours_b, theirs[1])):
+        assert ks_2samp(ours_c[:, 0], their_c[:, 0]).pvalue > 1e-3
+
+    X = np.full((n, 1), 0.9)
+    ours_m = polynomial_mutation(X, lo, hi, 20.0, rng, p_gene=1.0)
+    their_m = mut_pm(X, lo, hi, np.full(n, 20.0), np.full(n, 1.0), at_least_once=False,
+                     random_state=np.random.default_rng(2))
+    assert ks_2samp(ours_m[:, 0], their_m[:, 0]).pvalue > 1e-3
