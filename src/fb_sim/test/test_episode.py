@@ -1,0 +1,140 @@
+"""Episode rules: light switching, F1 and F2 by hand, results, the lockstep (N = 1) path."""
+
+import math
+
+import numpy as np
+import pytest
+from conftest import make_arena
+from fb_controller.drive import network_output_to_wheel_speed
+from fb_controller.genome import random_genomes
+from fb_controller.network import Network
+from fb_sim.engine import BatchEpisode, evaluate_genomes, run_episodes
+from fb_sim.reference import reference_move
+
+R = 0.0275
+ROW = [[0.3, 1.0], [0.4, 1.0], [0.5, 1.0], [0.6, 1.0]]
+
+
+def full_speed(inputs):
+    return np.full((inputs.shape[0], 2), 0.5)
+
+
+def trail_arena(max_steps=20):
+    return make_arena(
+        start=(0.2, 1.0, 0.0),
+        max_steps=max_steps,
+        tasks={
+            "row": {"kind": "target", "trail": ROW},
+            "all": {"kind": "source", "lights": ROW[:2]},
+        },
+    )
+
+
+def test_target_lights_come_on_one_at_a_time_in_order():
+    arena = trail_arena()
+    episode = BatchEpisode(arena, "row", 1)
+    seen = []
+    while not episode.all_done:
+        episode.advance(np.full((1, 2), 0.005))
+        seen.append((episode.step, episode.lights_on[0].tolist(), int(episode.next_light[0])))
+    # x = 0.2 + 0.025 k; a light at x_l is reached when x_l - x <= r = 2.75 cm: k = 3, 7, 11, 15
+    assert seen[1] == (2, [True, False, False, False], 0)
+    assert seen[2] == (3, [False, True, False, False], 1)
+    assert seen[6] == (7, [False, False, True, False], 2)
+    assert seen[10] == (11, [False, False, False, True], 3)
+    assert seen[-1] == (15, [False, False, False, False], -1)
+    assert episode.finished[0] and episode.finish_step[0] == 15
+
+
+def test_f1_f2_and_time_of_a_hand_computed_episode():
+    results = run_episodes(trail_arena(), "row", full_speed, 1, record_trajectories=True)
+    # 15 straight full-speed steps with no wall within IR range: f1 = 1 each
+    assert results.f1[0] == pytest.approx(15 / 20)
+    # f2: H = 50 at steps 3, 7, 11, 15; else 1 / (1 + d), d in cm to the lit light
+    expected = 4 * 50 + 1 / 8.5 + 1 / 6 + 3 * (1 / 11 + 1 / 8.5 + 1 / 6)
+    assert results.f2[0] == pytest.approx(expected / 20)
+    assert results.target_time[0] == pytest.approx(15 / 20)
+    assert results.lights_reached[0] == 4
+    assert results.steps_survived[0] == 15 and not results.crashed[0]
+    trajectory = results.trajectories[0]
+    assert trajectory.shape == (21, 3)
+    assert trajectory[0].tolist() == [0.2, 1.0, 0.0]
+    assert trajectory[15, 0] == pytest.approx(0.575)
+    assert np.array_equal(trajectory[16:], np.repeat(trajectory[15:16], 5, axis=0))
+
+
+def test_unfinished_trail_scores_time_one():
+    results = run_episodes(trail_arena(max_steps=10), "row", full_speed, 1)
+    assert results.lights_reached[0] == 2 and results.target_time[0] == 1.0
+    assert results.steps_survived[0] == 10
+
+
+def test_source_lights_go_off_when_reached_and_the_last_ends_the_episode():
+    arena = trail_arena()
+    episode = BatchEpisode(arena, "all", 1)
+    assert episode.lights_on[0].tolist() == [True, True]
+    for _ in range(3):
+        episode.advance(np.full((1, 2), 0.005))
+    assert episode.lights_on[0].tolist() == [False, True]
+    results = run_episodes(arena, "all", full_speed, 1)
+    assert results.lights_reached[0] == 2 and results.steps_survived[0] == 7
+    assert results.target_time[0] == 1.0  # no target time on a source task
+
+
+def test_f1_with_a_turn_near_a_wall():
+    # wall y = 2 on the left, 3 cm from the body: IR sensor 2 reads I = 1 - 3 / 7.5 = 0.6
+    start = (1.0, 2.0 - R - 0.03, 0.0)
+    arena = make_arena(start=start, max_steps=200)
+    episode = BatchEpisode(arena, "source", 1)
+    assert episode.observe().ir[0].max() == pytest.approx(0.6)
+    episode.advance(np.array([[0.0025, 0.005]]))
+    # V = 0.0075 / 0.01 = 0.75, dv = 0.0025 / 0.01 = 0.25: f1 = 0.75 * (1 - 0.5) * (1 - 0.6)
+    assert episode.f1_sum[0] == pytest.approx(0.15)
+    x, y, _ = reference_move(start, 0.0025, 0.005, 0.055, 5.0)
+    d_cm = math.dist((x, y), (1.5, 1.5)) / 0.01
+    assert episode.f2_sum[0] == pytest.approx(1 / (1 + d_cm))
+    results = episode.results()
+    assert results.f1[0] == pytest.approx(0.15 / 200)
+
+
+def test_crash_step_scores_nothing():
+    arena = make_arena(start=(1.9, 1.0, 0.0), max_steps=200)
+    results = run_episodes(arena, "source", full_speed, 1)
+    f2_steps = [1 / (1 + math.dist((1.9 + 0.025 * k, 1.0), (1.5, 1.5)) / 0.01) for k in (1, 2)]
+    assert results.crashed[0] and results.steps_survived[0] == 2
+    # f1 of the two survived steps: the front IR sees the wall 7.25 cm, then 4.75 cm away
+    ir = [1 - (2.0 - x - R) / 0.075 for x in (1.9, 1.925)]
+    assert results.f1[0] == pytest.approx(((1 - ir[0]) + (1 - ir[1])) / 200)
+    assert results.f2[0] == pytest.approx(sum(f2_steps) / 200)
+
+
+def test_lockstep_single_rover_path_equals_the_batched_run(shipped_arena):
+    """What the simulator node does (N = 1, observe -> network -> advance) gives the batched
+    engine's numbers bit for bit."""
+    genomes = random_genomes(400, np.random.default_rng(11))
+    for task in ("source", "T1"):
+        batched = evaluate_genomes(shipped_arena, task, genomes, record_trajectories=True)
+        movers = np.argsort(-batched.steps_survived - 100 * batched.lights_reached)[:4]
+        for i in movers:
+            network = Network(genomes[i])
+            episode = BatchEpisode(shipped_arena, task, 1)
+            path = [episode.pose[0].copy()]
+            while not episode.all_done:
+                outputs = network(episode.observe().inputs[0])
+                episode.advance(network_output_to_wheel_speed(outputs)[np.newaxis, :])
+                path.append(episode.pose[0].copy())
+            path += [path[-1]] * (shipped_arena.max_steps + 1 - len(path))
+            assert np.array_equal(np.array(path), batched.trajectories[i])
+            single = episode.results()
+            assert single.f1[0] == batched.f1[i] and single.f2[0] == batched.f2[i]
+            assert single.lights_reached[0] == batched.lights_reached[i]
+
+
+def test_batch_episode_input_errors(shipped_arena):
+    episode = BatchEpisode(shipped_arena, "T2", 2)
+    with pytest.raises(ValueError, match=r"\(2, 2\)"):
+        episode.advance(np.zeros((3, 2)))
+    with pytest.raises(ValueError, match="finite"):
+        episode.advance(np.array([[np.nan, 0.0], [0.0, 0.0]]))
+    with pytest.raises(ValueError):
+        BatchEpisode(shipped_arena, "T2", 0)
