@@ -1,7 +1,8 @@
 """Vectorised 2-D geometry of the arena: rays, points and segments against wall segments.
 
 Walls are segments (W, 4) as rows [x1, y1, x2, y2] (m). Leading shapes `...` broadcast together;
-every function returns one value per (..., wall).
+every function returns one value per (..., wall). `ray_segment_distances` also takes per-ray wall
+sets (..., W, 4) that broadcast with the rays.
 """
 
 from __future__ import annotations
@@ -21,14 +22,15 @@ def _cross(ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray) -> np
 
 def _split(segments: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     s = np.asarray(segments, dtype=np.float64)
-    return s[:, 0], s[:, 1], s[:, 2] - s[:, 0], s[:, 3] - s[:, 1]
+    return s[..., 0], s[..., 1], s[..., 2] - s[..., 0], s[..., 3] - s[..., 1]
 
 
 def ray_segment_distances(
     origins: np.ndarray, directions: np.ndarray, segments: np.ndarray
 ) -> np.ndarray:
     """Distance along each ray to each segment: origins (..., 2), unit directions (..., 2),
-    segments (W, 4) -> (..., W); inf where the ray misses (or runs parallel to) the segment.
+    segments (W, 4) or (..., W, 4) -> (..., W); inf where the ray misses (or runs parallel to)
+    the segment.
 
     A hit is o + t d = p + u e with t >= 0 and 0 <= u <= 1 (segment ends included).
     """

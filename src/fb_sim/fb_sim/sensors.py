@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from fb_controller.rover import RoverSpec
 
-from fb_sim.geometry import line_of_sight, norm, ray_segment_distances
+from fb_sim.geometry import line_of_sight, norm, point_segment_distances, ray_segment_distances
 
 TWO_PI = 2.0 * math.pi
 
@@ -42,11 +42,24 @@ class Observation:
 def sense_ir(
     poses: np.ndarray, walls: np.ndarray, rover: RoverSpec
 ) -> tuple[np.ndarray, np.ndarray]:
-    """IR readings: poses (N, 3) [x, y, theta], walls (W, 4) -> (activation, range), each (N, K)."""
+    """IR readings: poses (N, 3) [x, y, theta], walls (W, 4) -> (activation, range), each (N, K).
+
+    Only walls within radius + range of a rover can give it a reading, so each rover's beams are
+    traced against its own few near walls (padded to the batch's largest count with far walls,
+    which cannot read in range either): the same numbers as tracing every wall, less work.
+    """
+    n, count = poses.shape[0], rover.ir.count
+    reach = rover.radius + rover.ir.range
+    near = point_segment_distances(poses[:, :2], walls) <= reach + 1e-9
+    width = int(near.sum(axis=1).max()) if n else 0
+    if width == 0:
+        return np.zeros((n, count)), np.full((n, count), np.inf)
+    nearest_first = np.argsort(~near, axis=1, kind="stable")[:, :width]
+    own_walls = walls[nearest_first][:, np.newaxis, :, :]  # (N, 1, width, 4)
     angles = poses[:, 2:3] + rover.ir.angles[np.newaxis, :]
     directions = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
     origins = poses[:, np.newaxis, :2]
-    distance = ray_segment_distances(origins, directions, walls).min(axis=-1)
+    distance = ray_segment_distances(origins, directions, own_walls).min(axis=-1)
     gap = distance - rover.radius
     in_range = gap <= rover.ir.range
     activation = np.where(in_range, np.clip(1.0 - gap / rover.ir.range, 0.0, 1.0), 0.0)
@@ -63,23 +76,33 @@ def nearest_visible_light(
     """The light each rover senses: poses (N, 3), lights (L, 2), lights_on bool (N, L), walls (W, 4)
     -> (index (N,) int, -1 if none; distance (N,) m, inf if none; bearing (N,) rad world frame).
 
-    L >= 1 (every task has lights)."""
+    L >= 1 (every task has lights). Candidates (lit, in range) are tried nearest first (ties:
+    lowest index), and each rover stops at its first one in line of sight.
+    """
     n = poses.shape[0]
     dx = lights[np.newaxis, :, 0] - poses[:, 0:1]
     dy = lights[np.newaxis, :, 1] - poses[:, 1:2]
     distance = norm(dx, dy)
-    candidate = lights_on & (distance <= max_range)
-    rows, cols = np.nonzero(candidate)
-    visible = np.zeros_like(candidate)
-    if rows.size:
-        visible[rows, cols] = line_of_sight(poses[rows, :2], lights[cols], walls)
-    masked = np.where(visible, distance, np.inf)
-    index = np.argmin(masked, axis=1)
+    candidate_distance = np.where(lights_on & (distance <= max_range), distance, np.inf)
+    order = np.argsort(candidate_distance, axis=1, kind="stable")
+    index = np.full(n, -1, dtype=np.intp)
+    looking = np.flatnonzero(np.isfinite(candidate_distance[np.arange(n), order[:, 0]]))
+    for rank in range(lights.shape[0]):
+        if looking.size == 0:
+            break
+        light = order[looking, rank]
+        visible = line_of_sight(poses[looking, :2], lights[light], walls)
+        index[looking[visible]] = light[visible]
+        looking = looking[~visible]
+        if rank + 1 < lights.shape[0]:
+            following = order[looking, rank + 1]
+            looking = looking[np.isfinite(candidate_distance[looking, following])]
+    seen = index >= 0
     every = np.arange(n)
-    nearest = masked[every, index]
-    seen = np.isfinite(nearest)
-    bearing = np.arctan2(dy[every, index], dx[every, index])
-    return np.where(seen, index, -1), nearest, bearing
+    chosen = np.where(seen, index, 0)
+    nearest = np.where(seen, distance[every, chosen], np.inf)
+    bearing = np.arctan2(dy[every, chosen], dx[every, chosen])
+    return index, nearest, bearing
 
 
 def sense_light(
