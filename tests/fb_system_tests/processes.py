@@ -1,53 +1,15 @@
-"""Start and stop real processes for system tests, and wait on ROS graph events with deadlines."""
+"""Real processes for system tests (fb_evolution.processes) and waiting with deadlines."""
 
 from __future__ import annotations
 
-import os
-import signal
-import subprocess
-import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from pathlib import Path
 
+from fb_evolution.processes import ChildProcess, python_module
+
 REPO_ROOT = Path(__file__).resolve().parents[2]
-
-
-class ChildProcess:
-    """A child process whose output goes to a log file, stopped with SIGINT then SIGKILL."""
-
-    def __init__(self, argv: Sequence[str], log_path: Path, env: dict[str, str] | None = None):
-        self.argv = list(argv)
-        self.log_path = log_path
-        self._log = open(log_path, "wb")
-        self.popen = subprocess.Popen(
-            self.argv, stdout=self._log, stderr=subprocess.STDOUT,
-            env={**os.environ, **(env or {})}, start_new_session=True,
-        )
-
-    def output(self) -> str:
-        self._log.flush()
-        return self.log_path.read_text(errors="replace")
-
-    def alive(self) -> bool:
-        return self.popen.poll() is None
-
-    def stop(self, timeout: float = 10.0) -> int:
-        """SIGINT (a node's clean exit), then SIGKILL after `timeout`; returns the exit code."""
-        if self.alive():
-            self.popen.send_signal(signal.SIGINT)
-            try:
-                self.popen.wait(timeout)
-            except subprocess.TimeoutExpired:
-                self.popen.kill()
-                self.popen.wait(timeout)
-        self._log.close()
-        return self.popen.returncode
-
-
-def python_module(module: str, *args: str) -> list[str]:
-    """argv running `module` with this interpreter."""
-    return [sys.executable, "-m", module, *args]
+__all__ = ["REPO_ROOT", "ChildProcess", "python_module", "wait_for"]
 
 
 def wait_for(condition: Callable[[], bool], timeout: float, what: str, poll: float = 0.05) -> None:

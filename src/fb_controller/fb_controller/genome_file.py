@@ -38,6 +38,7 @@ def load_genome_file(path: Path) -> np.ndarray:
 def write_genome_file(path: Path, genome: np.ndarray, **metadata: Any) -> None:
     """Write one genome as JSON (`genes` plus any metadata), atomically."""
     path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(path.suffix + ".tmp")
     tmp.write_text(json.dumps({**metadata, "genes": [float(g) for g in genome]}, indent=1))
     tmp.replace(path)

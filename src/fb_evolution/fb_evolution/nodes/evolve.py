@@ -1,0 +1,382 @@
+"""`evolve`: the whole Family Bootstrapping experiment from one command.
+
+Starts the simulator worker(s) and the controller node (or uses simulator nodes already running),
+evolves the source stage (ESO, EMO), selects the family ancestors, evolves every target task from
+EMO, ESO and random starts, records each best path through the node graph to MCAP, and writes
+Table 2 and the figures. Every generation is evaluated through the simulators' evaluate_batch
+service and checkpointed; `--resume RUN_DIR` continues an interrupted run to the same result.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from datetime import UTC, datetime
+from pathlib import Path
+
+import numpy as np
+import rclpy
+from builtin_interfaces.msg import Time
+from fb_controller.genome import GENOME_LENGTH
+from fb_controller.genome_file import write_genome_file
+from fb_controller.isolation import DomainClaim, claim_domain_id
+from fb_sim.engine import EpisodeResults
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+from fb_evolution.experiment import PRESETS, ConfigError, load_experiment, load_run_config
+from fb_evolution.nodes.lockstep import LockstepDriver, LockstepError
+from fb_evolution.pipeline import (
+    MAXIMISED,
+    GenerationReport,
+    Group,
+    Pipeline,
+    load_config_arena,
+    write_config,
+)
+from fb_evolution.processes import ChildProcess, python_module
+from fb_evolution.recording import write_bag
+from fb_msgs.msg import GenerationStats
+from fb_msgs.srv import EvaluateBatch
+
+
+class Interrupted(Exception):
+    """SIGINT or SIGTERM arrived: stop cleanly, keep every file written so far."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+class WorkerError(RuntimeError):
+    """No simulator worker could evaluate a batch."""
+
+
+class ServiceEvaluator:
+    """Evaluates batches through the evaluate_batch service of K simulator nodes.
+
+    A batch is cut into K contiguous shares, one per live worker, sent at once; a share whose
+    worker fails (gone, timed out) goes to another worker. Each genome's episode does not depend
+    on the batch it is in, so results do not depend on K or on failures.
+    """
+
+    def __init__(self, node: Node, namespaces: list[str], timeout: float) -> None:
+        self.node = node
+        self.timeout = timeout
+        self.clients = {ns: node.create_client(EvaluateBatch,
+                                               f"{ns.rstrip('/')}/evaluate_batch")
+                        for ns in namespaces}
+        self.dead: set[str] = set()
+
+    def wait_for_workers(self, timeout: float) -> None:
+        deadline = time.monotonic() + timeout
+        for ns, client in self.clients.items():
+            while not client.wait_for_service(timeout_sec=0.1):
+                if time.monotonic() > deadline:
+                    raise WorkerError(f"simulator worker {ns!r} has no evaluate_batch service "
+                                      f"after {timeout} s")
+
+    def live(self) -> list[str]:
+        return [ns for ns in self.clients if ns not in self.dead]
+
+    def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
+        genomes = np.ascontiguousarray(genomes, dtype=np.float64)
+        pending = [(start, stop) for start, stop in self.shares(len(genomes), len(self.live()))]
+        parts: dict[int, EvaluateBatch.Response] = {}
+        while pending:
+            workers = self.live()
+            if not workers:
+                raise WorkerError("every simulator worker has failed; see the worker logs")
+            calls = {}
+            for i, (start, stop) in enumerate(pending):
+                ns = workers[i % len(workers)]
+                request = EvaluateBatch.Request(task=task, genome_length=GENOME_LENGTH,
+                                                genomes=genomes[start:stop].reshape(-1))
+                calls[(start, stop)] = (ns, self.clients[ns].call_async(request))
+            deadline = time.monotonic() + self.timeout
+            while (any(not f.done() for _, f in calls.values())
+                   and time.monotonic() < deadline):
+                rclpy.spin_once(self.node, timeout_sec=0.05)
+                for ns, future in calls.values():  # a worker that vanished will never answer
+                    if not future.done() and not self.clients[ns].service_is_ready():
+                        self.dead.add(ns)
+                if all(f.done() or ns in self.dead for ns, f in calls.values()):
+                    break
+            pending = []
+            for share, (ns, future) in calls.items():
+                if future.done() and future.result() is not None:
+                    response = future.result()
+                    if not response.success:
+                        raise WorkerError(f"worker {ns!r} refused a batch: {response.message}")
+                    parts[share[0]] = response
+                else:
+                    future.cancel()
+                    self.dead.add(ns)
+                    self.node.get_logger().warn(f"worker {ns!r} did not answer; its share of "
+                                                f"{share[1] - share[0]} genomes goes elsewhere")
+                    pending.append(share)
+        ordered = [parts[start] for start in sorted(parts)]
+        return EpisodeResults(
+            f1=np.concatenate([r.f1_obstacle_avoidance for r in ordered]),
+            f2=np.concatenate([r.f2_light_reaching for r in ordered]),
+            target_time=np.concatenate([r.target_time for r in ordered]),
+            lights_reached=np.concatenate([np.asarray(r.lights_reached, int) for r in ordered]),
+            steps_survived=np.concatenate([np.asarray(r.steps_survived, int) for r in ordered]),
+            crashed=np.concatenate([np.asarray(r.crashed, bool) for r in ordered]),
+        )
+
+    @staticmethod
+    def shares(n: int, k: int) -> list[tuple[int, int]]:
+        """n genomes in k contiguous shares as equal as possible: [(start, stop), ...]."""
+        k = max(1, min(k, n))
+        bounds = np.linspace(0, n, k + 1).round().astype(int)
+        return [(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True) if b > a]
+
+
+class Progress:
+    """A progress bar per group on stderr, and the generation_stats topic."""
+
+    def __init__(self, node: Node, quiet: bool) -> None:
+        from tqdm import tqdm
+
+        self.tqdm = tqdm
+        self.quiet = quiet
+        self.bar = None
+        self.publisher = node.create_publisher(GenerationStats, "generation_stats", 100)
+        self.node = node
+
+    def start(self, group: Group, done: int) -> None:
+        if self.bar is not None:
+            self.bar.close()
+        self.bar = self.tqdm(total=group.generations, initial=done, desc=group.name,
+                             unit="gen", file=sys.stderr, disable=self.quiet, leave=True,
+                             dynamic_ncols=True)
+
+    def generation(self, report: GenerationReport) -> None:
+        group = report.group
+        maximise = [MAXIMISED[o] for o in group.objectives]
+        overall = np.where(maximise, report.best.max(axis=0), report.best.min(axis=0))
+        if self.bar is not None:
+            postfix = {o.split("_")[0]: f"{v:.3f}" for o, v in zip(group.objectives, overall,
+                                                                 strict=True)}
+            if group.stage == "target":
+                postfix["solved"] = f"{100 * report.solved_fraction.mean():.0f}%"
+            self.bar.set_postfix(postfix, refresh=False)
+            self.bar.update(1)
+        seconds = time.time()
+        for run in range(group.runs):
+            self.publisher.publish(GenerationStats(
+                stamp=Time(sec=int(seconds), nanosec=int((seconds % 1) * 1e9)),
+                stage=group.stage, ancestry=group.ancestry, task=group.task, run=run,
+                generation=report.generation - 1, generations=group.generations,
+                population_size=group.population, objective_names=list(group.objectives),
+                maximise=maximise, best=report.best[run].tolist(),
+                mean=report.mean[run].tolist(),
+                solved_fraction=float(report.solved_fraction[run])))
+        rclpy.spin_once(self.node, timeout_sec=0.0)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="evolve",
+        description="Family Bootstrapping (Moshaiov & Tal): evolve family ancestors on the source "
+                    "task (ESO and EMO), then seed every target task with them; compare with "
+                    "random starts; record best paths to MCAP; write Table 2 and figures.",
+        epilog="Examples:\n"
+               "  evolve                          the paper's protocol (preset paper)\n"
+               "  evolve --preset smoke           a quick look, under a minute\n"
+               "  evolve --set target.generations=100 --seed 3 --output runs/short\n"
+               "  evolve --resume runs/short      continue an interrupted run\n"
+               "Results: RUN_DIR/table2.md, table2.csv, figures/, bags/, best/ (README: "
+               "'Where results go').",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--preset", choices=PRESETS, default="paper",
+                        help="the experiment's numbers (default: paper, Table 1 of the paper)")
+    parser.add_argument("--config", type=Path, metavar="FILE",
+                        help="a YAML file overriding any part of the preset (same layout)")
+    parser.add_argument("--set", dest="assignments", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="override one number, e.g. --set source.runs=3 (repeatable)")
+    parser.add_argument("--seed", type=int, help="master seed (default: the preset's)")
+    parser.add_argument("--output", type=Path, metavar="RUN_DIR",
+                        help="run directory (default: runs/<preset>-seed<seed>-<time>)")
+    parser.add_argument("--resume", type=Path, metavar="RUN_DIR",
+                        help="continue the run in RUN_DIR with its own recorded config")
+    parser.add_argument("--workers", type=int, default=1, metavar="K",
+                        help="simulator worker processes to start (default 1)")
+    parser.add_argument("--external-workers", metavar="NS[,NS...]",
+                        help="use simulator nodes already running under these namespaces "
+                             "(e.g. /w0,/w1, on any host of the ROS domain) instead of "
+                             "starting workers; a controller is started beside the first")
+    parser.add_argument("--worker-timeout", type=float, default=120.0, metavar="S",
+                        help="seconds a worker may take for one batch before its share is "
+                             "sent elsewhere (default 120)")
+    parser.add_argument("--no-record", action="store_true",
+                        help="skip recording the best paths to MCAP")
+    parser.add_argument("--quiet", action="store_true", help="no progress bars")
+    return parser
+
+
+def _raise_interrupted(signum: int, frame: object) -> None:
+    raise Interrupted(signum)
+
+
+def _git_commit() -> str:
+    try:
+        here = Path(__file__).resolve().parent
+        return subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True,
+                              text=True, timeout=5).stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+class Session:
+    """The processes and the ROS node of one evolve invocation."""
+
+    def __init__(self, args: argparse.Namespace, run_dir: Path, arena_file: str | None) -> None:
+        self.children: list[ChildProcess] = []
+        self.claim: DomainClaim | None = None
+        logs = run_dir / "logs"
+        if args.external_workers:
+            namespaces = [ns.strip() for ns in args.external_workers.split(",") if ns.strip()]
+        else:
+            # A private ROS domain: two evolve runs on one machine never see each other.
+            self.claim = claim_domain_id()
+            os.environ.update(self.claim.environment())
+            namespaces = ["/"] + [f"/worker{k}" for k in range(1, max(1, args.workers))]
+            arena = ["-p", f"arena_file:={arena_file}"] if arena_file else []
+            for k, ns in enumerate(namespaces):
+                self.children.append(ChildProcess(
+                    python_module("fb_sim.nodes.sim", "--ros-args", "-r", f"__ns:={ns}",
+                                  *arena), logs / f"sim{k}.log"))
+        self.lockstep_namespace = namespaces[0]
+        self.children.append(ChildProcess(
+            python_module("fb_controller.nodes.controller", "--ros-args", "-r",
+                          f"__ns:={self.lockstep_namespace}"), logs / "controller.log"))
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+        self.node = rclpy.create_node("evolve")
+        self.evaluator = ServiceEvaluator(self.node, namespaces, args.worker_timeout)
+        self.evaluator.wait_for_workers(60.0)
+
+    def close(self) -> None:
+        for child in reversed(self.children):
+            child.stop()
+        if rclpy.ok():
+            self.node.destroy_node()
+            rclpy.shutdown()
+        if self.claim is not None:
+            self.claim.release()
+
+
+def record_best_paths(session: Session, pipeline: Pipeline, quiet: bool) -> None:
+    """Drive each best genome through the graph in lockstep and write its MCAP bag."""
+    arena = load_config_arena(pipeline.config)
+    driver = LockstepDriver(session.node, session.lockstep_namespace)
+    for group, genome, target_time in pipeline.best_genomes():
+        files = pipeline.files
+        bag = files.bag(group.task, group.ancestry)
+        write_genome_file(files.best_genome(group.task, group.ancestry), genome,
+                          task=group.task, ancestry=group.ancestry, target_time=target_time,
+                          seed=pipeline.config.seed)
+        if bag.exists():
+            continue
+        episode = driver.drive(genome, group.task, seed=pipeline.config.seed)
+        result = episode.final_state.result
+        metadata = {
+            "genome": json.dumps([float(g) for g in genome]), "task": group.task,
+            "ancestry": group.ancestry, "seed": str(pipeline.config.seed),
+            "target_time": repr(float(result.target_time)),
+            "f1_obstacle_avoidance": repr(float(result.f1_obstacle_avoidance)),
+            "f2_light_reaching": repr(float(result.f2_light_reaching)),
+            "lights_reached": str(result.lights_reached), "crashed": str(result.crashed),
+            "arena_sha256": arena.sha256,
+        }
+        bag.parent.mkdir(parents=True, exist_ok=True)
+        write_bag(bag, episode.messages, episode.qos, metadata)
+        if not quiet:
+            print(f"recorded {bag} ({episode.steps} steps, target time "
+                  f"{result.target_time:.3f})", file=sys.stderr)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of `ros2 run fb_evolution evolve`."""
+    raw = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser().parse_args(rclpy.utilities.remove_ros_args(raw))
+    try:
+        if args.resume:
+            if args.config or args.assignments or args.seed is not None or args.output:
+                raise ConfigError("command line", "--resume",
+                                  "takes the run's recorded config: do not combine it with "
+                                  "--config, --set, --seed or --output")
+            run_dir = args.resume
+            if not (run_dir / "config.yaml").exists():
+                raise ConfigError(str(run_dir), "config.yaml", "no run to resume here")
+            config = load_run_config(run_dir / "config.yaml")
+        else:
+            config = load_experiment(args.preset, args.config, args.assignments, args.seed)
+            stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
+            run_dir = args.output or Path("runs") / f"{args.preset}-seed{config.seed}-{stamp}"
+            if run_dir.exists() and any(run_dir.iterdir()):
+                raise ConfigError(str(run_dir), "--output",
+                                  "exists and is not empty: choose another or --resume it")
+            run_dir.mkdir(parents=True, exist_ok=True)
+            write_config(config, run_dir, {
+                "command": ["evolve", *raw],
+                "preset": args.preset, "commit": _git_commit(),
+                "started": datetime.now(UTC).isoformat()})
+        load_config_arena(config)  # fail early on a bad arena file
+    except (ConfigError, ValueError) as error:
+        print(f"evolve: error: {error}", file=sys.stderr)
+        return 2
+
+    signal.signal(signal.SIGTERM, _raise_interrupted)
+    signal.signal(signal.SIGINT, _raise_interrupted)
+    session = None
+    progress = None
+    try:
+        session = Session(args, run_dir, config.arena_file)
+        progress = Progress(session.node, args.quiet)
+        pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
+                            progress.start)
+        print(f"evolve: run directory {run_dir}", file=sys.stderr)
+        pipeline.run()
+        progress.close()
+        if config.record_best_paths and not args.no_record:
+            record_best_paths(session, pipeline, args.quiet)
+        from fb_evolution.report import write_report
+
+        write_report(run_dir)
+        print(f"evolve: done; Table 2 in {run_dir / 'table2.md'}", file=sys.stderr)
+        return 0
+    except Interrupted as stop:
+        if progress is not None:
+            progress.close()
+        print(f"\nevolve: {stop} received; every finished generation is saved.\n"
+              f"evolve: resume with: evolve --resume {run_dir}", file=sys.stderr)
+        return 128 + stop.signum
+    except (WorkerError, LockstepError) as error:
+        print(f"evolve: error: {error}\nevolve: resume with: evolve --resume {run_dir}",
+              file=sys.stderr)
+        return 1
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        if session is not None:
+            session.close()
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

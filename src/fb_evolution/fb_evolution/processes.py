@@ -1,0 +1,63 @@
+"""Child processes of fb (simulator and controller nodes started by `evolve`, and by tests):
+output to a log file, own session (a terminal's Ctrl-C reaches only the parent, which stops
+them in order), stopped with SIGINT and, after a grace period, SIGKILL."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+
+class ChildProcess:
+    """A child process whose output goes to a log file."""
+
+    def __init__(self, argv: Sequence[str], log_path: Path, env: dict[str, str] | None = None):
+        self.argv = list(argv)
+        self.log_path = Path(log_path)
+        self.log_path.parent.mkdir(parents=True, exist_ok=True)
+        self._log = open(self.log_path, "ab")  # noqa: SIM115
+        self.popen = subprocess.Popen(
+            self.argv, stdout=self._log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+            env={**os.environ, **(env or {})}, start_new_session=True,
+        )
+
+    @property
+    def pid(self) -> int:
+        return self.popen.pid
+
+    def output(self) -> str:
+        """What the process printed so far."""
+        if not self._log.closed:
+            self._log.flush()
+        return self.log_path.read_text(errors="replace")
+
+    def alive(self) -> bool:
+        return self.popen.poll() is None
+
+    def stop(self, timeout: float = 10.0) -> int | None:
+        """SIGINT (a node's clean exit), then SIGKILL after `timeout`; returns the exit code."""
+        if self.alive():
+            self.popen.send_signal(signal.SIGINT)
+            try:
+                self.popen.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.popen.kill()
+                self.popen.wait(timeout)
+        if not self._log.closed:
+            self._log.close()
+        return self.popen.returncode
+
+    def kill(self) -> None:
+        """SIGKILL now (a worker dying, in failure tests)."""
+        if self.alive():
+            self.popen.kill()
+            self.popen.wait(10.0)
+
+
+def python_module(module: str, *args: str) -> list[str]:
+    """argv running `module` with this interpreter."""
+    return [sys.executable, "-m", module, *args]

@@ -1,0 +1,214 @@
+"""`report RUN_DIR`: Table 2, the rank tests and the figures, rebuilt from a run directory.
+
+Written by `evolve` at the end of a run, and again by `report` at any time (also on a partial
+run: whatever groups are finished are reported). Needs no ROS: paths are recomputed with the
+batched engine, which is the trajectory the recorded bags hold.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+from fb_sim.arena import Arena
+from fb_sim.draw import PATH_COLOURS, draw_arena, draw_paths
+from fb_sim.engine import evaluate_genomes
+
+from fb_evolution.experiment import load_run_config
+from fb_evolution.pipeline import Pipeline, atomic_write_text, load_config_arena
+from fb_evolution.stats import (
+    format_table2_markdown,
+    rank_test_rows,
+    summarise_task,
+    table2_rows,
+    write_table2_csv,
+)
+
+ANCESTRY_COLOURS = {"EMO": PATH_COLOURS[0], "ESO": PATH_COLOURS[1], "random": PATH_COLOURS[2]}
+
+
+class _NoEvaluation:
+    def evaluate(self, task: str, genomes: np.ndarray) -> Any:
+        raise RuntimeError("report does not evaluate")
+
+
+def ancestor_light_shares(arena: Arena, pipeline: Pipeline) -> dict[str, dict[str, list[float]]]:
+    """ancestry -> task -> share of the ancestors reaching >= 1, 2, 3, 4 trail lights (gen 0)."""
+    shares: dict[str, dict[str, list[float]]] = {}
+    for ancestry in ("EMO", "ESO"):
+        path = pipeline.files.ancestors(ancestry)
+        if not path.exists():
+            continue
+        with np.load(path) as data:
+            X = np.array(data["X"])
+        for task in pipeline.config.target.tasks:
+            reached = evaluate_genomes(arena, task, X).lights_reached
+            shares.setdefault(ancestry, {})[task] = [float(np.mean(reached >= k))
+                                                     for k in (1, 2, 3, 4)]
+    return shares
+
+
+def figure_best_paths(arena: Arena, pipeline: Pipeline, output: Path) -> Path | None:
+    best = pipeline.best_genomes()
+    if not best:
+        return None
+    tasks = list(dict.fromkeys(group.task for group, _, _ in best))
+    columns = min(3, len(tasks))
+    rows = -(-len(tasks) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 4.2 * rows), squeeze=False)
+    for ax, task in zip(axes.ravel(), tasks, strict=False):
+        draw_arena(ax, arena, task)
+        lines = []
+        for group, genome, time in best:
+            if group.task != task:
+                continue
+            path = evaluate_genomes(arena, task, genome[np.newaxis],
+                                    record_trajectories=True).trajectories
+            solved = f"{time:.2f}" if time < 1.0 else "not solved"
+            draw_paths(ax, path, colours=[ANCESTRY_COLOURS[group.ancestry]],
+                       labels=[f"{group.ancestry}: {solved}"])
+            lines.append(group.ancestry)
+        ax.set_title(f"{task}: best path per ancestry", fontsize=10)
+    for ax in axes.ravel()[len(tasks):]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(output, dpi=110)
+    plt.close(fig)
+    return output
+
+
+def figure_convergence(pipeline: Pipeline, output: Path) -> Path | None:
+    groups = [g for g in pipeline.groups if g.stage == "target" and pipeline.done(g)]
+    if not groups:
+        return None
+    tasks = list(dict.fromkeys(g.task for g in groups))
+    fig, axes = plt.subplots(2, len(tasks), figsize=(3.0 * len(tasks), 5.2), squeeze=False,
+                             sharex=True)
+    for column, task in enumerate(tasks):
+        for group in (g for g in groups if g.task == task):
+            with np.load(pipeline.files.population(group.name)) as data:
+                best = np.array(data["history_best"])[..., 0]  # (generations, runs)
+                solved = np.array(data["history_solved"])
+            generations = np.arange(1, best.shape[0] + 1)
+            colour = ANCESTRY_COLOURS[group.ancestry]
+            axes[0, column].plot(generations, np.median(best, axis=1), color=colour,
+                                 label=group.ancestry)
+            axes[1, column].plot(generations, 100 * solved.mean(axis=1), color=colour)
+        axes[0, column].set_title(task, fontsize=10)
+        axes[0, column].set_ylim(0, 1.05)
+        axes[1, column].set_ylim(-2, 102)
+        axes[1, column].set_xlabel("generation")
+    axes[0, 0].set_ylabel("best target time\n(median over runs)")
+    axes[1, 0].set_ylabel("population solving, %\n(mean over runs)")
+    axes[0, 0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(output, dpi=110)
+    plt.close(fig)
+    return output
+
+
+def figure_source_fronts(pipeline: Pipeline, output: Path) -> Path | None:
+    emo = pipeline.files.population("source-EMO")
+    if not emo.exists():
+        return None
+    with np.load(emo) as data:
+        F = np.array(data["F"])  # (runs, n, 2): F1, F2 in the paper's sign
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    for run, f in enumerate(F):
+        ax.scatter(f[:, 0], f[:, 1], s=9, alpha=0.6, label="EMO final populations" if run == 0
+                   else None, color=ANCESTRY_COLOURS["EMO"])
+    for ancestry, marker in (("EMO", "x"), ("ESO", "+")):
+        path = pipeline.files.ancestors(ancestry)
+        if ancestry == "EMO" and path.exists():
+            with np.load(path) as data:
+                a = np.array(data["F"])
+            ax.scatter(a[:, 0], a[:, 1], s=22, marker=marker, color="black",
+                       label=f"{ancestry} ancestors")
+    eso = pipeline.files.population("source-ESO")
+    if eso.exists():
+        with np.load(eso) as data:
+            f2 = np.array(data["F"])[..., 0].ravel()
+        ax.scatter(np.zeros_like(f2), f2, s=14, marker="_", color=ANCESTRY_COLOURS["ESO"],
+                   label="ESO final F2 (no F1)")
+    ax.set_xlabel("F1 obstacle avoidance")
+    ax.set_ylabel("F2 light reaching")
+    ax.set_title("source stage: final populations", fontsize=10)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(output, dpi=110)
+    plt.close(fig)
+    return output
+
+
+def write_report(run_dir: Path) -> dict[str, Any]:
+    """Write table2.csv, table2.md, rank_tests.md, summary.json and figures/ in `run_dir`."""
+    run_dir = Path(run_dir)
+    config = load_run_config(run_dir / "config.yaml")
+    pipeline = Pipeline(config, run_dir, _NoEvaluation())
+    arena = load_config_arena(config)
+    times = pipeline.final_target_times()
+    summary: dict[str, Any] = {"seed": config.seed, "arena_sha256": arena.sha256}
+    provenance = run_dir / "provenance.json"
+    if provenance.exists():
+        summary["provenance"] = json.loads(provenance.read_text())
+    if times:
+        tasks = [t for t in config.target.tasks if any(t in v for v in times.values())]
+        rows = table2_rows(times, tasks)
+        write_table2_csv(rows, run_dir / "table2.csv")
+        table = format_table2_markdown(rows)
+        atomic_write_text(run_dir / "table2.md", f"# Table 2 of run {run_dir.name}\n\n"
+                          "P: % of the final population solving the task (pooled over runs); "
+                          "M: median normalised time to the last light (failures count 1); "
+                          "B: best time. Spread rows: per-run P.\n\n" + table + "\n")
+        tests = rank_test_rows(times)
+        lines = ["| task | a | b | metric | median a | median b | U | p | effect |",
+                 "|---|---|---|---|---|---|---|---|---|"]
+        lines += [f"| {r['task']} | {r['a']} | {r['b']} | {r['metric']} | {r['median_a']:.3g} | "
+                  f"{r['median_b']:.3g} | {r['U']:.1f} | {r['p_value']:.3g} | "
+                  f"{r['effect_size']:+.2f} |" for r in tests]
+        atomic_write_text(run_dir / "rank_tests.md",
+                          "# Mann-Whitney U per task (two-sided; per-run P and B)\n\n"
+                          + "\n".join(lines) + "\n")
+        summary["table2"] = {a: {t: {k: getattr(summarise_task(runs), k)
+                                     for k in ("P", "M", "B", "P_min", "P_max", "runs_solving")}
+                                 for t, runs in per_task.items()} for a, per_task in times.items()}
+        summary["rank_tests"] = tests
+    summary["ancestor_light_shares"] = ancestor_light_shares(arena, pipeline)
+    figures = run_dir / "figures"
+    figures.mkdir(exist_ok=True)
+    made = [figure_best_paths(arena, pipeline, figures / "best_paths.png"),
+            figure_convergence(pipeline, figures / "convergence.png"),
+            figure_source_fronts(pipeline, figures / "source_fronts.png")]
+    summary["figures"] = [str(p.relative_to(run_dir)) for p in made if p is not None]
+    atomic_write_text(run_dir / "summary.json", json.dumps(summary, indent=1, default=float))
+    return summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of `ros2 run fb_evolution report`."""
+    parser = argparse.ArgumentParser(
+        prog="report", description="Rebuild Table 2, the rank tests and the figures of a run "
+                                   "directory written by evolve (finished or not).")
+    parser.add_argument("run_dir", type=Path, help="the run directory")
+    args = parser.parse_args(argv)
+    if not (args.run_dir / "config.yaml").exists():
+        print(f"report: error: {args.run_dir} has no config.yaml: not a run directory",
+              file=sys.stderr)
+        return 2
+    summary = write_report(args.run_dir)
+    print(f"report: wrote {', '.join(['table2.md', 'table2.csv', *summary['figures']])} "
+          f"in {args.run_dir}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
