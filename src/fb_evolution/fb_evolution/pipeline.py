@@ -338,7 +338,8 @@ class Pipeline:
             group = f"source-{ancestry}"
             with np.load(self.files.population(group)) as data:
                 X, F = np.array(data["X"]), np.array(data["F"])
-            minimised = [reported_objectives(f, OBJECTIVES[ancestry]) for f in F]  # back to minimised
+            # The paper's sign back to minimised (the conversion is its own inverse).
+            minimised = [reported_objectives(f, OBJECTIVES[ancestry]) for f in F]
             chosen_X, chosen_F = select(list(X), minimised, k=k)
             atomic_write_npz(path, X=chosen_X,
                              F=reported_objectives(chosen_F, OBJECTIVES[ancestry]),

@@ -10,6 +10,7 @@ service and checkpointed; `--resume RUN_DIR` continues an interrupted run to the
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import os
 import signal
@@ -135,7 +136,7 @@ class ServiceEvaluator:
         """n genomes in k contiguous shares as equal as possible: [(start, stop), ...]."""
         k = max(1, min(k, n))
         bounds = np.linspace(0, n, k + 1).round().astype(int)
-        return [(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True) if b > a]
+        return [(int(a), int(b)) for a, b in itertools.pairwise(bounds) if b > a]
 
 
 class Progress:
