@@ -8,6 +8,7 @@ can check each other: the engine must match it to 1e-9 on every pose, F1, F2 and
 from __future__ import annotations
 
 import math
+import struct
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
@@ -103,6 +104,11 @@ def _distance_to_wall(x: float, y: float, wall: Sequence[float]) -> float:
     return _length(x - (x1 + s * ex), y - (y1 + s * ey))
 
 
+def _float32(value: float) -> float:
+    """The nearest float32 (sensor activations travel as LaserScan's float32 intensities)."""
+    return struct.unpack("f", struct.pack("f", value))[0]
+
+
 def reference_sense(
     pose: Pose,
     walls: list[list[float]],
@@ -119,7 +125,7 @@ def reference_sense(
         nearest = min(_ray_hit(x, y, angle, wall) for wall in walls)
         gap = nearest - radius
         if gap <= rover.ir.range:
-            inputs.append(min(max(1.0 - gap / rover.ir.range, 0.0), 1.0))
+            inputs.append(_float32(min(max(1.0 - gap / rover.ir.range, 0.0), 1.0)))
         else:
             inputs.append(0.0)
 
@@ -142,7 +148,7 @@ def reference_sense(
             centre = k * (2.0 * math.pi / rover.light.count)
             offset = (bearing - centre + math.pi) % (2.0 * math.pi) - math.pi
             if abs(offset) <= rover.light.fov / 2.0:
-                value = 1.0 - best_distance / rover.light.range
+                value = _float32(1.0 - best_distance / rover.light.range)
         inputs.append(value)
     return inputs
 

@@ -4,6 +4,8 @@ IR sensor k looks along heading + k 45 deg; its one ray from the centre finds th
 distance t; d = t - radius is the gap from the body surface; activation 1 - d / range (clipped to
 [0, 1]) when d <= range (7.5 cm), else 0. Reported range: t from the centre, inf when out of range.
 
+Activations are rounded to float32, the precision of sensor_msgs/LaserScan's intensities.
+
 Light: of the lit lights within range (100 cm) of the centre and in line of sight (no wall crosses
 the segment centre -> light), the single nearest one is sensed (ties: lowest index). Cone k, centred
 on heading + k 45 deg with half-width fov / 2 = 15 deg (inclusive), sees it when its bearing lies in
@@ -21,6 +23,13 @@ from fb_controller.rover import RoverSpec
 from fb_sim.geometry import line_of_sight, norm, point_segment_distances, ray_segment_distances
 
 TWO_PI = 2.0 * math.pi
+
+
+def as_float32(activation: np.ndarray) -> np.ndarray:
+    """Activations rounded to float32 (kept as float64 arrays): the sensors deliver what a
+    LaserScan's float32 intensities carry, so a controller node reading the scans gets exactly
+    the numbers the batched engine feeds its network, and the two trajectories agree."""
+    return activation.astype(np.float32).astype(np.float64)
 
 
 @dataclass(frozen=True)
@@ -63,7 +72,7 @@ def sense_ir(
     gap = distance - rover.radius
     in_range = gap <= rover.ir.range
     activation = np.where(in_range, np.clip(1.0 - gap / rover.ir.range, 0.0, 1.0), 0.0)
-    return activation, np.where(in_range, distance, np.inf)
+    return as_float32(activation), np.where(in_range, distance, np.inf)
 
 
 def nearest_visible_light(
@@ -123,7 +132,7 @@ def sense_light(
     offset = offset - math.pi
     in_cone = seen[:, np.newaxis] & (np.abs(offset) <= rover.light.fov / 2.0)
     activation = np.where(in_cone, 1.0 - distance[:, np.newaxis] / rover.light.range, 0.0)
-    return activation, np.where(in_cone, distance[:, np.newaxis], np.inf)
+    return as_float32(activation), np.where(in_cone, distance[:, np.newaxis], np.inf)
 
 
 def observe(
