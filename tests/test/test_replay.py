@@ -125,3 +125,13 @@ def test_replay_refuses_a_missing_bag(tmp_path):
     assert run.returncode != 0
     assert f"replay: error: no rosbag2 bag at {tmp_path / 'no_such_bag'}" in run.stderr
     assert "Traceback" not in run.stderr
+
+
+def test_ctrl_c_stops_playing_cleanly(episode_bag, tmp_path):
+    bag, _, _ = episode_bag
+    replay = ChildProcess(python_module(REPLAY, str(bag), "--rate", "1"), tmp_path / "replay.log")
+    wait_for(lambda: "playing" in replay.output() or not replay.alive(), 20.0,
+             f"replay to start playing (log: {replay.output()})")
+    code = replay.stop()
+    assert code == 0, replay.output()
+    assert "interrupted, played" in replay.output() and "Traceback" not in replay.output()

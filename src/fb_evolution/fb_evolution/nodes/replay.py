@@ -1,0 +1,181 @@
+"""The replay node: plays a recorded best path (a rosbag2 bag) back onto its topics.
+
+Publishes every recorded topic with its recorded QoS, the recorded CDR bytes in log-time order,
+paced by the bag's time divided by `--rate` (0: as fast as possible). `/clock` is in the bag, so
+nodes with use_sim_time follow the replayed time. Topics whose message package is not installed
+are skipped (tf2_msgs is not on PyPI: /tf plays only on a full ROS 2 install, where
+`ros2 bag play BAG_DIR` works as well). `--png` draws the bag's path on the arena.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+import time
+from collections.abc import Iterable, Mapping, Sequence
+
+import rclpy
+from rclpy.duration import Duration
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from rclpy.utilities import remove_ros_args
+
+from fb_evolution.recording import (
+    BagTopic,
+    RecordedMessage,
+    RecordingError,
+    TopicQos,
+    iter_bag_records,
+    read_bag_topics,
+    render_bag_path,
+)
+
+ACK_TIMEOUT = 0.5
+"""Seconds to wait at the end for reliable subscribers to acknowledge the last messages (the data
+is already sent; Fast DDS may only collect the acknowledgements at its next heartbeat)."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="replay",
+        description="Play a recorded fb episode (a rosbag2 directory: metadata.yaml + .mcap)\n"
+                    "back onto its topics with the recorded QoS, /clock included, paced by\n"
+                    "the recorded time; and/or draw its path on the arena. ROS arguments\n"
+                    "(--ros-args -r /odom:=/other ...) apply.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="examples:\n"
+               "  replay BAG_DIR --rate 10                  play ten times as fast\n"
+               "  replay BAG_DIR --png path.png --no-play   only draw the path\n"
+               "  replay BAG_DIR --topics /odom /clock      play two topics only\n"
+               "on a full ROS 2 install, `ros2 bag play BAG_DIR` plays the bag too.")
+    parser.add_argument("bag", help="the bag directory (the one holding metadata.yaml)")
+    parser.add_argument("--rate", type=float, default=1.0,
+                        help="speed-up over the recorded time (10: ten times as fast); 0 plays "
+                             "as fast as possible (default: 1.0, the recording's own pace)")
+    parser.add_argument("--topics", nargs="+", metavar="TOPIC",
+                        help="play only these topics (default: every recorded topic)")
+    parser.add_argument("--png", metavar="OUT.png", help="draw the recorded path on the arena")
+    parser.add_argument("--no-play", action="store_true",
+                        help="do not publish (with --png: draw and exit)")
+    parser.add_argument("--wait-for-subscribers", type=float, default=0.0, metavar="SECONDS",
+                        help="before playing, wait up to SECONDS until every played topic has a "
+                             "subscriber (default: 0, start at once)")
+    return parser
+
+
+def message_class(msgtype: str) -> type | None:
+    """The installed Python class of "pkg/msg/Name", or None if the package is not installed."""
+    package, kind, name = msgtype.split("/")
+    try:
+        return getattr(importlib.import_module(f"{package}.{kind}"), name)
+    except (ImportError, AttributeError):
+        return None
+
+
+def qos_profile(qos: TopicQos) -> QoSProfile:
+    """The rclpy profile of a recorded QoS."""
+    return QoSProfile(
+        history=HistoryPolicy[qos.history.upper()], depth=max(qos.depth, 1),
+        reliability=ReliabilityPolicy[qos.reliability.upper()],
+        durability=DurabilityPolicy[qos.durability.upper()])
+
+
+class ReplayNode(Node):
+    """One publisher per playable recorded topic; `play` publishes the recorded bytes."""
+
+    def __init__(self, topics: Mapping[str, BagTopic]) -> None:
+        super().__init__("replay")
+        self.played = 0
+        self.total = 0
+        self.publishers_by_topic = {}
+        for topic, info in topics.items():
+            msg_class = message_class(info.msgtype)
+            if msg_class is None:
+                self.get_logger().info(f"skipping {topic}: {info.msgtype} is not installed "
+                                       "(it plays on a full ROS 2 install)")
+                continue
+            self.publishers_by_topic[topic] = self.create_publisher(
+                msg_class, topic, qos_profile(info.qos))
+            self.total += info.message_count
+
+    def wait_for_subscribers(self, timeout: float) -> bool:
+        """True once every publisher has a subscriber, False after `timeout` seconds."""
+        deadline = time.monotonic() + timeout
+        while any(p.get_subscription_count() == 0 for p in self.publishers_by_topic.values()):
+            if time.monotonic() >= deadline:
+                return False
+            time.sleep(0.02)
+        return True
+
+    def play(self, messages: Iterable[RecordedMessage], rate: float) -> None:
+        """Publish in order, message i at (log time i - log time 0) / rate after the start."""
+        start, first = time.monotonic(), None
+        for message in messages:
+            publisher = self.publishers_by_topic.get(message.topic)
+            if publisher is None:
+                continue
+            if rate > 0:
+                first = message.log_time_ns if first is None else first
+                delay = start + (message.log_time_ns - first) * 1e-9 / rate - time.monotonic()
+                if delay > 0:
+                    time.sleep(delay)
+            publisher.publish(message.data)
+            self.played += 1
+
+    def wait_for_acks(self, timeout: float = ACK_TIMEOUT) -> None:
+        deadline = time.monotonic() + timeout
+        for publisher in self.publishers_by_topic.values():
+            remaining = max(deadline - time.monotonic(), 0.0)
+            publisher.wait_for_all_acked(Duration(nanoseconds=int(remaining * 1e9)))
+
+
+def main(args: Sequence[str] | None = None) -> None:
+    """Entry point of `ros2 run fb_evolution replay`; exits 1 for a missing or invalid bag."""
+    argv = list(sys.argv if args is None else args)
+    options = build_parser().parse_args(remove_ros_args(argv)[1:])
+    if options.rate < 0:
+        sys.exit("replay: error: --rate must be >= 0")
+    try:
+        topics = read_bag_topics(options.bag)
+        if options.topics:
+            wanted = [t if t.startswith("/") else "/" + t for t in options.topics]
+            if unknown := [t for t in wanted if t not in topics]:
+                raise RecordingError(f"{', '.join(unknown)} not in the bag; it has: "
+                                     f"{', '.join(topics)}")
+            topics = {t: topics[t] for t in wanted}
+        if options.png:
+            print(f"replay: drew the path to {render_bag_path(options.bag, options.png)}",
+                  flush=True)
+    except (RecordingError, OSError) as error:
+        sys.exit(f"replay: error: {error}")
+    if options.no_play:
+        return
+
+    # Ctrl-C is ours to handle: stop between messages, report, shut down cleanly.
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    node = None
+    try:
+        node = ReplayNode(topics)
+        if options.wait_for_subscribers > 0 and not node.wait_for_subscribers(
+                options.wait_for_subscribers):
+            node.get_logger().warning("not every topic has a subscriber; playing anyway")
+        pace = f"at rate {options.rate:g}" if options.rate > 0 else "as fast as possible"
+        node.get_logger().info(f"playing {options.bag}: {len(node.publishers_by_topic)} topics, "
+                               f"{pace}")
+        node.play(iter_bag_records(options.bag, node.publishers_by_topic), options.rate)
+        node.wait_for_acks()
+        print(f"replay: played {node.played} messages", flush=True)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        played, total = (node.played, node.total) if node is not None else (0, 0)
+        print(f"replay: interrupted, played {played} of {total} messages", flush=True)
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
