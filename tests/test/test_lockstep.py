@@ -3,16 +3,16 @@ test drives reset + 200 lockstep steps; the trajectory equals the batched engine
 
 import numpy as np
 import pytest
+from nav_msgs.msg import Odometry
+
 from fb_controller.genome import random_genomes
 from fb_controller.nodes.conversions import quaternion_yaw
+from fb_msgs.msg import Genome
+from fb_msgs.srv import LoadGenome, ResetEpisode, StepSimulation
 from fb_sim.arena import load_arena
 from fb_sim.engine import evaluate_genomes
 from fb_system_tests.processes import ChildProcess, python_module
 from fb_system_tests.ros_client import RosTestClient
-from nav_msgs.msg import Odometry
-
-from fb_msgs.msg import Genome
-from fb_msgs.srv import LoadGenome, ResetEpisode, StepSimulation
 
 
 @pytest.fixture(scope="module")

@@ -9,6 +9,12 @@ import time
 import numpy as np
 import pytest
 import rclpy
+from geometry_msgs.msg import TwistStamped
+from nav_msgs.msg import Odometry
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import LaserScan
+
 from fb_controller.nodes.conversions import (
     odometry_message,
     scan_message,
@@ -16,14 +22,8 @@ from fb_controller.nodes.conversions import (
     wheels_command,
 )
 from fb_controller.rover import load_rover
-from fb_system_tests.processes import ChildProcess, python_module, wait_for
-from geometry_msgs.msg import TwistStamped
-from nav_msgs.msg import Odometry
-from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import LaserScan
-
 from fb_msgs.msg import EpisodeState
+from fb_system_tests.processes import ChildProcess, python_module, wait_for
 
 NAMESPACE = "/monitor_test"
 PERIOD = 0.05  # 20 Hz

@@ -10,14 +10,15 @@ import numpy as np
 import pytest
 import rclpy
 from builtin_interfaces.msg import Time
-from fb_evolution.recording import RecordedMessage, TopicQos, write_bag
-from fb_system_tests.processes import ChildProcess, python_module, wait_for
 from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
+
+from fb_evolution.recording import RecordedMessage, TopicQos, write_bag
+from fb_system_tests.processes import ChildProcess, python_module, wait_for
 
 STEPS = 20
 STEP_NS = 5_000_000_000

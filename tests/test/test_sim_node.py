@@ -3,13 +3,13 @@ and every bad request is refused with a reason while the node keeps serving."""
 
 import numpy as np
 import pytest
+
 from fb_controller.genome import random_genomes
+from fb_msgs.srv import EvaluateBatch, ResetEpisode, StepSimulation
 from fb_sim.arena import load_arena
 from fb_sim.engine import evaluate_genomes
 from fb_system_tests.processes import ChildProcess, python_module
 from fb_system_tests.ros_client import RosTestClient
-
-from fb_msgs.srv import EvaluateBatch, ResetEpisode, StepSimulation
 
 
 @pytest.fixture(scope="module")

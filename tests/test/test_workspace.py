@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import rclpy
+
 from fb_system_tests.processes import REPO_ROOT, ChildProcess, python_module, wait_for
 
 FOREIGN_PREFIX = "/opt/python/cp311-cp311"

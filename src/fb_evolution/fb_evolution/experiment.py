@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
 from fb_controller.config import ConfigError, ConfigReader, load_yaml
 
 PRESETS = ("paper", "smoke")

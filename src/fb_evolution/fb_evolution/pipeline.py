@@ -27,13 +27,13 @@ from typing import Any, Protocol
 
 import numpy as np
 import yaml
-from fb_controller.genome import GENE_LOWER, GENE_UPPER
-from fb_sim.arena import Arena, default_arena_path, load_arena
-from fb_sim.engine import EpisodeResults, evaluate_genomes
 
+from fb_controller.genome import GENE_LOWER, GENE_UPPER
 from fb_evolution.ancestors import emo_ancestors, eso_ancestors
 from fb_evolution.experiment import ExperimentConfig
 from fb_evolution.nsga2 import NSGA2Config, NSGA2State, ask, initialize, tell
+from fb_sim.arena import Arena, default_arena_path, load_arena
+from fb_sim.engine import EpisodeResults, evaluate_genomes
 
 OBJECTIVES = {
     "EMO": ("f1_obstacle_avoidance", "f2_light_reaching"),

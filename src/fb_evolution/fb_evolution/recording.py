@@ -34,8 +34,9 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 if TYPE_CHECKING:
-    from fb_sim.arena import Arena
     from rosbags.typesys.store import Typestore
+
+    from fb_sim.arena import Arena
 
 ODOM_MSGTYPE = "nav_msgs/msg/Odometry"
 TF_MSGTYPE = "tf2_msgs/msg/TFMessage"
@@ -368,9 +369,10 @@ def read_bag_metadata(path: Path) -> dict[str, str]:
 def render_bag_path(bag_path: Path, png_path: Path, arena: Arena | None = None) -> Path:
     """Draw the bag's odometry path on the arena (default: fb_sim's shipped one) with the lights
     of the recorded task, titled by its metadata; returns `png_path`."""
+    from matplotlib.figure import Figure
+
     from fb_sim.arena import load_arena
     from fb_sim.draw import draw_arena, draw_paths
-    from matplotlib.figure import Figure
 
     poses = read_bag_poses(bag_path)
     if len(poses) == 0:

@@ -19,9 +19,6 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
-from fb_sim.arena import Arena
-from fb_sim.draw import PATH_COLOURS, draw_arena, draw_paths
-from fb_sim.engine import evaluate_genomes
 
 from fb_evolution.experiment import load_run_config
 from fb_evolution.pipeline import Pipeline, atomic_write_text, load_config_arena
@@ -32,6 +29,9 @@ from fb_evolution.stats import (
     table2_rows,
     write_table2_csv,
 )
+from fb_sim.arena import Arena
+from fb_sim.draw import PATH_COLOURS, draw_arena, draw_paths
+from fb_sim.engine import evaluate_genomes
 
 ANCESTRY_COLOURS = {"EMO": PATH_COLOURS[0], "ESO": PATH_COLOURS[1], "random": PATH_COLOURS[2]}
 

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 from fb_evolution.ancestors import N_ANCESTORS, emo_ancestors, eso_ancestors
 
 

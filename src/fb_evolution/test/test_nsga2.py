@@ -5,6 +5,7 @@ import json
 
 import numpy as np
 import pytest
+
 from fb_evolution.nsga2 import (
     NSGA2Config,
     NSGA2Error,

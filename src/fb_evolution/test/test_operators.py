@@ -2,14 +2,15 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
 from fb_evolution.operators import (
     polynomial_mutation,
     polynomial_mutation_from_draws,
     sbx,
     sbx_from_draws,
 )
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 
 def sbx_scalar(a, b, lo, hi, eta, u):

@@ -10,6 +10,13 @@ import numpy as np
 import pytest
 import yaml
 from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Point, TwistStamped
+from nav_msgs.msg import Odometry
+from rclpy.serialization import serialize_message
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import LaserScan
+from visualization_msgs.msg import Marker, MarkerArray
+
 from fb_evolution.recording import (
     RecordedMessage,
     RecordingError,
@@ -21,13 +28,6 @@ from fb_evolution.recording import (
     render_bag_path,
     write_bag,
 )
-from geometry_msgs.msg import Point, TwistStamped
-from nav_msgs.msg import Odometry
-from rclpy.serialization import serialize_message
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import LaserScan
-from visualization_msgs.msg import Marker, MarkerArray
-
 from fb_msgs.msg import EpisodeState
 
 with warnings.catch_warnings():  # mcap_ros2 0.6's reader imports a deprecated mcap_ros1 module

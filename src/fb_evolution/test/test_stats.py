@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 from fb_evolution.stats import (
     SPREAD_ROWS,
     TABLE2_ROWS,

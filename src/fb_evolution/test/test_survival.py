@@ -2,6 +2,10 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
 from fb_evolution.survival import (
     binary_tournament,
     crowding_distance,
@@ -12,9 +16,6 @@ from fb_evolution.survival import (
     select_best,
     tournament_winners,
 )
-from hypothesis import given, settings
-from hypothesis import strategies as st
-from hypothesis.extra.numpy import arrays
 
 INF = np.inf
 

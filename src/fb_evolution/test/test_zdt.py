@@ -11,6 +11,7 @@ import statistics
 
 import numpy as np
 import pytest
+
 from fb_evolution.nsga2 import NSGA2Config, minimize, non_dominated
 from fb_evolution.stats import hypervolume_2d
 

@@ -23,13 +23,12 @@ from pathlib import Path
 import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
-from fb_controller.genome import GENOME_LENGTH
-from fb_controller.genome_file import write_genome_file
-from fb_controller.isolation import DomainClaim, claim_domain_id
-from fb_sim.engine import EpisodeResults
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
+from fb_controller.genome import GENOME_LENGTH
+from fb_controller.genome_file import write_genome_file
+from fb_controller.isolation import DomainClaim, claim_domain_id
 from fb_evolution.experiment import PRESETS, ConfigError, load_experiment, load_run_config
 from fb_evolution.nodes.lockstep import LockstepDriver, LockstepError
 from fb_evolution.pipeline import (
@@ -44,6 +43,7 @@ from fb_evolution.processes import ChildProcess, python_module
 from fb_evolution.recording import write_bag
 from fb_msgs.msg import GenerationStats
 from fb_msgs.srv import EvaluateBatch
+from fb_sim.engine import EpisodeResults
 
 
 class Interrupted(Exception):

@@ -14,7 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import rclpy
-from fb_controller.nodes.conversions import quaternion_yaw, time_nanoseconds
 from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
@@ -24,6 +23,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from visualization_msgs.msg import MarkerArray
 
+from fb_controller.nodes.conversions import quaternion_yaw, time_nanoseconds
 from fb_evolution.recording import RecordedMessage, TopicQos
 from fb_msgs.msg import EpisodeState, Genome
 from fb_msgs.srv import LoadGenome, ResetEpisode, StepSimulation

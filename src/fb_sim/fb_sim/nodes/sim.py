@@ -23,14 +23,6 @@ import threading
 
 import numpy as np
 import rclpy
-from fb_controller.genome import GENOME_LENGTH, GenomeError, validate_genomes
-from fb_controller.nodes.conversions import (
-    command_wheels,
-    odometry_message,
-    scan_message,
-    time_message,
-    time_nanoseconds,
-)
 from geometry_msgs.msg import Point, TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
@@ -42,6 +34,14 @@ from sensor_msgs.msg import LaserScan
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
+from fb_controller.genome import GENOME_LENGTH, GenomeError, validate_genomes
+from fb_controller.nodes.conversions import (
+    command_wheels,
+    odometry_message,
+    scan_message,
+    time_message,
+    time_nanoseconds,
+)
 from fb_msgs.msg import EpisodeResult, EpisodeState
 from fb_msgs.srv import EvaluateBatch, ResetEpisode, StepSimulation
 from fb_sim.arena import UnknownTaskError, load_arena
