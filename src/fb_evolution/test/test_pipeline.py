@@ -1,0 +1,119 @@
+"""The FB pipeline in-process: config validation, determinism, and interrupt + resume giving
+exactly the uninterrupted result."""
+
+import numpy as np
+import pytest
+
+from fb_controller.config import ConfigError
+from fb_evolution.experiment import load_experiment, parse_assignment
+from fb_evolution.pipeline import LocalEvaluator, Pipeline, plan, write_config
+from fb_sim.arena import load_arena
+
+TINY = ["source.runs=2", "source.population=8", "source.generations=3", "source.ancestors=6",
+        "target.runs=2", "target.population=8", "target.generations=3",
+        "target.tasks=[T1, T5]"]
+
+
+@pytest.fixture(scope="module")
+def arena():
+    return load_arena()
+
+
+def tiny_config(seed=5):
+    return load_experiment("smoke", assignments=TINY, seed=seed)
+
+
+def test_the_paper_preset_has_table_1s_numbers():
+    config = load_experiment("paper")
+    assert (config.source.runs, config.source.population, config.source.generations) == (10, 56,
+                                                                                          300)
+    assert (config.target.runs, config.target.population, config.target.generations) == (10, 86,
+                                                                                          500)
+    assert config.source.ancestors == 86 and config.nsga2.p_crossover == 1.0
+    assert config.target.tasks == ("T1", "T2", "T3", "T4", "T5", "T6")
+    assert config.target.ancestries == ("EMO", "ESO", "random")
+    names = [g.name for g in plan(config)]
+    assert names[:2] == ["source-ESO", "source-EMO"] and len(names) == 2 + 18
+
+
+def test_overrides_and_their_errors(tmp_path):
+    assert parse_assignment("target.generations=50") == {"target": {"generations": 50}}
+    config = load_experiment("paper", assignments=["target.generations=50"], seed=9)
+    assert config.target.generations == 50 and config.seed == 9
+    override = tmp_path / "mine.yaml"
+    override.write_text("source:\n  runs: 3\n")
+    assert load_experiment("paper", override).source.runs == 3
+    with pytest.raises(ConfigError, match=r"target\.population.*must be in \[4"):
+        load_experiment("paper", assignments=["target.population=1"])
+    with pytest.raises(ConfigError, match=r"target\.ancestries\[0\].*EMO, ESO, random"):
+        load_experiment("paper", assignments=["target.ancestries=[best]"])
+    with pytest.raises(ConfigError, match=r"source\.ancestors.*<= target\.population"):
+        load_experiment("paper", assignments=["source.ancestors=100"])
+    override.write_text("source: {runs: two}\n")
+    with pytest.raises(ConfigError, match=rf"{override}.*source\.runs.*must be an integer"):
+        load_experiment("paper", override)
+    with pytest.raises(ValueError, match="key=value"):
+        parse_assignment("generations")
+
+
+def read_all(run_dir):
+    """Every array of every final population and ancestor file."""
+    arrays = {}
+    for path in sorted((run_dir / "populations").glob("*.npz")) + sorted(
+            (run_dir / "ancestors").glob("*.npz")):
+        with np.load(path) as data:
+            arrays.update({f"{path.stem}/{k}": np.array(data[k]) for k in data.files})
+    return arrays
+
+
+class InterruptAfter:
+    """An evaluator that raises KeyboardInterrupt at its n-th call (a Ctrl-C mid-run)."""
+
+    def __init__(self, inner, calls):
+        self.inner, self.calls = inner, calls
+
+    def evaluate(self, task, genomes):
+        self.calls -= 1
+        if self.calls < 0:
+            raise KeyboardInterrupt
+        return self.inner.evaluate(task, genomes)
+
+
+def run(config, run_dir, evaluator):
+    write_config(config, run_dir, {})
+    Pipeline(config, run_dir, evaluator).run()
+
+
+def test_same_seed_same_run_and_another_seed_another(tmp_path, arena, uninterrupted):
+    run(tiny_config(), tmp_path / "b", LocalEvaluator(arena))
+    run(tiny_config(seed=6), tmp_path / "c", LocalEvaluator(arena))
+    a, b, c = uninterrupted, read_all(tmp_path / "b"), read_all(tmp_path / "c")
+    assert a.keys() == b.keys() and len(a) > 0
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+    assert not np.array_equal(a["source-EMO/X"], c["source-EMO/X"])
+    assert a["EMO/X"].shape == (6, 55) and a["ESO/X"].shape == (6, 55)
+    # The target populations start from the ancestors: ancestors are members of generation 1.
+    assert a["target-T1-EMO/X"].shape == (2, 8, 55)
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory, arena):
+    run_dir = tmp_path_factory.mktemp("uninterrupted")
+    run(tiny_config(), run_dir, LocalEvaluator(arena))
+    return read_all(run_dir)
+
+
+@pytest.mark.parametrize("calls", [1, 4, 7, 12])
+def test_interrupted_and_resumed_equals_uninterrupted(tmp_path, arena, uninterrupted, calls):
+    """Interrupted in the source stage (1, 4), at the stage boundary (7) and in a target group."""
+    resumed = tmp_path / "resumed"
+    with pytest.raises(KeyboardInterrupt):
+        run(tiny_config(), resumed, InterruptAfter(LocalEvaluator(arena), calls))
+    assert not list(resumed.rglob("*.tmp")), "a half-written file was left behind"
+    Pipeline(tiny_config(), resumed, LocalEvaluator(arena)).run()
+    expected, got = uninterrupted, read_all(resumed)
+    assert expected.keys() == got.keys()
+    for key in expected:
+        np.testing.assert_array_equal(expected[key], got[key], err_msg=key)
+    assert not list((resumed / "checkpoints").glob("*.npz")), "checkpoints of finished groups"

@@ -1,0 +1,121 @@
+"""`evolve --preset smoke` end to end as a real process, through real simulator and controller
+nodes: a complete run directory, a parsable Table 2, bags that rosbags and mcap_ros2 read, and
+recorded poses equal to the batched engine's trajectory. Then SIGINT mid-run and --resume."""
+
+import csv
+import signal
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from fb_evolution.recording import read_bag_messages, read_bag_metadata, read_bag_poses
+from fb_sim.arena import load_arena
+from fb_sim.engine import evaluate_genomes
+from fb_system_tests.processes import wait_for
+
+TASKS = ["T1", "T2", "T3", "T4", "T5", "T6"]
+ANCESTRIES = ["EMO", "ESO", "random"]
+
+
+def evolve(*args, timeout=600):
+    return subprocess.run([sys.executable, "-m", "fb_evolution.nodes.evolve", *args],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory):
+    run_dir = tmp_path_factory.mktemp("evolve") / "smoke"
+    done = evolve("--preset", "smoke", "--output", str(run_dir), "--quiet")
+    assert done.returncode == 0, done.stdout + done.stderr
+    return run_dir
+
+
+def test_the_run_directory_is_complete(smoke_run):
+    for name in ("config.yaml", "provenance.json", "table2.csv", "table2.md", "rank_tests.md",
+                 "summary.json", "figures/best_paths.png", "figures/convergence.png",
+                 "figures/source_fronts.png", "ancestors/EMO.npz", "ancestors/ESO.npz"):
+        assert (smoke_run / name).is_file(), name
+    groups = ["source-ESO", "source-EMO"] + [f"target-{t}-{a}" for t in TASKS for a in ANCESTRIES]
+    for group in groups:
+        assert (smoke_run / "populations" / f"{group}.npz").is_file(), group
+        assert (smoke_run / "results" / f"{group}.json").is_file(), group
+    assert not list((smoke_run / "checkpoints").glob("*.npz"))
+    with np.load(smoke_run / "ancestors" / "EMO.npz") as data:
+        assert data["X"].shape == (12, 55)
+
+
+def test_table2_has_the_papers_rows_and_columns(smoke_run):
+    with open(smoke_run / "table2.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert list(rows[0].keys()) == ["ancestry", "row", *TASKS]
+    for ancestry in ANCESTRIES:
+        got = [r["row"] for r in rows if r["ancestry"] == ancestry]
+        assert got[:3] == ["P", "M", "B"], got
+        p = [float(r[t]) for r in rows if r["ancestry"] == ancestry and r["row"] == "P"
+             for t in TASKS]
+        assert all(0.0 <= v <= 100.0 for v in p)
+
+
+def test_bags_are_read_by_rosbags_and_mcap_ros2_and_match_the_engine(smoke_run):
+    from mcap_ros2.reader import read_ros2_messages
+
+    arena = load_arena()
+    for task, ancestry in (("T1", "EMO"), ("T5", "random")):
+        bag = smoke_run / "bags" / f"{task}-{ancestry}"
+        assert (bag / "metadata.yaml").is_file()
+        metadata = read_bag_metadata(bag)
+        genome = np.array(eval(metadata["genome"]), dtype=float)  # a JSON list of floats
+        assert metadata["task"] == task and metadata["ancestry"] == ancestry
+        topics = {topic for topic, *_ in read_bag_messages(bag)}
+        assert {"/ir_scan", "/light_scan", "/cmd_vel", "/odom", "/arena", "/episode_state",
+                "/clock", "/tf", "/path"} <= topics
+        poses = read_bag_poses(bag)
+        expected = evaluate_genomes(arena, task, genome[np.newaxis],
+                                    record_trajectories=True).trajectories[0]
+        np.testing.assert_allclose(poses[:, :2], expected[:len(poses), :2], atol=1e-9)
+        mcap_file = next(bag.glob("*.mcap"))
+        decoded = [m for m in read_ros2_messages(str(mcap_file), topics=["/odom"])]
+        assert len(decoded) == len(poses)
+        assert decoded[-1].ros_msg.pose.pose.position.x == pytest.approx(poses[-1, 0], abs=1e-12)
+
+
+def test_report_rebuilds_the_same_table(smoke_run, tmp_path):
+    before = (smoke_run / "table2.csv").read_text()
+    (smoke_run / "table2.csv").unlink()
+    done = subprocess.run([sys.executable, "-m", "fb_evolution.report", str(smoke_run)],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert (smoke_run / "table2.csv").read_text() == before
+
+
+def test_bad_command_lines_fail_with_a_message(tmp_path):
+    done = evolve("--preset", "smoke", "--set", "target.population=2", "--output",
+                  str(tmp_path / "x"))
+    assert done.returncode == 2 and "target.population" in done.stderr
+    done = evolve("--resume", str(tmp_path / "nothing"))
+    assert done.returncode == 2 and "no run to resume" in done.stderr
+    done = evolve("--help")
+    assert done.returncode == 0 and "--resume RUN_DIR" in done.stdout
+
+
+def test_sigint_mid_run_then_resume_gives_the_uninterrupted_result(smoke_run, tmp_path):
+    run_dir = tmp_path / "interrupted"
+    args = ["--preset", "smoke", "--quiet", "--no-record"]
+    process = subprocess.Popen([sys.executable, "-m", "fb_evolution.nodes.evolve", *args,
+                                "--output", str(run_dir)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    wait_for(lambda: len(list((run_dir / "populations").glob("target-*.npz"))) >= 2, 120,
+             "two finished target groups")
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    assert f"evolve --resume {run_dir}" in err
+    assert not (run_dir / "table2.csv").exists()
+    done = evolve("--resume", str(run_dir), "--quiet", "--no-record")
+    assert done.returncode == 0, done.stderr
+    for expected in sorted((smoke_run / "populations").glob("*.npz")):
+        with np.load(expected) as a, np.load(run_dir / "populations" / expected.name) as b:
+            for key in a.files:
+                np.testing.assert_array_equal(a[key], b[key], err_msg=f"{expected.name} {key}")
