@@ -3,6 +3,7 @@
 import math
 
 import pytest
+
 from fb_controller.config import ConfigError, ConfigReader, field_path, load_yaml
 from fb_controller.rover import load_rover
 

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 from fb_controller.drive import (
     clamp_wheel_speeds,
     network_output_to_wheel_speed,

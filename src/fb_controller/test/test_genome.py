@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 from fb_controller.genome import (
     GENE_LOWER,
     GENE_UPPER,

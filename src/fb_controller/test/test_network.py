@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+
 from fb_controller.genome import GENOME_LENGTH, GenomeError, random_genomes
 from fb_controller.network import BatchedNetwork, Network, forward, libm_tanh
 

@@ -19,9 +19,9 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
-from fb_controller.rover import RoverSpec, load_rover
 from matplotlib.patches import Circle, FancyArrow
 
+from fb_controller.rover import RoverSpec, load_rover
 from fb_sim.arena import Arena, Task, load_arena
 
 WALL_COLOUR = "#222222"

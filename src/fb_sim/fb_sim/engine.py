@@ -23,12 +23,12 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+
 from fb_controller.drive import clamp_wheel_speeds, network_output_to_wheel_speed
 from fb_controller.genome import GENOME_LENGTH, validate_genomes
 from fb_controller.network import BatchedNetwork
 from fb_controller.rover import RoverSpec, load_rover
 from fb_controller.units import CM
-
 from fb_sim.arena import Arena, Task
 from fb_sim.geometry import norm, point_segment_distances
 from fb_sim.sensors import Observation, sense_ir, sense_light

@@ -13,7 +13,6 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from fb_controller.rover import RoverSpec, load_rover
-
 from fb_sim.arena import Arena, Task
 
 ScalarController = Callable[[list[float]], tuple[float, float]]

@@ -18,8 +18,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from fb_controller.rover import RoverSpec
 
+from fb_controller.rover import RoverSpec
 from fb_sim.geometry import line_of_sight, norm, point_segment_distances, ray_segment_distances
 
 TWO_PI = 2.0 * math.pi

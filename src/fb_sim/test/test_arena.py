@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 import yaml
-from conftest import arena_data
+from sim_fixtures import arena_data
+
 from fb_controller.config import ConfigError
 from fb_sim.arena import TRAIL_LENGTH, UnknownTaskError, load_arena
 from fb_sim.geometry import point_segment_distances

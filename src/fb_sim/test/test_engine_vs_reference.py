@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 from fb_controller.genome import random_genomes
 from fb_sim.engine import evaluate_genomes
 from fb_sim.reference import reference_evaluate_genome

@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 import pytest
-from conftest import make_arena
+from sim_fixtures import make_arena
+
 from fb_controller.drive import network_output_to_wheel_speed
 from fb_controller.genome import random_genomes
 from fb_controller.network import Network

@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 import pytest
-from conftest import make_arena
+from sim_fixtures import make_arena
+
 from fb_sim.engine import BatchEpisode, integrate_arc
 from fb_sim.reference import reference_move
 

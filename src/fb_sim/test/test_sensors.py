@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+
 from fb_controller.rover import load_rover
 from fb_sim.geometry import (
     line_of_sight,

@@ -1,10 +1,10 @@
-name: fb-maze-v1
+name: fb-maze-v2
 walls:
   - [0.0, 0.0, 1.28, 0.0]
   - [0.0, 0.16, 0.16, 0.16]
   - [0.32, 0.16, 0.8, 0.16]
   - [0.96, 0.16, 1.12, 0.16]
-  - [0.48, 0.48, 0.64, 0.48]
+  - [0.32, 0.48, 0.64, 0.48]
   - [0.8, 0.48, 1.12, 0.48]
   - [0.0, 0.64, 0.48, 0.64]
   - [0.64, 0.64, 1.28, 0.64]
@@ -13,7 +13,7 @@ walls:
   - [0.0, 0.96, 1.28, 0.96]
   - [0.0, 0.0, 0.0, 0.96]
   - [0.16, 0.64, 0.16, 0.8]
-  - [0.48, 0.16, 0.48, 0.48]
+  - [0.32, 0.16, 0.32, 0.48]
   - [0.48, 0.64, 0.48, 0.8]
   - [0.64, 0.16, 0.64, 0.48]
   - [0.64, 0.64, 0.64, 0.8]
@@ -29,21 +29,21 @@ tasks:
     description: "all 13 lights on, covering every corridor and room"
     lights:
       - [0.88, 0.08]  # cell (5, 0)
-      - [0.24, 0.08]  # cell (1, 0)
+      - [0.4, 0.08]  # cell (2, 0)
       - [1.2, 0.4]  # cell (7, 2)
       - [0.88, 0.56]  # cell (5, 3)
-      - [0.56, 0.56]  # cell (3, 3)
+      - [0.4, 0.56]  # cell (2, 3)
       - [0.56, 0.72]  # cell (3, 4)
       - [0.88, 0.88]  # cell (5, 5)
-      - [0.24, 0.88]  # cell (1, 5)
+      - [0.4, 0.88]  # cell (2, 5)
       - [0.08, 0.72]  # cell (0, 4)
       - [1.2, 0.72]  # cell (7, 4)
-      - [0.24, 0.4]  # cell (1, 2)
-      - [0.08, 0.56]  # cell (0, 3)
+      - [0.08, 0.24]  # cell (0, 1)
+      - [0.24, 0.56]  # cell (1, 3)
       - [0.72, 0.4]  # cell (4, 2)
   T1:
     kind: target
-    description: "up the right corridor, along the middle and top corridors, into the top-left narrow room"
+    description: "up the right corridor, the middle corridor, the connector and the top corridor into the top-left narrow room"
     trail:
       - [1.2, 0.4]  # cell (7, 2)
       - [0.88, 0.56]  # cell (5, 3)
@@ -55,8 +55,8 @@ tasks:
     trail:
       - [0.72, 0.08]  # cell (4, 0)
       - [0.08, 0.08]  # cell (0, 0)
-      - [0.08, 0.4]  # cell (0, 2)
-      - [0.4, 0.56]  # cell (2, 3)
+      - [0.08, 0.24]  # cell (0, 1)
+      - [0.08, 0.56]  # cell (0, 3)
   T3:
     kind: target
     description: "up the right corridor, into the central room from the top, out at its bottom"
@@ -75,7 +75,7 @@ tasks:
       - [0.72, 0.88]  # cell (4, 5)
   T5:
     kind: target
-    description: "up the right corridor, the middle corridor, the connector, into the top-right narrow room"
+    description: "up the right corridor, the middle corridor, the connector and the top corridor into the top-right narrow room"
     trail:
       - [1.2, 0.56]  # cell (7, 3)
       - [0.72, 0.56]  # cell (4, 3)
@@ -86,6 +86,6 @@ tasks:
     description: "the loop: up the right corridor, the middle corridor, through the large room, back along the bottom corridor"
     trail:
       - [1.2, 0.4]  # cell (7, 2)
-      - [0.56, 0.56]  # cell (3, 3)
-      - [0.24, 0.08]  # cell (1, 0)
+      - [0.4, 0.56]  # cell (2, 3)
+      - [0.24, 0.24]  # cell (1, 1)
       - [0.88, 0.08]  # cell (5, 0)

@@ -1,0 +1,19 @@
+"""The bootstrap problem exists: random genomes rarely get far along any target trail."""
+
+import numpy as np
+import pytest
+
+from fb_sim.acceptance import random_reach_fractions
+
+GENOMES = 2000
+TASKS = ("T1", "T2", "T3", "T4", "T5", "T6")
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_random_genomes_rarely_reach_three_lights(shipped_arena, task):
+    fractions = random_reach_fractions(shipped_arena, task, GENOMES, np.random.default_rng(7))
+    print("\n" + fractions.line())
+    at_least = fractions.at_least
+    assert at_least[0] < 0.1  # a few random light-seekers reach the first light ...
+    assert at_least[2] <= 1 / 1000  # ... but essentially none reach the third
+    assert at_least[3] <= 1 / 2000  # ... or finish
