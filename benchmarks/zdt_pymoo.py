@@ -19,14 +19,15 @@ import sys
 import time
 
 import numpy as np
-from fb_evolution.nsga2 import NSGA2Config, minimize, non_dominated
-from fb_evolution.stats import hypervolume_2d
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.indicators.hv import HV
 from pymoo.operators.crossover.sbx import SBX
 from pymoo.operators.mutation.pm import PM
 from pymoo.optimize import minimize as pymoo_minimize
 from pymoo.problems import get_problem
+
+from fb_evolution.nsga2 import NSGA2Config, minimize, non_dominated
+from fb_evolution.stats import hypervolume_2d
 
 REF = np.array([1.1, 1.1])
 ETA_C = 15.0

@@ -1,6 +1,7 @@
 """Each test session here gets its own ROS domain, host-local (fb_controller.isolation)."""
 
 import pytest
+
 from fb_controller.isolation import isolated_ros_domain
 
 

@@ -3,6 +3,7 @@
 import math
 
 import pytest
+
 from fb_controller.monitor_view import (
     BAR_WIDTH,
     NO_MESSAGES,
