@@ -9,6 +9,7 @@ from the rover centre (+inf where nothing is sensed) and activations in `intensi
 from __future__ import annotations
 
 import math
+from array import array
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -48,8 +49,9 @@ def scan_message(
     msg.scan_time = float(scan_time)
     msg.range_min = float(range_min)
     msg.range_max = float(range_max)
-    msg.ranges = np.asarray(ranges, dtype=np.float32).tolist()
-    msg.intensities = np.asarray(activations, dtype=np.float32).tolist()
+    # array.array from raw bytes: rclpy takes it without a per-element check.
+    msg.ranges = array("f", np.asarray(ranges, dtype=np.float32).tobytes())
+    msg.intensities = array("f", np.asarray(activations, dtype=np.float32).tobytes())
     return msg
 
 

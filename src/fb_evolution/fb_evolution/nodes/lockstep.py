@@ -16,6 +16,7 @@ import numpy as np
 import rclpy
 from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
@@ -44,6 +45,10 @@ RECORDED_TOPICS = {
     "arena": (MarkerArray, "visualization_msgs/msg/MarkerArray",
               TopicQos(durability="transient_local", depth=1)),
 }
+
+
+# Per topic, more than an episode's messages (max steps + 1), so none is dropped before it is taken.
+HISTORY_DEPTH = 5000
 
 
 def _stamp_ns(msg: object) -> int:
@@ -80,13 +85,20 @@ class LockstepDriver:
         self.load = node.create_client(LoadGenome, f"{prefix}/load_genome")
         self.reset = node.create_client(ResetEpisode, f"{prefix}/reset_episode")
         self.step = node.create_client(StepSimulation, f"{prefix}/step_simulation")
+        # The subscriptions live on a node of their own that is not spun during the episode:
+        # DDS keeps the messages (deep history) and they are taken after the last step, so the
+        # recorder takes no CPU from the simulator and controller while they run.
+        self.recorder = rclpy.create_node(f"{node.get_name()}_recorder", context=node.context)
+        self.executor = SingleThreadedExecutor(context=node.context)
+        self.executor.add_node(self.recorder)
+        self.matched = False
         self.captured: dict[str, list[bytes]] = {topic: [] for topic in RECORDED_TOPICS}
         for topic, (msg_type, _, qos) in RECORDED_TOPICS.items():
-            profile = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+            profile = QoSProfile(depth=HISTORY_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
             if qos.durability == "transient_local":
                 profile.durability = DurabilityPolicy.TRANSIENT_LOCAL
-            node.create_subscription(msg_type, self.names[topic],
-                                     self.captured[topic].append, profile, raw=True)
+            self.recorder.create_subscription(msg_type, self.names[topic],
+                                              self.captured[topic].append, profile, raw=True)
 
     def call(self, client: object, request: object, timeout: float) -> object:
         deadline = time.monotonic() + timeout
@@ -104,19 +116,36 @@ class LockstepDriver:
             raise LockstepError(f"{client.srv_name} refused: {response.message}")
         return response
 
+    def captured_count(self) -> int:
+        return sum(len(queue) for queue in self.captured.values())
+
+    def drain(self, timeout: float) -> int:
+        """Take the recorded messages waiting (waiting up to `timeout` s for a first one);
+        returns how many were taken."""
+        before = self.captured_count()
+        self.executor.spin_once(timeout_sec=timeout)
+        count = before
+        while self.captured_count() != count:
+            count = self.captured_count()
+            self.executor.spin_once(timeout_sec=0.0)
+        return count - before
+
     def wait_for_publishers(self) -> None:
         """Until every recorded topic is matched (messages before that would be lost)."""
+        if self.matched:
+            return
         deadline = time.monotonic() + self.timeout
         needed = [n for t, n in self.names.items() if t not in ("cmd_vel",)]
-        while any(self.node.count_publishers(name) == 0 for name in needed):
+        while any(self.recorder.count_publishers(name) == 0 for name in needed):
             if time.monotonic() > deadline:
-                missing = [n for n in needed if self.node.count_publishers(n) == 0]
+                missing = [n for n in needed if self.recorder.count_publishers(n) == 0]
                 raise LockstepError(f"no publisher on {', '.join(missing)} (is the simulator "
                                     f"running?)")
-            rclpy.spin_once(self.node, timeout_sec=0.05)
+            self.executor.spin_once(timeout_sec=0.05)
         end = time.monotonic() + 0.3  # let the publishers' side match the new subscriptions
         while time.monotonic() < end:
-            rclpy.spin_once(self.node, timeout_sec=0.05)
+            self.executor.spin_once(timeout_sec=0.05)
+        self.matched = True
 
     def drive(self, genome: np.ndarray, task: str, seed: int = 0,
               steps: int | None = None) -> LockstepEpisode:
@@ -124,6 +153,8 @@ class LockstepDriver:
         self.wait_for_publishers()
         self.call(self.load, LoadGenome.Request(genome=Genome(genes=np.asarray(genome,
                                                                                float))), 10.0)
+        while self.drain(0.0):  # whatever an earlier episode left
+            pass
         for queue in self.captured.values():
             queue.clear()
         reset = self.call(self.reset, ResetEpisode.Request(task=task, seed=seed), 10.0)
@@ -141,7 +172,7 @@ class LockstepDriver:
                 counts = {t: len(q) for t, q in self.captured.items()}
                 raise LockstepError(f"messages of the episode missing after {self.timeout} s: "
                                     f"got {counts}, expected {expected}")
-            rclpy.spin_once(self.node, timeout_sec=0.02)
+            self.drain(0.02)
         messages = []
         poses = []
         for topic, queue in self.captured.items():
@@ -156,3 +187,7 @@ class LockstepDriver:
         messages.sort(key=lambda m: m.log_time_ns)
         qos = {self.names[t]: q for t, (_, _, q) in RECORDED_TOPICS.items()}
         return LockstepEpisode(messages, qos, step.state, np.array(poses))
+
+    def destroy(self) -> None:
+        self.executor.shutdown()
+        self.recorder.destroy_node()

@@ -19,14 +19,14 @@ latest command.
 from __future__ import annotations
 
 import math
-import threading
+import time
 
 import numpy as np
 import rclpy
 from geometry_msgs.msg import Point, TwistStamped
 from nav_msgs.msg import Odometry
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
@@ -42,6 +42,7 @@ from fb_controller.nodes.conversions import (
     time_message,
     time_nanoseconds,
 )
+from fb_controller.rover import load_rover
 from fb_msgs.msg import EpisodeResult, EpisodeState
 from fb_msgs.srv import EvaluateBatch, ResetEpisode, StepSimulation
 from fb_sim.arena import UnknownTaskError, load_arena
@@ -50,6 +51,61 @@ from fb_sim.engine import BatchEpisode, evaluate_genomes
 RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class CommandInbox:
+    """cmd_vel, read straight from its subscription through a wait set.
+
+    The lockstep loop waits for one message per step; going through an executor (a callback on
+    another thread, then a condition variable) cost about 1.5 ms a step, half the loop's time.
+    The subscription lives on a hidden helper node that no executor spins, so only this inbox
+    takes its messages (the pattern of rclpy.wait_for_message, kept open).
+    """
+
+    def __init__(self, node: Node, wheelbase: float) -> None:
+        self.wheelbase = wheelbase
+        self.helper = rclpy.create_node("_sim_cmd_vel", namespace=node.get_namespace(),
+                                        context=node.context)
+        self.subscription = self.helper.create_subscription(TwistStamped, "cmd_vel",
+                                                            lambda msg: None, RELIABLE)
+        self.wait_set = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, node.context.handle)
+        self.latest: tuple[int, float, float] | None = None  # (stamp ns, left, right) m/s
+
+    def take(self, timeout: float) -> bool:
+        """Take one message if one arrives within `timeout` s (0: only if one is waiting)."""
+        self.wait_set.clear_entities()
+        self.wait_set.add_subscription(self.subscription.handle)
+        self.wait_set.wait(max(0, int(timeout * 1e9)))
+        if self.subscription.handle.pointer not in self.wait_set.get_ready_entities(
+                "subscription"):
+            return False
+        taken = self.subscription.handle.take_message(TwistStamped, False)
+        if taken is None:
+            return False
+        msg = taken[0]
+        left, right = command_wheels(msg, self.wheelbase)
+        if math.isfinite(left) and math.isfinite(right):
+            self.latest = (time_nanoseconds(msg.header.stamp), left, right)
+        return True
+
+    def wait_for(self, stamp: int, timeout: float) -> tuple[float, float] | None:
+        """The wheel speeds of the command stamped `stamp`, or None after `timeout` s."""
+        deadline = time.monotonic() + timeout
+        while self.latest is None or self.latest[0] != stamp:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0.0:
+                return None
+            self.take(remaining)
+        return self.latest[1], self.latest[2]
+
+    def drain(self) -> tuple[float, float]:
+        """The latest command's wheel speeds (free-running mode), zero before any."""
+        while self.take(0.0):
+            pass
+        return (0.0, 0.0) if self.latest is None else (self.latest[1], self.latest[2])
+
+    def destroy(self) -> None:
+        self.helper.destroy_node()
 
 
 class SimNode(Node):
@@ -73,13 +129,11 @@ class SimNode(Node):
         self.max_batch = int(self.get_parameter("max_batch").value)
         self.odom_frame = self.get_parameter("odom_frame").value
         self.base_frame = self.get_parameter("base_frame").value
-        self.step_ns = int(round(self.arena.step_duration * 1e9))
+        self.step_ns = round(self.arena.step_duration * 1e9)
         self.clock_ns = 0  # advanced before every publication: never 0 on /clock
 
         self.episode: BatchEpisode | None = None
         self.seed = 0
-        self.command_lock = threading.Condition()
-        self.command: tuple[int, float, float] | None = None  # (stamp ns, left, right)
 
         self.ir_pub = self.create_publisher(LaserScan, "ir_scan", RELIABLE)
         self.light_pub = self.create_publisher(LaserScan, "light_scan", RELIABLE)
@@ -87,30 +141,25 @@ class SimNode(Node):
         self.clock_pub = self.create_publisher(Clock, "/clock", RELIABLE)
         self.arena_pub = self.create_publisher(MarkerArray, "arena", LATCHED)
         self.state_pub = self.create_publisher(EpisodeState, "episode_state", RELIABLE)
-        commands = MutuallyExclusiveCallbackGroup()
-        services = MutuallyExclusiveCallbackGroup()
-        self.create_subscription(TwistStamped, "cmd_vel", self.on_cmd_vel, RELIABLE,
-                                 callback_group=commands)
-        self.create_service(ResetEpisode, "reset_episode", self.on_reset, callback_group=services)
-        self.create_service(StepSimulation, "step_simulation", self.on_step,
-                            callback_group=services)
-        self.create_service(EvaluateBatch, "evaluate_batch", self.on_evaluate,
-                            callback_group=services)
+        self.rover = load_rover()
+        self.commands = CommandInbox(self, self.rover.wheelbase)
+        self.create_service(ResetEpisode, "reset_episode", self.on_reset)
+        self.create_service(StepSimulation, "step_simulation", self.on_step)
+        self.create_service(EvaluateBatch, "evaluate_batch", self.on_evaluate)
         self.reset(self.get_parameter("task").value, 0)
         if self.mode == "free":
             rate = float(self.get_parameter("rate").value)
             if not rate > 0.0:
                 raise ValueError(f"parameter rate must be > 0 Hz, got {rate}")
-            self.create_timer(1.0 / rate, self.on_free_step, callback_group=services)
+            self.create_timer(1.0 / rate, self.on_free_step)
             self.publish_scans()
 
     # --- episode ---------------------------------------------------------------------------
 
     def reset(self, task: str, seed: int) -> None:
-        self.episode = BatchEpisode(self.arena, task, 1)
+        self.episode = BatchEpisode(self.arena, task, 1, self.rover)
         self.seed = seed
-        with self.command_lock:
-            self.command = None
+        self.commands.latest = None
         self.clock_ns += self.step_ns
         self.publish_state()
         self.publish_arena()
@@ -202,16 +251,6 @@ class SimNode(Node):
 
     # --- callbacks -------------------------------------------------------------------------
 
-    def on_cmd_vel(self, msg: TwistStamped) -> None:
-        left, right = command_wheels(msg, self.episode.rover.wheelbase)
-        if not (math.isfinite(left) and math.isfinite(right)):
-            self.get_logger().warn("ignored a cmd_vel with a non-finite velocity",
-                                   throttle_duration_sec=5.0)
-            return
-        with self.command_lock:
-            self.command = (time_nanoseconds(msg.header.stamp), left, right)
-            self.command_lock.notify_all()
-
     def on_reset(self, request: ResetEpisode.Request,
                  response: ResetEpisode.Response) -> ResetEpisode.Response:
         try:
@@ -240,7 +279,7 @@ class SimNode(Node):
             response.success, response.message = True, ""
             while response.steps_done < request.steps and not self.episode.done[0]:
                 stamp = self.publish_scans()
-                command = self.wait_for_command(stamp, timeout)
+                command = self.commands.wait_for(stamp, timeout)
                 if command is None:
                     response.success = False
                     response.message = (
@@ -254,18 +293,10 @@ class SimNode(Node):
         response.state = self.state_message()
         return response
 
-    def wait_for_command(self, stamp: int, timeout: float) -> tuple[float, float] | None:
-        with self.command_lock:
-            arrived = self.command_lock.wait_for(
-                lambda: self.command is not None and self.command[0] == stamp, timeout)
-            return self.command[1:] if arrived else None
-
     def on_free_step(self) -> None:
         if self.episode.done[0]:
             return
-        with self.command_lock:
-            left, right = (0.0, 0.0) if self.command is None else self.command[1:]
-        self.advance(left, right)
+        self.advance(*self.commands.drain())
         if not self.episode.done[0]:
             self.publish_scans()
 
@@ -316,13 +347,14 @@ def main(args: list[str] | None = None) -> None:
     node = None
     try:
         node = SimNode()
-        executor = MultiThreadedExecutor(num_threads=3)
+        executor = SingleThreadedExecutor()
         executor.add_node(node)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
         if node is not None:
+            node.commands.destroy()
             node.destroy_node()
         rclpy.try_shutdown()
 

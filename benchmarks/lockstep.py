@@ -1,0 +1,72 @@
+"""Steps per second of the lockstep loop through DDS: simulator and controller nodes in their own
+processes, this process driving episodes (load_genome, reset_episode, step_simulation) and
+capturing every topic as evolve's recorder does. Compared with the batched engine stepping the
+same single rover in-process (the baseline in the same run).
+
+Usage: ./run python benchmarks/lockstep.py [--episodes 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+import rclpy
+
+from fb_controller.genome import random_genomes
+from fb_controller.isolation import isolated_ros_domain
+from fb_evolution.nodes.lockstep import LockstepDriver
+from fb_evolution.processes import ChildProcess, python_module
+from fb_sim.arena import load_arena
+from fb_sim.engine import evaluate_genomes
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=5)
+    parser.add_argument("--task", default="source")
+    args = parser.parse_args()
+    arena = load_arena()
+    # Long-lived genomes: random ones that survive the whole episode.
+    candidates = random_genomes(2000, np.random.default_rng(1))
+    results = evaluate_genomes(arena, args.task, candidates)
+    genomes = candidates[results.steps_survived == arena.max_steps][: args.episodes]
+    print(f"{len(genomes)} genomes surviving all {arena.max_steps} steps of {args.task}")
+
+    started = time.perf_counter()
+    for genome in genomes:
+        evaluate_genomes(arena, args.task, genome[np.newaxis])
+    engine_rate = len(genomes) * arena.max_steps / (time.perf_counter() - started)
+
+    import tempfile
+    from pathlib import Path
+
+    logs = Path(tempfile.mkdtemp(prefix="fb-lockstep-bench-"))
+    with isolated_ros_domain():
+        sim = ChildProcess(python_module("fb_sim.nodes.sim"), logs / "sim.log")
+        controller = ChildProcess(python_module("fb_controller.nodes.controller"),
+                                  logs / "controller.log")
+        rclpy.init()
+        node = rclpy.create_node("lockstep_benchmark")
+        try:
+            driver = LockstepDriver(node)
+            driver.drive(genomes[0], args.task)  # discovery and warm-up
+            steps = 0
+            started = time.perf_counter()
+            for genome in genomes:
+                steps += driver.drive(genome, args.task).steps
+            elapsed = time.perf_counter() - started
+        finally:
+            node.destroy_node()
+            rclpy.shutdown()
+            controller.stop()
+            sim.stop()
+    rate = steps / elapsed
+    print(f"in-process batched engine, one rover: {engine_rate:9.0f} steps/s")
+    print(f"episode of {arena.max_steps} steps through DDS:  {elapsed / len(genomes):.3f} s")
+    print(f"lockstep: {rate:.0f} steps/s through DDS ({rate / engine_rate:.3f}x in-process)")
+
+
+if __name__ == "__main__":
+    main()
