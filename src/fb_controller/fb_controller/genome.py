@@ -36,6 +36,10 @@ GENE_UPPER = np.concatenate([np.full(SLOPE_GENE, WEIGHT_BOUND), [SLOPE_MAX]])
 GENE_LOWER.flags.writeable = False
 GENE_UPPER.flags.writeable = False
 
+MAX_GENE_MAGNITUDE = 1e6
+"""Genes beyond +-1e6 are refused: with 16 inputs in [0, 1] the network's sums then stay finite
+(larger weights can overflow to inf - inf = NaN wheel speeds). Far outside the gene bounds."""
+
 
 class GenomeError(ValueError):
     """A genome array is malformed: not 2-D, empty, wrong length, or a gene is not finite."""
@@ -84,6 +88,13 @@ def validate_genomes(genomes: object, expected_length: int = GENOME_LENGTH) -> n
         raise GenomeError(
             f"genome {genome} gene {gene} is not finite ({array[genome, gene]}); "
             f"{int(bad.sum())} non-finite gene(s) in total"
+        )
+    huge = np.abs(array) > MAX_GENE_MAGNITUDE
+    if huge.any():
+        genome, gene = (int(k) for k in np.argwhere(huge)[0])
+        raise GenomeError(
+            f"genome {genome} gene {gene} is {array[genome, gene]:g}, beyond the "
+            f"+-{MAX_GENE_MAGNITUDE:g} a network can compute with"
         )
     return array
 

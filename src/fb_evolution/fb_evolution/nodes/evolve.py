@@ -43,6 +43,7 @@ from fb_evolution.processes import ChildProcess, python_module
 from fb_evolution.recording import write_bag
 from fb_msgs.msg import GenerationStats
 from fb_msgs.srv import EvaluateBatch
+from fb_sim.arena import Arena
 from fb_sim.engine import EpisodeResults
 
 
@@ -255,6 +256,8 @@ class Session:
             # A private ROS domain: two evolve runs on one machine never see each other.
             self.claim = claim_domain_id()
             os.environ.update(self.claim.environment())
+            print(f"evolve: nodes on private ROS domain {self.claim.domain_id} (localhost)",
+                  file=sys.stderr)
             namespaces = ["/"] + [f"/worker{k}" for k in range(1, max(1, args.workers))]
             arena = ["-p", f"arena_file:={arena_file}"] if arena_file else []
             for k, ns in enumerate(namespaces):
@@ -284,6 +287,13 @@ def record_best_paths(session: Session, pipeline: Pipeline, quiet: bool) -> None
     """Drive each best genome through the graph in lockstep and write its MCAP bag."""
     arena = load_config_arena(pipeline.config)
     driver = LockstepDriver(session.node, session.lockstep_namespace)
+    try:
+        _record(driver, pipeline, arena, quiet)
+    finally:
+        driver.destroy()
+
+
+def _record(driver: LockstepDriver, pipeline: Pipeline, arena: Arena, quiet: bool) -> None:
     for group, genome, target_time in pipeline.best_genomes():
         files = pipeline.files
         bag = files.bag(group.task, group.ancestry)

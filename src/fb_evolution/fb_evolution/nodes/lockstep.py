@@ -47,6 +47,8 @@ RECORDED_TOPICS = {
 }
 
 
+# Wall-clock seconds a lockstep step may take beyond the cmd_vel timeout (a step takes ~3 ms).
+STEP_ALLOWANCE = 0.05
 # Per topic, more than an episode's messages (max steps + 1), so none is dropped before it is taken.
 HISTORY_DEPTH = 5000
 
@@ -161,7 +163,7 @@ class LockstepDriver:
         max_steps = int(steps or reset.state.max_steps)
         step = self.call(self.step, StepSimulation.Request(steps=max_steps,
                                                            timeout=self.timeout),
-                         self.timeout + 2.0 * max_steps)
+                         self.timeout + STEP_ALLOWANCE * max_steps)
         done = int(step.steps_done)
         expected = {"ir_scan": done, "light_scan": done, "cmd_vel": done, "odom": done + 1,
                     "episode_state": done + 1, "/clock": done + 1}
