@@ -153,3 +153,41 @@ def test_not_yaml_or_missing(tmp_path):
         load_arena(path)
     with pytest.raises(ConfigError, match="cannot read"):
         load_arena(tmp_path / "nothing.yaml")
+
+
+def test_trails_end_where_the_paper_says(shipped_arena):
+    """T1 ends in the top-left narrow room, T2 in the large room below it, T5 inside the
+    right-top narrow room (x, y of the last light, by the cell grid of arena.yaml)."""
+    last = {name: shipped_arena.task(name).lights[-1] for name in shipped_arena.target_task_names}
+    assert last["T1"][0] < 0.15 and 0.6 < last["T1"][1] < 0.9  # room A: x < 15 cm, top rows
+    assert last["T2"][0] < 0.3 and 0.15 < last["T2"][1] < 0.6  # room L: below A
+    assert last["T5"][0] > 1.05 and 0.6 < last["T5"][1] < 0.9  # room B: x > 105 cm, top rows
+
+
+def test_consecutive_trail_lights_are_mostly_out_of_sight(shipped_arena):
+    """Walls hide a trail's next light from the one just reached: on every trail from light 1
+    to light 2, and in 16 of the family's 18 pairs (T2's last two lie in the open large room);
+    the first light is hidden from the start on 4 of 6 trails."""
+    from fb_sim.geometry import line_of_sight
+
+    visible_pairs = 0
+    hidden_first = 0
+    for name in shipped_arena.target_task_names:
+        lights = shipped_arena.task(name).lights
+        visible = line_of_sight(lights[:-1], lights[1:], shipped_arena.walls)
+        assert not visible[0], name
+        visible_pairs += int(visible.sum())
+        hidden_first += not line_of_sight(
+            np.array(shipped_arena.start[:2]), lights[0], shipped_arena.walls
+        )
+    assert visible_pairs <= 2
+    assert hidden_first >= 4
+
+
+def test_trails_are_short_enough(shipped_arena):
+    """Each trail's lights are within 3 m of path of each other and the start (a crude bound:
+    the Manhattan length through the light sequence; full speed covers 5 m in an episode)."""
+    for name in shipped_arena.target_task_names:
+        points = np.vstack([shipped_arena.start[:2], shipped_arena.task(name).lights])
+        length = np.abs(np.diff(points, axis=0)).sum()
+        assert length < 3.0, (name, length)

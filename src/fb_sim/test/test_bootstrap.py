@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fb_sim.acceptance import random_reach_fractions
+from fb_sim.acceptance import hand_written, random_reach_fractions
 
 GENOMES = 2000
 TASKS = ("T1", "T2", "T3", "T4", "T5", "T6")
@@ -17,3 +17,14 @@ def test_random_genomes_rarely_reach_three_lights(shipped_arena, task):
     assert at_least[0] < 0.1  # a few random light-seekers reach the first light ...
     assert at_least[2] <= 1 / 1000  # ... but essentially none reach the third
     assert at_least[3] <= 1 / 2000  # ... or finish
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_a_hand_written_controller_finishes_every_trail(shipped_arena, task):
+    """Feasibility: wall following with light seeking (a plan of hands) finishes well inside the
+    episode, so the trails are not impossible, only hard to find from random genomes."""
+    result = hand_written(shipped_arena, task)
+    print("\n" + result.line())
+    assert result.results.lights_reached[0] == 4
+    assert result.results.target_time[0] < 0.85
+    assert not result.results.crashed[0]
