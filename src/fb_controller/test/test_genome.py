@@ -87,6 +87,13 @@ def test_non_finite_gene_names_genome_and_gene():
         decode(genomes)
 
 
+def test_huge_gene_is_refused():
+    genomes = np.zeros((2, GENOME_LENGTH))
+    genomes[1, 3] = 1e7
+    with pytest.raises(GenomeError, match="genome 1 gene 3"):
+        validate_genomes(genomes)
+
+
 def test_encode_checks_shapes():
     weights = NetworkWeights(np.zeros((2, 16, 3)), np.zeros((2, 3, 2)), np.zeros(3))
     with pytest.raises(GenomeError, match="shapes"):
