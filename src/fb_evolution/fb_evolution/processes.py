@@ -1,9 +1,11 @@
 """Child processes of fb (simulator and controller nodes started by `evolve`, and by tests):
 output to a log file, own session (a terminal's Ctrl-C reaches only the parent, which stops
-them in order), stopped with SIGINT and, after a grace period, SIGKILL."""
+them in order), stopped with SIGINT and, after a grace period, SIGKILL; they get SIGTERM if the
+parent dies without stopping them."""
 
 from __future__ import annotations
 
+import ctypes
 import os
 import signal
 import subprocess
@@ -12,10 +14,24 @@ from collections.abc import Sequence
 from pathlib import Path
 
 
+def _die_with_parent() -> None:
+    """In the child, before exec: SIGTERM when the parent dies, even by SIGKILL (Linux), so a
+    killed evolve leaves no simulator or controller behind."""
+    if sys.platform.startswith("linux"):
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+PR_SET_PDEATHSIG = 1
+
+
 class ChildProcess:
     """A child process whose output goes to a log file."""
 
-    def __init__(self, argv: Sequence[str], log_path: Path, env: dict[str, str] | None = None):
+    def __init__(self, argv: Sequence[str], log_path: Path, env: dict[str, str] | None = None,
+                 pass_fds: Sequence[int] = ()):
+        """`pass_fds`: file descriptors the child inherits (e.g. a ROS domain's lock, so the
+        domain stays claimed while the child lives)."""
         self.argv = list(argv)
         self.log_path = Path(log_path)
         self.log_path.parent.mkdir(parents=True, exist_ok=True)
@@ -23,6 +39,7 @@ class ChildProcess:
         self.popen = subprocess.Popen(
             self.argv, stdout=self._log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
             env={**os.environ, **(env or {})}, start_new_session=True,
+            preexec_fn=_die_with_parent, pass_fds=tuple(pass_fds),
         )
 
     @property

@@ -250,6 +250,7 @@ class Session:
         self.children: list[ChildProcess] = []
         self.claim: DomainClaim | None = None
         logs = run_dir / "logs"
+        inherit: tuple[int, ...] = ()
         if args.external_workers:
             namespaces = [ns.strip() for ns in args.external_workers.split(",") if ns.strip()]
         else:
@@ -259,15 +260,18 @@ class Session:
             print(f"evolve: nodes on private ROS domain {self.claim.domain_id} (localhost)",
                   file=sys.stderr)
             namespaces = ["/"] + [f"/worker{k}" for k in range(1, max(1, args.workers))]
+            # The children inherit the domain's lock: the id stays claimed while any lives.
+            inherit = (self.claim.lock_file.fileno(),)
             arena = ["-p", f"arena_file:={arena_file}"] if arena_file else []
             for k, ns in enumerate(namespaces):
                 self.children.append(ChildProcess(
                     python_module("fb_sim.nodes.sim", "--ros-args", "-r", f"__ns:={ns}",
-                                  *arena), logs / f"sim{k}.log"))
+                                  *arena), logs / f"sim{k}.log", pass_fds=inherit))
         self.lockstep_namespace = namespaces[0]
         self.children.append(ChildProcess(
             python_module("fb_controller.nodes.controller", "--ros-args", "-r",
-                          f"__ns:={self.lockstep_namespace}"), logs / "controller.log"))
+                          f"__ns:={self.lockstep_namespace}"), logs / "controller.log",
+            pass_fds=inherit))
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node("evolve")
         self.evaluator = ServiceEvaluator(self.node, namespaces, args.worker_timeout)

@@ -1,0 +1,219 @@
+"""Interruptions and failures lose nothing and stop nothing: SIGTERM in the source stage and
+during recording, SIGKILL at a random moment, nodes that stop answering, two runs at once."""
+
+import os
+import random
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+import rclpy
+
+from fb_controller.genome import random_genomes
+from fb_evolution.nodes.lockstep import LockstepDriver, LockstepError
+from fb_evolution.recording import read_bag_poses
+from fb_sim.arena import load_arena
+from fb_sim.engine import evaluate_genomes
+from fb_system_tests.processes import ChildProcess, python_module, wait_for
+
+SMALL = ["--set", "source.generations=6", "--set", "target.generations=6",
+         "--set", "target.tasks=[T1, T3]"]
+
+
+def evolve(*args):
+    return subprocess.Popen([sys.executable, "-m", "fb_evolution.nodes.evolve", "--preset",
+                             "smoke", "--quiet", *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def finish(process, timeout=300):
+    _, err = process.communicate(timeout=timeout)
+    return process.returncode, err
+
+
+def loadable(run_dir, killed=False):
+    """Every file evolve wrote opens: no half-written npz, JSON or bag (after SIGKILL a
+    temporary file being written may remain: it is never read)."""
+    for path in run_dir.rglob("*.npz"):
+        with np.load(path) as data:
+            for key in data.files:
+                data[key]
+    for path in run_dir.rglob("*.json"):
+        import json
+        json.loads(path.read_text())
+    for bag in (run_dir / "bags").glob("*") if (run_dir / "bags").exists() else []:
+        assert read_bag_poses(bag).shape[1] == 3, bag
+    if not killed:
+        assert not [p for p in run_dir.rglob("*") if p.name.startswith(".") and
+                    p.name.endswith(".tmp")], "temporary files left"
+
+
+def holders(directory):
+    """Processes that hold a file of `directory` open (the nodes write their logs there)."""
+    found = set()
+    for fd_dir in os.scandir("/proc"):
+        if not fd_dir.name.isdigit():
+            continue
+        try:
+            for fd in os.scandir(f"/proc/{fd_dir.name}/fd"):
+                if os.readlink(fd.path).startswith(str(directory)):
+                    found.add(int(fd_dir.name))
+        except OSError:
+            continue
+    return found
+
+
+def populations(run_dir):
+    arrays = {}
+    for path in sorted((run_dir / "populations").glob("*.npz")):
+        with np.load(path) as data:
+            arrays.update({f"{path.stem}/{k}": np.array(data[k]) for k in data.files})
+    return arrays
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    run_dir = tmp_path_factory.mktemp("whole") / "run"
+    code, err = finish(evolve("--output", str(run_dir), *SMALL))
+    assert code == 0, err
+    return run_dir
+
+
+def assert_same_result(expected_dir, got_dir):
+    expected, got = populations(expected_dir), populations(got_dir)
+    assert expected.keys() == got.keys() and expected
+    for key in expected:
+        np.testing.assert_array_equal(expected[key], got[key], err_msg=key)
+
+
+def test_sigterm_in_the_source_stage_then_resume(tmp_path, uninterrupted):
+    run_dir = tmp_path / "run"
+    process = evolve("--output", str(run_dir), *SMALL)
+    wait_for(lambda: (run_dir / "checkpoints" / "source-ESO.npz").exists(), 120,
+             "the first checkpoint")
+    process.send_signal(signal.SIGTERM)
+    code, err = finish(process)
+    assert code == 143 and "SIGTERM" in err and f"evolve --resume {run_dir}" in err, err
+    loadable(run_dir)
+    assert not (run_dir / "populations" / "target-T1-EMO.npz").exists()
+    code, err = finish(evolve("--resume", str(run_dir)))
+    assert code == 0, err
+    assert_same_result(uninterrupted, run_dir)
+    for bag in (uninterrupted / "bags").iterdir():
+        np.testing.assert_array_equal(read_bag_poses(bag), read_bag_poses(run_dir / "bags" /
+                                                                          bag.name))
+
+
+def test_sigint_while_recording_leaves_only_complete_bags(tmp_path, uninterrupted):
+    run_dir = tmp_path / "run"
+    process = evolve("--output", str(run_dir), *SMALL)
+    wait_for(lambda: (run_dir / "bags").exists() and any((run_dir / "bags").iterdir()), 180,
+             "the first bag")
+    process.send_signal(signal.SIGINT)
+    code, err = finish(process)
+    assert code in (0, 130), err  # 0 if the recording happened to finish first
+    loadable(run_dir)
+    code, err = finish(evolve("--resume", str(run_dir)))
+    assert code == 0, err
+    assert sorted(p.name for p in (run_dir / "bags").iterdir()) == sorted(
+        p.name for p in (uninterrupted / "bags").iterdir())
+
+
+def test_sigkill_at_a_random_moment_loses_only_the_generation_in_progress(tmp_path,
+                                                                          uninterrupted):
+    run_dir = tmp_path / "run"
+    process = evolve("--output", str(run_dir), *SMALL)
+    wait_for(lambda: (run_dir / "checkpoints").exists(), 60, "the run to start")
+    time.sleep(random.Random(os.getpid()).uniform(0.5, 4.0))
+    process.kill()
+    process.communicate(timeout=30)
+    loadable(run_dir, killed=True)
+    wait_for(lambda: not holders(run_dir / "logs"), 20, "evolve's nodes to exit with it")
+    code, err = finish(evolve("--resume", str(run_dir)))
+    assert code == 0, err
+    assert_same_result(uninterrupted, run_dir)
+
+
+def surviving_genome():
+    arena = load_arena()
+    genomes = random_genomes(2000, np.random.default_rng(1))
+    survived = evaluate_genomes(arena, "source", genomes).steps_survived == arena.max_steps
+    return genomes[np.flatnonzero(survived)[0]]
+
+
+def drive_catching(driver, genome, errors):
+    try:
+        driver.drive(genome, "source")
+    except Exception as error:
+        errors.append(error)
+
+
+def test_a_node_that_stops_answering_mid_episode_fails_the_episode_clearly(tmp_path):
+    sim = ChildProcess(python_module("fb_sim.nodes.sim"), tmp_path / "sim.log")
+    controller = ChildProcess(python_module("fb_controller.nodes.controller"),
+                              tmp_path / "controller.log")
+    rclpy.init()
+    node = rclpy.create_node("stall_test")
+    try:
+        driver = LockstepDriver(node, timeout=2.0)
+        genome = surviving_genome()
+        assert driver.drive(genome, "source").steps == 200
+        for stalled, message in ((controller, "no cmd_vel stamped"), (sim, "did not answer")):
+            errors = []
+            thread = threading.Thread(target=drive_catching, args=(driver, genome, errors))
+            started = time.monotonic()
+            thread.start()
+            time.sleep(0.1)  # mid-episode: an episode of 200 steps takes about 0.6 s
+            os.kill(stalled.pid, signal.SIGSTOP)
+            thread.join(60)
+            os.kill(stalled.pid, signal.SIGCONT)
+            assert not thread.is_alive(), "the driver hangs"
+            assert len(errors) == 1 and isinstance(errors[0], LockstepError), errors
+            assert message in str(errors[0])
+            assert time.monotonic() - started < 30
+            rclpy.spin_once(node, timeout_sec=0.5)
+        driver.destroy()
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+        controller.stop()
+        sim.stop()
+
+
+def test_a_worker_that_stops_answering_ends_evolve_with_a_clear_error(tmp_path):
+    worker = ChildProcess(python_module("fb_sim.nodes.sim", "--ros-args", "-r",
+                                        "__ns:=/stalled"), tmp_path / "w.log")
+    run_dir = tmp_path / "run"
+    process = evolve("--output", str(run_dir), "--external-workers", "/stalled",
+                     "--worker-timeout", "2", *SMALL)
+    try:
+        wait_for(lambda: (run_dir / "checkpoints" / "source-ESO.npz").exists(), 120,
+                 "the first checkpoint")
+        os.kill(worker.pid, signal.SIGSTOP)
+        code, err = finish(process, timeout=120)
+        assert code == 1, err
+        assert "every simulator worker has failed" in err
+        assert f"evolve --resume {run_dir}" in err
+        loadable(run_dir)
+    finally:
+        os.kill(worker.pid, signal.SIGCONT)
+        worker.stop()
+
+
+def test_two_runs_at_once_use_separate_graphs(tmp_path, uninterrupted):
+    runs = [evolve("--output", str(tmp_path / name), *SMALL) for name in ("a", "b")]
+    results = [finish(p) for p in runs]
+    for code, err in results:
+        assert code == 0, err
+    domains = [re.search(r"private ROS domain (\d+)", err).group(1) for _, err in results]
+    assert domains[0] != domains[1]
+    for name in ("a", "b"):
+        assert_same_result(uninterrupted, tmp_path / name)
+        for bag in (uninterrupted / "bags").iterdir():
+            np.testing.assert_array_equal(read_bag_poses(bag),
+                                          read_bag_poses(tmp_path / name / "bags" / bag.name))
