@@ -149,6 +149,52 @@ def figure_source_fronts(pipeline: Pipeline, output: Path) -> Path | None:
     return output
 
 
+PAPER_TASKS = ("T1", "T2", "T3", "T4", "T5", "T6")
+
+
+def paper_table2() -> dict[str, dict[str, list[float | None]]]:
+    """The paper's Table 2 as printed (config/paper_table2.yaml)."""
+    from importlib import resources
+
+    import yaml
+
+    text = (resources.files("fb_evolution") / "config" / "paper_table2.yaml").read_text()
+    return yaml.safe_load(text)
+
+
+def comparison_markdown(times: dict[str, dict[str, list[np.ndarray]]]) -> str:
+    """Our P, M, B beside the paper's, per ancestry and task (rows 'paper' and 'ours')."""
+    paper = paper_table2()
+    tasks = [t for t in PAPER_TASKS if any(t in v for v in times.values())]
+    lines = ["| ancestry | row | source | " + " | ".join(tasks) + " |",
+             "|---|---|---|" + "---:|" * len(tasks)]
+
+    def cell(value: float | None, row: str) -> str:
+        if value is None:
+            return "–"
+        return f"{value:.3g}" if row == "P" else f"{value:.2f}"
+
+    for ancestry in ("EMO", "ESO", "random"):
+        if ancestry not in times:
+            continue
+        summaries = {t: summarise_task(times[ancestry][t]) for t in tasks
+                     if t in times[ancestry]}
+        for row in ("P", "M", "B"):
+            if ancestry in paper:
+                values = [paper[ancestry][row][PAPER_TASKS.index(t)] for t in tasks]
+                lines.append(f"| {ancestry} | {row} | paper | "
+                             + " | ".join(cell(v, row) for v in values) + " |")
+            ours = []
+            for t in tasks:
+                s = summaries.get(t)
+                value = None if s is None else getattr(s, row)
+                if row == "B" and s is not None and not s.solved:
+                    value = None
+                ours.append(cell(value, row))
+            lines.append(f"| {ancestry} | {row} | ours | " + " | ".join(ours) + " |")
+    return "\n".join(lines)
+
+
 def write_report(run_dir: Path) -> dict[str, Any]:
     """Write table2.csv, table2.md, rank_tests.md, summary.json and figures/ in `run_dir`."""
     run_dir = Path(run_dir)
@@ -169,6 +215,9 @@ def write_report(run_dir: Path) -> dict[str, Any]:
                           "P: % of the final population solving the task (pooled over runs); "
                           "M: median normalised time to the last light (failures count 1); "
                           "B: best time. Spread rows: per-run P.\n\n" + table + "\n")
+        atomic_write_text(run_dir / "comparison.md",
+                          "# Our Table 2 beside the paper's\n\n" + comparison_markdown(times)
+                          + "\n")
         tests = rank_test_rows(times)
         lines = ["| task | a | b | metric | median a | median b | U | p | effect |",
                  "|---|---|---|---|---|---|---|---|---|"]
