@@ -19,6 +19,7 @@ import hashlib
 import json
 import os
 import tempfile
+import time
 import zlib
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
@@ -272,6 +273,7 @@ class Pipeline:
             history = {"best": np.zeros((0, group.runs, m)), "mean": np.zeros((0, group.runs, m)),
                        "solved": np.zeros((0, group.runs))}
         self.on_group_start(group, states[0].generation)
+        started, first_generation = time.perf_counter(), states[0].generation
         while states[0].generation < group.generations:
             states, report = self.generation(group, cfg, states)
             history = {
@@ -282,7 +284,9 @@ class Pipeline:
             }
             atomic_write_npz(checkpoint, **_states_to_npz(states, history))
             self.on_generation(report)
-        self.finish_group(group, states, history)
+        timing = {"seconds": time.perf_counter() - started,
+                  "generations_timed": group.generations - first_generation}
+        self.finish_group(group, states, history, timing)
         checkpoint.unlink(missing_ok=True)
 
     def generation(self, group: Group, cfg: NSGA2Config,
@@ -306,7 +310,7 @@ class Pipeline:
         return new_states, report
 
     def finish_group(self, group: Group, states: list[NSGA2State],
-                     history: dict[str, np.ndarray]) -> None:
+                     history: dict[str, np.ndarray], timing: dict[str, float]) -> None:
         X = np.stack([s.X for s in states])
         F = np.stack([reported_objectives(s.F, group.objectives) for s in states])
         summary: dict[str, Any] = {
@@ -314,6 +318,8 @@ class Pipeline:
             "ancestry": group.ancestry, "objectives": list(group.objectives),
             "runs": group.runs, "population": group.population,
             "generations": group.generations,
+            # Wall time of the generations evolved in the session that finished the group.
+            **timing,
             "best_per_run": F.max(axis=1).tolist() if group.stage == "source"
             else F[..., 0].min(axis=1).tolist(),
         }
