@@ -21,5 +21,10 @@ setup(
     maintainer_email="fb@example.org",
     description=open("package.xml").read().split("<description>")[1].split("</description>")[0],
     license="Apache-2.0",
-    entry_points={"console_scripts": ["sim = fb_sim.nodes.sim:main"]},
+    entry_points={
+        "console_scripts": [
+            "sim = fb_sim.nodes.sim:main",
+            "acceptance = fb_sim.acceptance:main",
+        ]
+    },
 )
