@@ -20,6 +20,7 @@ from fb_evolution.recording import read_bag_poses
 from fb_sim.arena import load_arena
 from fb_sim.engine import evaluate_genomes
 from fb_system_tests.processes import ChildProcess, python_module, wait_for
+from fb_system_tests.runs import assert_same_populations, populations
 
 SMALL = ["--set", "source.generations=6", "--set", "target.generations=6",
          "--set", "target.tasks=[T1, T3]"]
@@ -68,14 +69,6 @@ def holders(directory):
     return found
 
 
-def populations(run_dir):
-    arrays = {}
-    for path in sorted((run_dir / "populations").glob("*.npz")):
-        with np.load(path) as data:
-            arrays.update({f"{path.stem}/{k}": np.array(data[k]) for k in data.files})
-    return arrays
-
-
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory):
     run_dir = tmp_path_factory.mktemp("whole") / "run"
@@ -85,10 +78,7 @@ def uninterrupted(tmp_path_factory):
 
 
 def assert_same_result(expected_dir, got_dir):
-    expected, got = populations(expected_dir), populations(got_dir)
-    assert expected.keys() == got.keys() and expected
-    for key in expected:
-        np.testing.assert_array_equal(expected[key], got[key], err_msg=key)
+    assert_same_populations(populations(expected_dir), populations(got_dir))
 
 
 def test_sigterm_in_the_source_stage_then_resume(tmp_path, uninterrupted):

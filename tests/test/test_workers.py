@@ -5,24 +5,16 @@ import signal
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 
 from fb_evolution.experiment import load_experiment
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, load_config_arena, write_config
 from fb_system_tests.processes import ChildProcess, python_module, wait_for
+from fb_system_tests.runs import assert_same_populations, populations
 
 SETTINGS = ["source.runs=2", "source.population=10", "source.generations=6",
             "source.ancestors=10", "target.runs=2", "target.population=10",
             "target.generations=6", "target.tasks=[T1, T2]"]
-
-
-def populations(run_dir):
-    arrays = {}
-    for path in sorted((run_dir / "populations").glob("*.npz")):
-        with np.load(path) as data:
-            arrays.update({f"{path.stem}/{k}": np.array(data[k]) for k in data.files})
-    return arrays
 
 
 @pytest.fixture(scope="module")
@@ -43,18 +35,12 @@ def evolve_args(run_dir, *extra):
     return args
 
 
-def assert_same(expected, got):
-    assert expected.keys() == got.keys() and expected
-    for key in expected:
-        np.testing.assert_array_equal(expected[key], got[key], err_msg=key)
-
-
 def test_two_worker_processes_give_the_single_evaluator_run(tmp_path, in_process):
     done = subprocess.run(evolve_args(tmp_path / "two", "--workers", "2"), capture_output=True,
                           text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert (tmp_path / "two" / "logs" / "sim1.log").exists()
-    assert_same(in_process, populations(tmp_path / "two"))
+    assert_same_populations(in_process, populations(tmp_path / "two"))
 
 
 def test_killing_a_worker_mid_run_still_gives_the_same_result(tmp_path, in_process):
@@ -79,4 +65,4 @@ def test_killing_a_worker_mid_run_still_gives_the_same_result(tmp_path, in_proce
             process.kill()
         for worker in workers:
             worker.stop()
-    assert_same(in_process, populations(run_dir))
+    assert_same_populations(in_process, populations(run_dir))
