@@ -1,0 +1,128 @@
+"""Benchmark: the compiled engine (fb_sim.fast) against the plain numpy engine (issue 6).
+
+Both run the same batches of the shipped arena: a target task (T1) and the source task (13
+lights), N genomes x max_steps (860 x 200 by default), random genomes from a fixed seed; then a
+batch of "evolved-like" genomes, random genomes kept only if they survive the whole episode
+(random genomes mostly crash or stop early, which flatters the speed). Compilation (warm_up) is
+not timed; each figure is the best of a few repeats, wall-clock.
+
+Rover-steps are counted two ways, both printed:
+- nominal: N x max_steps, whatever happens (the headline: comparable between batches and runs);
+- lived: the sum of the episodes' lengths (steps until crash, finish or the end), the steps a
+  simulator has to do at least; the fast engine skips even some of those (a rover at rest
+  repeats its step: the step is not simulated again), reported as "computed".
+The last line is the headline for the target-task batch of random genomes:
+`engine: <nominal rover-steps/s> rover-steps/s (<ratio>x numpy)`.
+
+    ./run python benchmarks/engine.py                 # 860 x 200, 3 repeats
+    ./run python benchmarks/engine.py --threads 1     # one core
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+import numba
+import numpy as np
+
+from fb_controller.genome import random_genomes
+from fb_sim import fast
+from fb_sim.arena import load_arena
+from fb_sim.engine import evaluate_genomes
+
+
+def best_time(run, repeats):
+    best = float("inf")
+    result = None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = run()
+        best = min(best, time.perf_counter() - start)
+    return best, result
+
+
+def lived(result):
+    return int((result.steps_survived + result.crashed).sum())
+
+
+def survivors(arena, task, n, seed):
+    """n random genomes that survive the whole episode of `task` (drawn from a fixed seed)."""
+    rng = np.random.default_rng(seed)
+    kept = []
+    while sum(len(k) for k in kept) < n:
+        pool = random_genomes(20 * n, rng)
+        result = fast.evaluate_genomes_fast(arena, task, pool)
+        kept.append(pool[result.steps_survived == arena.max_steps])
+    return np.concatenate(kept)[:n]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--genomes", type=int, default=860)
+    parser.add_argument("--repeats", type=int, default=3, help="best of this many (fast: x3)")
+    parser.add_argument("--threads", type=int, default=0, help="numba threads (0: all)")
+    parser.add_argument("--seed", type=int, default=2024)
+    args = parser.parse_args()
+    if args.threads:
+        numba.set_num_threads(args.threads)
+
+    start = time.perf_counter()
+    fast.warm_up()
+    warm = time.perf_counter() - start
+    arena = load_arena()
+    n = args.genomes
+    steps = arena.max_steps
+    print(
+        f"machine: {os.cpu_count()} CPUs, numba {numba.__version__} with "
+        f"{numba.get_num_threads()} threads ({numba.threading_layer()} layer), load average "
+        f"{' '.join(f'{v:.2f}' for v in os.getloadavg())}; warm_up {warm:.2f} s (not timed)"
+    )
+    print(f"arena {arena.name}, {n} genomes x {steps} steps = {n * steps} nominal rover-steps\n")
+
+    batches = [
+        ("random", "T1", random_genomes(n, np.random.default_rng(args.seed))),
+        ("random", "source", random_genomes(n, np.random.default_rng(args.seed))),
+        ("survivors", "T1", survivors(arena, "T1", n, args.seed + 1)),
+        ("survivors", "source", survivors(arena, "source", n, args.seed + 2)),
+    ]
+    headline = None
+    for kind, task, genomes in batches:
+        nominal = len(genomes) * steps
+        t_fast, (res_fast, computed) = best_time(
+            lambda g=genomes, t=task: fast._run(arena, t, g, False, None, False),
+            3 * args.repeats,
+        )
+        t_numpy, res_numpy = best_time(
+            lambda g=genomes, t=task: evaluate_genomes(arena, t, g), args.repeats
+        )
+        same = all(
+            np.array_equal(getattr(res_fast, k), getattr(res_numpy, k))
+            for k in ("f1", "f2", "target_time", "lights_reached", "steps_survived", "crashed")
+        )
+        lived_steps = lived(res_numpy)
+        ratio = t_numpy / t_fast
+        print(
+            f"{kind:9s} {task:6s} {len(genomes)} genomes: lived {lived_steps} steps "
+            f"({lived_steps / nominal:.0%} of nominal), crashed {res_numpy.crashed.mean():.0%}, "
+            f"results identical: {same}"
+        )
+        print(
+            f"  fast : {t_fast * 1e3:8.2f} ms  nominal {nominal / t_fast / 1e6:7.2f} M/s  "
+            f"lived {lived_steps / t_fast / 1e6:7.2f} M/s  (computed {int(computed.sum())} "
+            f"steps: {computed.sum() / t_fast / 1e6:.2f} M/s)"
+        )
+        print(
+            f"  numpy: {t_numpy * 1e3:8.2f} ms  nominal {nominal / t_numpy / 1e6:7.2f} M/s  "
+            f"lived {lived_steps / t_numpy / 1e6:7.2f} M/s"
+        )
+        print(f"  ratio: {ratio:.1f}x\n")
+        if headline is None:
+            headline = (nominal / t_fast, ratio)
+    print("headline: target task T1, random genomes, nominal rover-steps (genomes x max_steps)")
+    print(f"engine: {headline[0]:.0f} rover-steps/s ({headline[1]:.1f}x numpy)")
+
+
+if __name__ == "__main__":
+    main()
