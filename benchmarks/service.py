@@ -21,7 +21,7 @@ from fb_controller.isolation import isolated_ros_domain
 from fb_evolution.nodes.evolve import ServiceEvaluator
 from fb_evolution.processes import ChildProcess, python_module
 from fb_sim.arena import load_arena
-from fb_sim.nodes.sim import evaluate
+from fb_sim.fast import evaluate_genomes_fast as evaluate
 
 
 def best_of(function, repeats: int) -> float:

@@ -34,7 +34,8 @@ from fb_evolution.ancestors import emo_ancestors, eso_ancestors
 from fb_evolution.experiment import ExperimentConfig
 from fb_evolution.nsga2 import NSGA2Config, NSGA2State, ask, initialize, tell
 from fb_sim.arena import Arena, default_arena_path, load_arena
-from fb_sim.engine import EpisodeResults, evaluate_genomes
+from fb_sim.engine import EpisodeResults
+from fb_sim.fast import evaluate_genomes_fast
 
 OBJECTIVES = {
     "EMO": ("f1_obstacle_avoidance", "f2_light_reaching"),
@@ -51,13 +52,14 @@ class Evaluator(Protocol):
 
 
 class LocalEvaluator:
-    """In-process evaluation with fb_sim's batched engine (tests, benchmarks, `report`)."""
+    """In-process evaluation with fb_sim's fast engine (tests, benchmarks), the same numbers as
+    the simulator node's evaluate_batch."""
 
     def __init__(self, arena: Arena) -> None:
         self.arena = arena
 
     def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
-        return evaluate_genomes(self.arena, task, genomes)
+        return evaluate_genomes_fast(self.arena, task, genomes)
 
 
 @dataclass(frozen=True)

@@ -47,8 +47,12 @@ from fb_msgs.msg import EpisodeResult, EpisodeState
 from fb_msgs.srv import EvaluateBatch, ResetEpisode, StepSimulation
 from fb_sim.arena import UnknownTaskError, load_arena
 from fb_sim.engine import BatchEpisode, evaluate_genomes
+from fb_sim.fast import evaluate_genomes_fast, warm_up
 
 RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
+# evaluate_batch's engines: the compiled one (default) and the plain numpy reference; both give
+# the same numbers (fb_sim's tests).
+ENGINES = {"fast": evaluate_genomes_fast, "numpy": evaluate_genomes}
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -119,6 +123,7 @@ class SimNode(Node):
         self.declare_parameter("rate", 10.0)
         self.declare_parameter("step_timeout", 5.0)
         self.declare_parameter("max_batch", 100_000)
+        self.declare_parameter("engine", "fast")
         self.declare_parameter("odom_frame", "odom")
         self.declare_parameter("base_frame", "base_link")
         self.arena = load_arena(self.get_parameter("arena_file").value or None)
@@ -127,6 +132,14 @@ class SimNode(Node):
             raise ValueError(f"parameter mode must be 'lockstep' or 'free', got {self.mode!r}")
         self.step_timeout = float(self.get_parameter("step_timeout").value)
         self.max_batch = int(self.get_parameter("max_batch").value)
+        engine = self.get_parameter("engine").value
+        if engine not in ENGINES:
+            raise ValueError(f"parameter engine must be one of {', '.join(ENGINES)}, "
+                             f"got {engine!r}")
+        self.evaluate = ENGINES[engine]
+        if engine == "fast":
+            seconds = warm_up()
+            self.get_logger().info(f"fast engine ready ({seconds:.1f} s to compile or load)")
         self.odom_frame = self.get_parameter("odom_frame").value
         self.base_frame = self.get_parameter("base_frame").value
         self.step_ns = round(self.arena.step_duration * 1e9)
@@ -306,8 +319,8 @@ class SimNode(Node):
         try:
             genomes = self.batch_genomes(request)
             task = self.arena.task(request.task)
-            results = evaluate_genomes(self.arena, task, genomes,
-                                       record_trajectories=request.return_trajectories)
+            results = self.evaluate(self.arena, task, genomes,
+                                    record_trajectories=request.return_trajectories)
         except (GenomeError, UnknownTaskError, ValueError) as error:
             response.success, response.message = False, str(error)
             return response
