@@ -1,38 +1,51 @@
-"""The fast engine: the batched engine's rules compiled with numba, one rover per genome.
+"""The fast engine: the numpy engine's rules (fb_sim.engine) compiled with numba.
 
-`evaluate_genomes_fast(arena, task, genomes)` returns what `fb_sim.engine.evaluate_genomes`
-returns for the same arguments, bit for bit (the numpy engine stays the reference, and the tests
-compare the two). Each genome's whole episode runs in compiled code: sensing, network, clamping,
-arc integration, collision, lights, F1/F2. Genomes are spread over the cores with `prange`; an
-episode that ends (crash, finish) costs nothing more, and one whose rover has come to rest (the
-same pose, no light reached: every later step is the same step) is completed by repeating that
-step's F1/F2 terms without simulating it.
+    evaluate_genomes_fast(arena, task, genomes, record_trajectories=False, rover=None)
 
-How it stays exact while doing less work (every shortcut decides only what it can prove, and
-hands everything else to the reference arithmetic):
+takes and returns what `fb_sim.engine.evaluate_genomes` does (EpisodeResults; GenomeError,
+UnknownTaskError, ValueError for a rover without 16 inputs) and its numbers are the numpy engine's
+bit for bit: F1, F2, target times, lights, steps, crashes and every pose (test/test_fast_engine.py
+checks it on every task of the shipped arena, on slanted walls, an open arena and other rover
+layouts). The numpy engine stays the reference. `warm_up()` compiles the kernels, or loads them
+from numba's on-disk cache (__pycache__ beside this file, or numba's user cache directory when
+that is read-only): about 10 s the first time, 0.4 s after.
 
-- Walls near a rover: a uniform grid over the arena lists, per cell, the walls within the body
-  radius (collision candidates) and within radius + IR range (IR candidates) of any point of the
-  cell, with a margin; walls left out cannot touch the body or give an IR reading.
-- Line of sight: a coarser grid classifies each (cell, light) as visible from every point of the
-  cell, blocked from every point (some wall crosses every segment cell -> light with a margin), or
-  undecided with the few walls that need the exact crossing test.
-- IR rays: the reference traces ray k along (cos, sin)(theta + k 45 deg); those eight sin/cos
-  pairs are the bulk of a step's cost. Here the heading's (cos, sin) is carried from the arc
-  integration (which computes cos/sin of theta + phi/2 anyway) and rotated, which is accurate to
-  ~1e-15 with a bound computed from |theta|. Each ray-wall test is done with that bound: a hit,
-  a miss, or "too close to call"; the reading is kept only if every test was decided and both
-  ends of the reading's error interval round to the same float32 activation (sensor activations
-  are float32). Otherwise the ray is traced with the reference's own sin/cos and arithmetic.
-- Light cones: the sensed light is inside cone k iff the angle to the cone axis is within half
-  the cone width; that is decided with a dot product and an error bound, falling back to the
-  reference's atan2 and modulo when the light lies within ~1e-13 rad of a cone edge.
-- Network: the reference's sums in the reference's order, libm's tanh (as fb_controller.network).
+How it runs: one episode per genome, every step in compiled code. The genomes are shared out to
+the threads (prange over numba's threads, one shared atomic counter, so the threads finish
+together however unequal the episodes); each thread runs LANES episodes interleaved, stage by
+stage (IR, light, network, move, collision and lights), because one episode alone is one long
+chain of dependent operations and the CPU can overlap independent lanes. An episode that ends
+(crash, finish, max_steps) frees its lane at once; a rover that has come to rest (the same pose
+after a step, no light reached: every later step is the same step) has its episode completed by
+adding that step's F1 and F2 terms once per remaining step, as the reference's sums do.
 
-Everything else (the arc, collision distances, lights, F1, F2) is the reference's arithmetic in
-its order of operations; fastmath is off, so LLVM neither reassociates nor fuses.
+How it stays exact while doing less work: every shortcut decides only what it can prove with an
+error bound, and hands everything else to the reference's own arithmetic.
+- Near walls: a grid over the arena lists per cell the walls within the body radius (collision
+  candidates) and within radius + IR range (IR candidates) of any point of the cell, plus a
+  margin; a wall left out cannot touch the body or give an IR reading.
+- Line of sight: a coarser grid marks each (cell, light) visible from every point of the cell,
+  blocked from every point (a wall crosses every segment cell -> light well inside both), or
+  undecided, with the few walls that need the reference's crossing test.
+- IR beams: the reference traces beam k along (cos, sin)(theta + k 360/K deg); those sin/cos
+  pairs were most of a step's cost. The heading's (cos, sin) is carried from the arc integration
+  (which computes cos/sin(theta + phi/2) anyway) and rotated: within ~1e-14 (a bound that grows
+  with |theta|) of the reference's directions. A beam only tests the walls whose line it meets
+  within reach (a dot product with the wall's normal); each test is a proven hit (distance
+  within an interval), a proven miss, or undecided; the reading is kept when nothing was
+  undecided and both ends of the reading's interval round to the same float32 (activations are
+  float32), otherwise the beam is traced the reference's way (about 1 beam in 5,000).
+- Light cones: the sensed light is in cone k iff its angle to the cone's axis is within half the
+  cone width; a dot product decides that unless the light is within ~1e-13 rad of a cone edge,
+  where the reference's atan2 and modulo do (never seen to happen; there this engine's libm
+  atan2 can differ from numpy's arctan2 in the last bit, the one place the two could part).
+- Everything else (the network's sums in the reference's order and libm tanh, clamping, the
+  arc, collision distances, lights, F1, F2) is the reference's arithmetic in its order of
+  operations; fastmath is off, so LLVM neither reassociates nor fuses.
+`_run(..., exact_only=True)` turns the IR and cone shortcuts off (the tests compare both ways).
 
-Compile: `warm_up()` compiles (or loads from numba's on-disk cache) and runs a tiny batch.
+Per-(arena, task, rover) tables are built once (~0.05 s for the shipped arena) and cached by
+content; the default rover is read once (its file is read again only if it changes).
 """
 
 from __future__ import annotations
@@ -461,7 +474,7 @@ def _bounded_hit(
 def _bounded_reading(
     t_lo: float, t_hi: float, radius: float, ir_range: float, inv_range: float, reach_cut: float
 ):  # pragma: no cover
-    """The reference's IR activation for a distance in [t_lo, t_hi] (see _bounded_ray), or -1
+    """The reference's IR activation for a distance in [t_lo, t_hi] (see _bounded_hit), or -1
     when that cannot decide it (at the edge of the range, or too near a float32 rounding
     boundary: activations are float32)."""
     if t_lo > reach_cut:
@@ -576,7 +589,7 @@ def _lanes(  # pragma: no cover - compiled
     z_l = np.zeros(G)
     z_r = np.zeros(G)
     lit = np.zeros((G, n_lights), dtype=np.bool_)
-    inputs = np.zeros((n_in, G))  # transposed: the network loops over lanes innermost
+    inputs = np.zeros((n_in, G))
     weights = np.zeros((GENOME_LENGTH, G))
     # scratch
     t_lo = np.empty(n_ir)
@@ -586,9 +599,16 @@ def _lanes(  # pragma: no cover - compiled
     cand = np.empty(n_lights)
 
     n_active = 0
-    for lane in range(G):
-        g = _take_next(counter)
-        if g < n:
+    drained = False  # no genome left to take
+    while True:
+        # ---- idle lanes take the next genomes
+        for lane in range(G):
+            if active[lane] or drained:
+                continue
+            g = _take_next(counter)
+            if g >= n:
+                drained = True
+                break
             gid[lane] = g
             active[lane] = True
             n_active += 1
@@ -613,8 +633,9 @@ def _lanes(  # pragma: no cover - compiled
                 traj[g, 0, 0] = x
                 traj[g, 0, 1] = y
                 traj[g, 0, 2] = th
+        if n_active == 0:
+            break
 
-    while n_active > 0:
         # ---- IR: each beam's nearest wall among the cell's near walls
         for lane in range(G):
             if not active[lane]:
@@ -960,7 +981,7 @@ def _lanes(  # pragma: no cover - compiled
                 f2_sum[lane] = f2s
             if not ended:
                 continue
-            # ---- the episode's results; the lane takes the next genome
+            # ---- the episode's results; the lane is free for the next genome
             if record:
                 for k in range(simulated + 1, max_steps + 1):
                     traj[g, k, 0] = x
@@ -973,35 +994,10 @@ def _lanes(  # pragma: no cover - compiled
             out_i[g, 1] = step - (1 if crashed else 0)
             out_i[g, 2] = 1 if crashed else 0
             out_i[g, 3] = simulated
-            g = _take_next(counter)
-            if g < n:
-                gid[lane] = g
-                for i in range(GENOME_LENGTH):
-                    weights[i, lane] = genomes[g, i]
-                x = params[P_X0]
-                y = params[P_Y0]
-                th = params[P_TH0]
-                xs[lane] = x
-                ys[lane] = y
-                ths[lane] = th
-                cs[lane] = math.cos(th)
-                ss[lane] = math.sin(th)
-                steps[lane] = 0
-                reached[lane] = 0
-                next_light[lane] = -1 if is_source else 0
-                f1_sum[lane] = 0.0
-                f2_sum[lane] = 0.0
-                for i in range(n_lights):
-                    lit[lane, i] = is_source or i == 0
-                if record:
-                    traj[g, 0, 0] = x
-                    traj[g, 0, 1] = y
-                    traj[g, 0, 2] = th
-            else:
-                active[lane] = False
-                n_active -= 1
-                for i in range(n_in):
-                    inputs[i, lane] = 0.0
+            active[lane] = False
+            n_active -= 1
+            for i in range(n_in):
+                inputs[i, lane] = 0.0
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
