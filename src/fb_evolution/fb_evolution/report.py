@@ -67,7 +67,6 @@ def figure_best_paths(arena: Arena, pipeline: Pipeline, output: Path) -> Path | 
     fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 4.2 * rows), squeeze=False)
     for ax, task in zip(axes.ravel(), tasks, strict=False):
         draw_arena(ax, arena, task)
-        lines = []
         for group, genome, time in best:
             if group.task != task:
                 continue
@@ -76,7 +75,9 @@ def figure_best_paths(arena: Arena, pipeline: Pipeline, output: Path) -> Path | 
             solved = f"{time:.2f}" if time < 1.0 else "not solved"
             draw_paths(ax, path, colours=[ANCESTRY_COLOURS[group.ancestry]],
                        labels=[f"{group.ancestry}: {solved}"])
-            lines.append(group.ancestry)
+        # Below the panel, so the legend hides no light.
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=3,
+                  frameon=False)
         ax.set_title(f"{task}: best path per ancestry", fontsize=10)
     for ax in axes.ravel()[len(tasks):]:
         ax.axis("off")
