@@ -589,8 +589,8 @@ def _lanes(  # pragma: no cover - compiled
     z_l = np.zeros(G)
     z_r = np.zeros(G)
     lit = np.zeros((G, n_lights), dtype=np.bool_)
-    inputs = np.zeros((n_in, G))
-    weights = np.zeros((GENOME_LENGTH, G))
+    inputs = np.zeros((G, n_in))
+    weights = np.zeros((G, GENOME_LENGTH))
     # scratch
     t_lo = np.empty(n_ir)
     t_hi = np.empty(n_ir)
@@ -613,7 +613,7 @@ def _lanes(  # pragma: no cover - compiled
             active[lane] = True
             n_active += 1
             for i in range(GENOME_LENGTH):
-                weights[i, lane] = genomes[g, i]
+                weights[lane, i] = genomes[g, i]
             x = params[P_X0]
             y = params[P_Y0]
             th = params[P_TH0]
@@ -651,7 +651,7 @@ def _lanes(  # pragma: no cover - compiled
             best = 0.0
             if hi == lo:
                 for k in range(n_ir):
-                    inputs[k, lane] = 0.0
+                    inputs[lane, k] = 0.0
                 ir_max[lane] = 0.0
                 continue
             # per beam: 0 nothing within reach so far, 1 a proven hit in [t_lo, t_hi], 2 unsure
@@ -728,7 +728,7 @@ def _lanes(  # pragma: no cover - compiled
                 if state[k] == 2 or act < 0.0:
                     t = _exact_ray(x, y, th + ir_angles[k], walls, near_items, lo, hi)
                     act = _ir_activation(t, radius, ir_range)
-                inputs[k, lane] = act
+                inputs[lane, k] = act
                 if act > best:
                     best = act
             ir_max[lane] = best
@@ -783,7 +783,7 @@ def _lanes(  # pragma: no cover - compiled
                     seen_d = cand[q]
                     break
             for k in range(n_light):
-                inputs[n_ir + k, lane] = 0.0
+                inputs[lane, n_ir + k] = 0.0
             if seen >= 0:
                 th = ths[lane]
                 act = np.float64(np.float32(1.0 - seen_d / light_range))
@@ -805,7 +805,7 @@ def _lanes(  # pragma: no cover - compiled
                         axy = s * li_ca[k] + c * li_sa[k]
                         dot = ldx * axx + ldy * axy
                         if dot >= threshold + margin:
-                            inputs[n_ir + k, lane] = act
+                            inputs[lane, n_ir + k] = act
                         elif dot > threshold - margin:
                             decided = False
                             break
@@ -813,28 +813,28 @@ def _lanes(  # pragma: no cover - compiled
                     relative = math.atan2(ldy, ldx) - th
                     for k in range(n_light):
                         off = (relative - light_angles[k] + PI) % TWO_PI - PI
-                        inputs[n_ir + k, lane] = act if abs(off) <= half_fov else 0.0
+                        inputs[lane, n_ir + k] = act if abs(off) <= half_fov else 0.0
 
         # ---- network: the reference's sums in its order
         for lane in range(G):
             if not active[lane]:
                 continue
-            v = inputs[0, lane]
-            h0 = v * weights[0, lane]
-            h1 = v * weights[1, lane]
-            h2 = v * weights[2, lane]
+            v = inputs[lane, 0]
+            h0 = v * weights[lane, 0]
+            h1 = v * weights[lane, 1]
+            h2 = v * weights[lane, 2]
             for i in range(1, n_in):
-                v = inputs[i, lane]
-                h0 = h0 + v * weights[3 * i, lane]
-                h1 = h1 + v * weights[3 * i + 1, lane]
-                h2 = h2 + v * weights[3 * i + 2, lane]
-            pl = h0 * weights[48, lane]
-            pl = pl + h1 * weights[50, lane]
-            pl = pl + h2 * weights[52, lane]
-            pr = h0 * weights[49, lane]
-            pr = pr + h1 * weights[51, lane]
-            pr = pr + h2 * weights[53, lane]
-            slope = weights[54, lane]
+                v = inputs[lane, i]
+                h0 = h0 + v * weights[lane, 3 * i]
+                h1 = h1 + v * weights[lane, 3 * i + 1]
+                h2 = h2 + v * weights[lane, 3 * i + 2]
+            pl = h0 * weights[lane, 48]
+            pl = pl + h1 * weights[lane, 50]
+            pl = pl + h2 * weights[lane, 52]
+            pr = h0 * weights[lane, 49]
+            pr = pr + h1 * weights[lane, 51]
+            pr = pr + h2 * weights[lane, 53]
+            slope = weights[lane, 54]
             z_l[lane] = 0.5 * (slope * pl)
             z_r[lane] = 0.5 * (slope * pr)
         for lane in range(G):
@@ -997,7 +997,7 @@ def _lanes(  # pragma: no cover - compiled
             active[lane] = False
             n_active -= 1
             for i in range(n_in):
-                inputs[i, lane] = 0.0
+                inputs[lane, i] = 0.0
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
