@@ -6,6 +6,9 @@ batch of "evolved-like" genomes, random genomes kept only if they survive the wh
 (random genomes mostly crash or stop early, which flatters the speed). Compilation (warm_up) is
 not timed; each figure is the best of a few repeats, wall-clock.
 
+Other processes on the machine slow the wall-clock figures: the load average is printed; run
+with --threads 1 for the speed of one core.
+
 Rover-steps are counted two ways, both printed:
 - nominal: N x max_steps, whatever happens (the headline: comparable between batches and runs);
 - lived: the sum of the episodes' lengths (steps until crash, finish or the end), the steps a
