@@ -107,6 +107,13 @@ if [ ${#changed[@]} -gt 0 ]; then
     tail -n 60 "$ROOT/log/fb-last-build.txt" >&2
     die "colcon build failed (full output: log/fb-last-build.txt)."
   fi
+  if [[ " ${changed[*]} " == *" fb_sim "* ]]; then
+    # Compile the fast engine into numba's cache now, so that no node or test pays for it.
+    say "compiling the fast engine (numba cache)"
+    (set +u; source "$ROOT/install/setup.bash"; set -u
+     python -c "from fb_sim.fast import warm_up; warm_up()") >"$ROOT/log/fb-warm-up.txt" 2>&1 ||
+      { tail -n 30 "$ROOT/log/fb-warm-up.txt" >&2; die "the fast engine does not compile."; }
+  fi
   for pkg in "${changed[@]}"; do echo "${pkg_hash[$pkg]}" > "$STAMPS/$pkg"; done
 fi
 flock -u "$build_lock"

@@ -28,7 +28,7 @@ class RosTestClient:
         self.node.destroy_node()
         rclpy.shutdown()
 
-    def client(self, srv_type: type, name: str, timeout: float = 20.0):
+    def client(self, srv_type: type, name: str, timeout: float = 60.0):
         """A service client, once the service is there (fails after `timeout`)."""
         if name not in self.clients:
             client = self.node.create_client(srv_type, name)

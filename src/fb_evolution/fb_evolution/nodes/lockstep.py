@@ -78,9 +78,13 @@ class LockstepEpisode:
 class LockstepDriver:
     """Drives episodes on a simulator + controller pair (both under `namespace`)."""
 
-    def __init__(self, node: Node, namespace: str = "/", timeout: float = 30.0) -> None:
+    def __init__(self, node: Node, namespace: str = "/", timeout: float = 30.0,
+                 discovery_timeout: float = 60.0) -> None:
+        """`timeout`: wall-clock seconds a node may take to answer within an episode;
+        `discovery_timeout`: seconds the simulator and controller may take to appear."""
         self.node = node
         self.timeout = timeout
+        self.discovery_timeout = discovery_timeout
         prefix = namespace.rstrip("/")
         self.names = {topic: topic if topic.startswith("/") else f"{prefix}/{topic}"
                       for topic in RECORDED_TOPICS}
@@ -136,7 +140,7 @@ class LockstepDriver:
         """Until every recorded topic is matched (messages before that would be lost)."""
         if self.matched:
             return
-        deadline = time.monotonic() + self.timeout
+        deadline = time.monotonic() + self.discovery_timeout
         needed = [n for t, n in self.names.items() if t not in ("cmd_vel",)]
         while any(self.recorder.count_publishers(name) == 0 for name in needed):
             if time.monotonic() > deadline:
