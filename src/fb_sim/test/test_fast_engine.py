@@ -238,6 +238,7 @@ BAD_GENOMES = [
     np.zeros((2, 3, GENOME_LENGTH)),
     np.full((2, GENOME_LENGTH), np.nan),
     np.full((1, GENOME_LENGTH), np.inf),
+    np.full((1, GENOME_LENGTH), 1e7),
     [["a"] * GENOME_LENGTH],
 ]
 
