@@ -61,7 +61,7 @@ from numba.extending import intrinsic
 
 from fb_controller.genome import GENOME_LENGTH, validate_genomes
 from fb_controller.rover import RoverSpec, default_rover_path, load_rover
-from fb_sim.arena import Arena, Task
+from fb_sim.arena import Arena, Task, parse_arena
 from fb_sim.engine import EpisodeResults
 
 TWO_PI = 2.0 * math.pi
@@ -1176,6 +1176,9 @@ def _run(
     rover: RoverSpec | None,
     exact_only: bool,
 ) -> tuple[EpisodeResults, np.ndarray]:
+    """evaluate_genomes_fast's work, plus the steps each episode computed (an episode at rest
+    repeats its last step without computing it) as (N,) int. exact_only: no IR or cone
+    shortcut, every beam and cone the reference's way (for tests)."""
     array = np.ascontiguousarray(validate_genomes(genomes, GENOME_LENGTH))
     if isinstance(task, str):
         task = arena.task(task)
@@ -1244,10 +1247,8 @@ def evaluate_genomes_fast(
 
 def warm_up() -> float:
     """Compile the kernels (or load them from numba's cache) with a tiny arena; seconds taken."""
-    from fb_sim.arena import parse_arena
-
     start = time.perf_counter()
-    rover = load_rover()
+    rover = _default_rover()
     box = [[0.0, 0.0, 0.5, 0.0], [0.5, 0.0, 0.5, 0.5], [0.5, 0.5, 0.0, 0.5], [0.0, 0.5, 0.0, 0.0]]
     arena = parse_arena(
         {
