@@ -46,6 +46,12 @@ def main() -> int:
     docs.mkdir(parents=True, exist_ok=True)
     for name in SMALL_FILES:
         shutil.copy2(run_dir / name, docs / name)
+    # The published files speak of the repository, not of the machine they were made on.
+    root = str(Path(__file__).resolve().parents[1])
+    for path in [docs / n for n in SMALL_FILES] + [docs / "acceptance.txt",
+                                                   docs / "acceptance.json"]:
+        if path.exists():
+            path.write_text(path.read_text().replace(root, "."))
     (docs / "figures").mkdir(exist_ok=True)
     for png in (run_dir / "figures").glob("*.png"):
         shutil.copy2(png, docs / "figures" / png.name)
