@@ -45,6 +45,10 @@ OBJECTIVES = {
 MAXIMISED = {"f1_obstacle_avoidance": True, "f2_light_reaching": True, "target_time": False}
 
 
+class StopRequested(Exception):
+    """The run was asked to stop (a signal); every finished generation is on disk."""
+
+
 class Evaluator(Protocol):
     """Evaluates a batch of genomes (N, 55) on a task: one full episode each."""
 
@@ -228,12 +232,15 @@ class Pipeline:
         evaluator: Evaluator,
         on_generation: Callable[[GenerationReport], None] | None = None,
         on_group_start: Callable[[Group, int], None] | None = None,
+        should_stop: Callable[[], bool] | None = None,
     ) -> None:
+        """`should_stop` is asked after every checkpoint; True raises StopRequested there."""
         self.config = config
         self.files = RunDirectory(run_dir)
         self.evaluator = evaluator
         self.on_generation = on_generation or (lambda report: None)
         self.on_group_start = on_group_start or (lambda group, done: None)
+        self.should_stop = should_stop or (lambda: False)
         self.groups = plan(config)
 
     def nsga2_config(self, group: Group) -> NSGA2Config:
@@ -286,6 +293,9 @@ class Pipeline:
             }
             atomic_write_npz(checkpoint, **_states_to_npz(states, history))
             self.on_generation(report)
+            if self.should_stop():
+                raise StopRequested(f"stopped in {group.name} after generation "
+                                    f"{states[0].generation}")
         timing = {"seconds": time.perf_counter() - started,
                   "generations_timed": group.generations - first_generation}
         self.finish_group(group, states, history, timing)

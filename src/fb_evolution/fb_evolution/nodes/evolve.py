@@ -17,6 +17,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -36,6 +37,7 @@ from fb_evolution.pipeline import (
     GenerationReport,
     Group,
     Pipeline,
+    StopRequested,
     load_config_arena,
     write_config,
 )
@@ -47,12 +49,30 @@ from fb_sim.arena import Arena
 from fb_sim.engine import EpisodeResults
 
 
-class Interrupted(Exception):
-    """SIGINT or SIGTERM arrived: stop cleanly, keep every file written so far."""
+class StopSignals:
+    """SIGINT and SIGTERM ask the run to stop at the next safe point (after a checkpoint,
+    between bags, while waiting for a worker); a second signal stops at once. A flag, not an
+    exception raised from the handler: such an exception can land in a __del__ and be lost."""
 
-    def __init__(self, signum: int) -> None:
-        super().__init__(signal.Signals(signum).name)
+    def __init__(self) -> None:
+        self.signum: int | None = None
+
+    def __call__(self, signum: int, frame: object) -> None:
+        if self.signum is not None:
+            raise KeyboardInterrupt
         self.signum = signum
+
+    def requested(self) -> bool:
+        return self.signum is not None
+
+    def check(self) -> None:
+        """Raise StopRequested if a signal arrived."""
+        if self.signum is not None:
+            raise StopRequested(signal.Signals(self.signum).name)
+
+    def install(self) -> None:
+        signal.signal(signal.SIGTERM, self)
+        signal.signal(signal.SIGINT, self)
 
 
 class WorkerError(RuntimeError):
@@ -67,9 +87,11 @@ class ServiceEvaluator:
     on the batch it is in, so results do not depend on K or on failures.
     """
 
-    def __init__(self, node: Node, namespaces: list[str], timeout: float) -> None:
+    def __init__(self, node: Node, namespaces: list[str], timeout: float,
+                 should_stop: Callable[[], bool] = lambda: False) -> None:
         self.node = node
         self.timeout = timeout
+        self.should_stop = should_stop
         self.clients = {ns: node.create_client(EvaluateBatch,
                                                f"{ns.rstrip('/')}/evaluate_batch")
                         for ns in namespaces}
@@ -79,6 +101,8 @@ class ServiceEvaluator:
         deadline = time.monotonic() + timeout
         for ns, client in self.clients.items():
             while not client.wait_for_service(timeout_sec=0.1):
+                if self.should_stop():
+                    raise StopRequested("stopped while waiting for the workers")
                 if time.monotonic() > deadline:
                     raise WorkerError(f"simulator worker {ns!r} has no evaluate_batch service "
                                       f"after {timeout} s")
@@ -104,6 +128,8 @@ class ServiceEvaluator:
             while (any(not f.done() for _, f in calls.values())
                    and time.monotonic() < deadline):
                 rclpy.spin_once(self.node, timeout_sec=0.05)
+                if self.should_stop():
+                    raise StopRequested("stopped while a batch was being evaluated")
                 for ns, future in calls.values():  # a worker that vanished will never answer
                     if not future.done() and not self.clients[ns].service_is_ready():
                         self.dead.add(ns)
@@ -230,10 +256,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _raise_interrupted(signum: int, frame: object) -> None:
-    raise Interrupted(signum)
-
-
 def _git_commit() -> str:
     try:
         here = Path(__file__).resolve().parent
@@ -246,7 +268,8 @@ def _git_commit() -> str:
 class Session:
     """The processes and the ROS node of one evolve invocation."""
 
-    def __init__(self, args: argparse.Namespace, run_dir: Path, arena_file: str | None) -> None:
+    def __init__(self, args: argparse.Namespace, run_dir: Path, arena_file: str | None,
+                 stop: StopSignals) -> None:
         self.children: list[ChildProcess] = []
         self.claim: DomainClaim | None = None
         logs = run_dir / "logs"
@@ -274,7 +297,8 @@ class Session:
             pass_fds=inherit))
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node("evolve")
-        self.evaluator = ServiceEvaluator(self.node, namespaces, args.worker_timeout)
+        self.evaluator = ServiceEvaluator(self.node, namespaces, args.worker_timeout,
+                                          stop.requested)
         self.evaluator.wait_for_workers(60.0)
 
     def close(self) -> None:
@@ -287,18 +311,21 @@ class Session:
             self.claim.release()
 
 
-def record_best_paths(session: Session, pipeline: Pipeline, quiet: bool) -> None:
+def record_best_paths(session: Session, pipeline: Pipeline, quiet: bool,
+                      stop: StopSignals) -> None:
     """Drive each best genome through the graph in lockstep and write its MCAP bag."""
     arena = load_config_arena(pipeline.config)
     driver = LockstepDriver(session.node, session.lockstep_namespace)
     try:
-        _record(driver, pipeline, arena, quiet)
+        _record(driver, pipeline, arena, quiet, stop)
     finally:
         driver.destroy()
 
 
-def _record(driver: LockstepDriver, pipeline: Pipeline, arena: Arena, quiet: bool) -> None:
+def _record(driver: LockstepDriver, pipeline: Pipeline, arena: Arena, quiet: bool,
+            stop: StopSignals) -> None:
     for group, genome, target_time in pipeline.best_genomes():
+        stop.check()
         files = pipeline.files
         bag = files.bag(group.task, group.ancestry)
         write_genome_file(files.best_genome(group.task, group.ancestry), genome,
@@ -355,31 +382,34 @@ def main(argv: list[str] | None = None) -> int:
         print(f"evolve: error: {error}", file=sys.stderr)
         return 2
 
-    signal.signal(signal.SIGTERM, _raise_interrupted)
-    signal.signal(signal.SIGINT, _raise_interrupted)
+    stop = StopSignals()
+    stop.install()
     session = None
     progress = None
     try:
-        session = Session(args, run_dir, config.arena_file)
+        session = Session(args, run_dir, config.arena_file, stop)
+        stop.check()
         progress = Progress(session.node, args.quiet)
         pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
-                            progress.start)
+                            progress.start, stop.requested)
         print(f"evolve: run directory {run_dir}", file=sys.stderr)
         pipeline.run()
         progress.close()
         if config.record_best_paths and not args.no_record:
-            record_best_paths(session, pipeline, args.quiet)
+            record_best_paths(session, pipeline, args.quiet, stop)
+        stop.check()
         from fb_evolution.report import write_report
 
         write_report(run_dir)
         print(f"evolve: done; Table 2 in {run_dir / 'table2.md'}", file=sys.stderr)
         return 0
-    except Interrupted as stop:
+    except (StopRequested, KeyboardInterrupt):
         if progress is not None:
             progress.close()
-        print(f"\nevolve: {stop} received; every finished generation is saved.\n"
-              f"evolve: resume with: evolve --resume {run_dir}", file=sys.stderr)
-        return 128 + stop.signum
+        signum = stop.signum or signal.SIGINT
+        print(f"\nevolve: {signal.Signals(signum).name} received; every finished generation "
+              f"is saved.\nevolve: resume with: evolve --resume {run_dir}", file=sys.stderr)
+        return 128 + signum
     except (WorkerError, LockstepError) as error:
         print(f"evolve: error: {error}\nevolve: resume with: evolve --resume {run_dir}",
               file=sys.stderr)
