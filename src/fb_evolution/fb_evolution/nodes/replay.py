@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 
 import rclpy
 from rclpy.duration import Duration
@@ -110,8 +111,10 @@ class ReplayNode(Node):
             time.sleep(0.02)
         return True
 
-    def play(self, messages: Iterable[RecordedMessage], rate: float) -> None:
-        """Publish in order, message i at (log time i - log time 0) / rate after the start."""
+    def play(self, messages: Iterable[RecordedMessage], rate: float,
+             stopped: Callable[[], bool] = lambda: False) -> bool:
+        """Publish in order, message i at (log time i - log time 0) / rate after the start;
+        False if `stopped()` became true first (checked between messages and while waiting)."""
         start, first = time.monotonic(), None
         for message in messages:
             publisher = self.publishers_by_topic.get(message.topic)
@@ -119,11 +122,14 @@ class ReplayNode(Node):
                 continue
             if rate > 0:
                 first = message.log_time_ns if first is None else first
-                delay = start + (message.log_time_ns - first) * 1e-9 / rate - time.monotonic()
-                if delay > 0:
-                    time.sleep(delay)
+                due = start + (message.log_time_ns - first) * 1e-9 / rate
+                while (delay := due - time.monotonic()) > 0 and not stopped():
+                    time.sleep(min(delay, 0.05))
+            if stopped():
+                return False
             publisher.publish(message.data)
             self.played += 1
+        return True
 
     def wait_for_acks(self, timeout: float = ACK_TIMEOUT) -> None:
         deadline = time.monotonic() + timeout
@@ -154,7 +160,11 @@ def main(args: Sequence[str] | None = None) -> None:
     if options.no_play:
         return
 
-    # Ctrl-C is ours to handle: stop between messages, report, shut down cleanly.
+    # Ctrl-C and SIGTERM are ours to handle: a flag, checked between messages and while waiting
+    # (an exception raised from the handler could surface anywhere, even during shutdown).
+    signals: list[int] = []
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda number, frame: signals.append(number))
     rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     node = None
     try:
@@ -165,7 +175,9 @@ def main(args: Sequence[str] | None = None) -> None:
         pace = f"at rate {options.rate:g}" if options.rate > 0 else "as fast as possible"
         node.get_logger().info(f"playing {options.bag}: {len(node.publishers_by_topic)} topics, "
                                f"{pace}")
-        node.play(iter_bag_records(options.bag, node.publishers_by_topic), options.rate)
+        if not node.play(iter_bag_records(options.bag, node.publishers_by_topic), options.rate,
+                         lambda: bool(signals)):
+            raise KeyboardInterrupt
         node.wait_for_acks()
         print(f"replay: played {node.played} messages", flush=True)
     except (KeyboardInterrupt, ExternalShutdownException):
