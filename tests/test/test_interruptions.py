@@ -48,6 +48,9 @@ def loadable(run_dir, killed=False):
         import json
         json.loads(path.read_text())
     for bag in (run_dir / "bags").glob("*") if (run_dir / "bags").exists() else []:
+        if bag.name.startswith("."):  # a bag being written (staged under a hidden name)
+            assert killed, f"{bag} left behind"
+            continue
         assert read_bag_poses(bag).shape[1] == 3, bag
     if not killed:
         assert not [p for p in run_dir.rglob("*") if p.name.startswith(".") and
@@ -127,6 +130,8 @@ def test_sigkill_at_a_random_moment_loses_only_the_generation_in_progress(tmp_pa
     code, err = finish(evolve("--resume", str(run_dir)))
     assert code == 0, err
     assert_same_result(uninterrupted, run_dir)
+    assert sorted(p.name for p in (run_dir / "bags").iterdir()) == sorted(
+        p.name for p in (uninterrupted / "bags").iterdir()), "stale partial bags"
 
 
 def surviving_genome():

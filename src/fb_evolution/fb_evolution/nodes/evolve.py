@@ -13,6 +13,7 @@ import argparse
 import itertools
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -315,6 +316,10 @@ def record_best_paths(session: Session, pipeline: Pipeline, quiet: bool,
                       stop: StopSignals) -> None:
     """Drive each best genome through the graph in lockstep and write its MCAP bag."""
     arena = load_config_arena(pipeline.config)
+    bags = pipeline.files.root / "bags"
+    if bags.exists():  # bags being written when an earlier evolve was killed
+        for stale in bags.glob(".*.partial"):
+            shutil.rmtree(stale, ignore_errors=True)
     driver = LockstepDriver(session.node, session.lockstep_namespace)
     try:
         _record(driver, pipeline, arena, quiet, stop)
