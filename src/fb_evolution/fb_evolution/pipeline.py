@@ -21,7 +21,7 @@ import os
 import tempfile
 import time
 import zlib
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
@@ -402,7 +402,3 @@ def write_config(config: ExperimentConfig, run_dir: Path, provenance: dict[str, 
 def load_config_arena(config: ExperimentConfig) -> Arena:
     """The arena the config names (the shipped one if none)."""
     return load_arena(config.arena_file) if config.arena_file else load_arena()
-
-
-def group_names(groups: Iterable[Group]) -> list[str]:
-    return [g.name for g in groups]

@@ -68,11 +68,6 @@ class ChildProcess:
             self._log.close()
         return self.popen.returncode
 
-    def kill(self) -> None:
-        """SIGKILL now (a worker dying, in failure tests)."""
-        if self.alive():
-            self.popen.kill()
-            self.popen.wait(10.0)
 
 
 def python_module(module: str, *args: str) -> list[str]:

@@ -6,6 +6,7 @@ every rejected file raises one ConfigError naming the file, the field and what i
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import math
 from dataclasses import dataclass, field
@@ -128,14 +129,8 @@ def load_arena(path: str | Path | None = None, rover: RoverSpec | None = None) -
     data = load_yaml(path)
     arena = parse_arena(data, str(path), rover)
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
-    return Arena(
-        name=arena.name,
-        walls=arena.walls,
-        start=arena.start,
-        step_duration=arena.step_duration,
-        max_steps=arena.max_steps,
-        light_reward=arena.light_reward,
-        tasks=arena.tasks,
+    return dataclasses.replace(
+        arena,
         source_file=str(path),
         sha256=digest,
     )

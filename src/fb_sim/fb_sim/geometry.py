@@ -25,6 +25,20 @@ def _split(segments: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np
     return s[..., 0], s[..., 1], s[..., 2] - s[..., 0], s[..., 3] - s[..., 1]
 
 
+def _line_parameters(
+    origins: np.ndarray, dx: np.ndarray, dy: np.ndarray, segments: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Where o + t d meets p + u e: origins (..., 2), d = (dx, dy) (..., 1), segments (W, 4)
+    -> (t, u, parallel), each (..., W); t and u are meaningless where parallel."""
+    px, py, ex, ey = _split(segments)
+    wx = px - np.asarray(origins)[..., 0, np.newaxis]
+    wy = py - np.asarray(origins)[..., 1, np.newaxis]
+    denom = _cross(dx, dy, ex, ey)
+    parallel = denom == 0.0
+    safe = np.where(parallel, 1.0, denom)
+    return _cross(wx, wy, ex, ey) / safe, _cross(wx, wy, dx, dy) / safe, parallel
+
+
 def ray_segment_distances(
     origins: np.ndarray, directions: np.ndarray, segments: np.ndarray
 ) -> np.ndarray:
@@ -34,18 +48,9 @@ def ray_segment_distances(
 
     A hit is o + t d = p + u e with t >= 0 and 0 <= u <= 1 (segment ends included).
     """
-    px, py, ex, ey = _split(segments)
-    ox = np.asarray(origins)[..., 0, np.newaxis]
-    oy = np.asarray(origins)[..., 1, np.newaxis]
     dx = np.asarray(directions)[..., 0, np.newaxis]
     dy = np.asarray(directions)[..., 1, np.newaxis]
-    wx = px - ox
-    wy = py - oy
-    denom = _cross(dx, dy, ex, ey)
-    parallel = denom == 0.0
-    safe = np.where(parallel, 1.0, denom)
-    t = _cross(wx, wy, ex, ey) / safe
-    u = _cross(wx, wy, dx, dy) / safe
+    t, u, parallel = _line_parameters(origins, dx, dy, segments)
     hit = ~parallel & (t >= 0.0) & (u >= 0.0) & (u <= 1.0)
     return np.where(hit, t, np.inf)
 
@@ -64,18 +69,9 @@ def point_segment_distances(points: np.ndarray, segments: np.ndarray) -> np.ndar
 def segments_cross(starts: np.ndarray, ends: np.ndarray, segments: np.ndarray) -> np.ndarray:
     """Whether the segment start->end meets each wall segment (touching counts):
     starts (..., 2), ends (..., 2), segments (W, 4) -> bool (..., W). Parallel pairs never meet."""
-    px, py, ex, ey = _split(segments)
-    ox = np.asarray(starts)[..., 0, np.newaxis]
-    oy = np.asarray(starts)[..., 1, np.newaxis]
-    dx = np.asarray(ends)[..., 0, np.newaxis] - ox
-    dy = np.asarray(ends)[..., 1, np.newaxis] - oy
-    wx = px - ox
-    wy = py - oy
-    denom = _cross(dx, dy, ex, ey)
-    parallel = denom == 0.0
-    safe = np.where(parallel, 1.0, denom)
-    t = _cross(wx, wy, ex, ey) / safe
-    u = _cross(wx, wy, dx, dy) / safe
+    dx = np.asarray(ends)[..., 0, np.newaxis] - np.asarray(starts)[..., 0, np.newaxis]
+    dy = np.asarray(ends)[..., 1, np.newaxis] - np.asarray(starts)[..., 1, np.newaxis]
+    t, u, parallel = _line_parameters(starts, dx, dy, segments)
     return ~parallel & (t >= 0.0) & (t <= 1.0) & (u >= 0.0) & (u <= 1.0)
 
 

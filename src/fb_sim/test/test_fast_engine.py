@@ -6,6 +6,7 @@ import math
 import numba
 import numpy as np
 import pytest
+from sim_fixtures import box
 
 from fb_controller.genome import GENOME_LENGTH, GenomeError, random_genomes
 from fb_controller.rover import load_rover
@@ -46,14 +47,6 @@ def assert_matches_reference(arena, task, genome, fast_result, row):
     assert ref.crashed == fast_result.crashed[row]
     return ref
 
-
-def box(xmin, ymin, xmax, ymax):
-    return [
-        [xmin, ymin, xmax, ymin],
-        [xmax, ymin, xmax, ymax],
-        [xmax, ymax, xmin, ymax],
-        [xmin, ymax, xmin, ymin],
-    ]
 
 
 def hand_made(walls, tasks, start, max_steps=200):
