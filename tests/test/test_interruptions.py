@@ -57,6 +57,13 @@ def loadable(run_dir, killed=False):
                     p.name.endswith(".tmp")], "temporary files left"
 
 
+def started_evolving(run_dir):
+    """A generation has been saved: a checkpoint (transient: a group's is removed when the group
+    finishes) or a finished group's population."""
+    return any((run_dir / sub).glob("*.npz") for sub in ("checkpoints", "populations")
+               if (run_dir / sub).exists())
+
+
 def holders(directory):
     """Processes that hold a file of `directory` open (the nodes write their logs there)."""
     found = set()
@@ -87,13 +94,12 @@ def assert_same_result(expected_dir, got_dir):
 def test_sigterm_in_the_source_stage_then_resume(tmp_path, uninterrupted):
     run_dir = tmp_path / "run"
     process = evolve("--output", str(run_dir), *SMALL)
-    wait_for(lambda: (run_dir / "checkpoints" / "source-ESO.npz").exists(), 120,
-             "the first checkpoint")
+    wait_for(lambda: started_evolving(run_dir), 120, "the first saved generation")
     process.send_signal(signal.SIGTERM)
     code, err = finish(process)
     assert code == 143 and "SIGTERM" in err and f"evolve --resume {run_dir}" in err, err
     loadable(run_dir)
-    assert not (run_dir / "populations" / "target-T1-EMO.npz").exists()
+    assert not (run_dir / "table2.csv").exists(), "the run went on to the end"
     code, err = finish(evolve("--resume", str(run_dir)))
     assert code == 0, err
     assert_same_result(uninterrupted, run_dir)
@@ -187,8 +193,7 @@ def test_a_worker_that_stops_answering_ends_evolve_with_a_clear_error(tmp_path):
     process = evolve("--output", str(run_dir), "--external-workers", "/stalled",
                      "--worker-timeout", "2", *SMALL)
     try:
-        wait_for(lambda: (run_dir / "checkpoints" / "source-ESO.npz").exists(), 120,
-                 "the first checkpoint")
+        wait_for(lambda: started_evolving(run_dir), 120, "the first saved generation")
         os.kill(worker.pid, signal.SIGSTOP)
         code, err = finish(process, timeout=120)
         assert code == 1, err
