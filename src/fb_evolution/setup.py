@@ -25,5 +25,6 @@ setup(
         "evolve = fb_evolution.nodes.evolve:main",
         "replay = fb_evolution.nodes.replay:main",
         "report = fb_evolution.report:main",
+        "study = fb_evolution.nodes.study:main",
     ]},
 )

@@ -30,6 +30,7 @@ from scipy import stats as scipy_stats
 __all__ = [
     "SPREAD_ROWS",
     "TABLE2_ROWS",
+    "Correlation",
     "RankTest",
     "RunFigures",
     "TaskSummary",
@@ -39,6 +40,7 @@ __all__ = [
     "rank_test_rows",
     "read_table2_csv",
     "run_figures",
+    "spearman",
     "summarise_task",
     "table2_rows",
     "wilcoxon_signed_rank",
@@ -361,6 +363,33 @@ def rank_test_rows(
                     "effect_size": test.effect_size, "n_a": test.n_a, "n_b": test.n_b,
                 })
     return rows
+
+
+@dataclass(frozen=True)
+class Correlation:
+    """A rank correlation: rho in [-1, 1] (None when a sample is constant: undefined), its
+    two-sided p-value (None likewise) and the number of pairs."""
+
+    method: str
+    rho: float | None
+    p_value: float | None
+    n: int
+
+
+def spearman(x: ArrayLike, y: ArrayLike) -> Correlation:
+    """Spearman's rank correlation of paired values x, y (n,), n >= 3: the Pearson correlation of
+    their average ranks, as ``scipy.stats.spearmanr`` gives it (p from the t distribution with
+    n - 2 degrees of freedom). A constant sample has no ranks to correlate: rho and p are None."""
+    a = _sample(x, "x")
+    b = _sample(y, "y")
+    if a.shape != b.shape:
+        raise ValueError(f"paired samples need equal lengths, got {a.size} and {b.size}")
+    if a.size < 3:
+        raise ValueError(f"a rank correlation needs at least 3 pairs, got {a.size}")
+    if np.all(a == a[0]) or np.all(b == b[0]):
+        return Correlation("spearman", None, None, a.size)
+    result = scipy_stats.spearmanr(a, b)
+    return Correlation("spearman", float(result.statistic), float(result.pvalue), a.size)
 
 
 def hypervolume_2d(F: ArrayLike, ref: ArrayLike) -> float:

@@ -1,0 +1,17 @@
+# The study over generated trails (fb_evolution.study): FB with the paper's numbers on N trails.
+# Override with `study --config FILE` (a partial file of this layout) or `study --set key=value`.
+seed: 2015                 # master seed of the evolution (every run's generator derives from it)
+arena_file: null           # the base maze (null: the arena shipped with fb_sim)
+family:                    # the trails: fb_sim.families (see the fb_sim README)
+  file: null               # an existing family file; null: generate one with the settings below
+  trails: 30               # N
+  seed: 1                  # the generator's seed
+  settings: {}             # overrides of fb_sim/config/family_generator.yaml, e.g. {genomes: 5000}
+  source: arena            # arena: the base arena's source task; generated: a new light layout
+  source_lights: null      # with source: generated, exactly this many lights (null: until covered)
+experiment:
+  preset: paper            # the evolve preset every trail is evolved with
+  overrides:               # merged over the preset (evolve --config layout); tasks are the trails
+    record: {best_paths: false}
+relatedness:
+  radius: 0.075            # m: a route point within this of a path (or source route) is covered

@@ -1,0 +1,202 @@
+"""`study`: Family Bootstrapping over N generated trails, from one command.
+
+Generates the task family (or takes a family file), evolves the source stage once and every
+trail from EMO, ESO and random starts through the simulator nodes (the same session as evolve:
+a private ROS domain, K workers, evaluate_batch), then writes the per-trail tables, the study
+summary (paired tests across trails, relatedness vs convergence, automatic ancestor choice) and
+the figures. `--resume STUDY_DIR` continues an interrupted study to the same result.
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+from datetime import UTC, datetime
+from pathlib import Path
+
+import rclpy
+
+from fb_evolution.experiment import ConfigError, load_run_config
+from fb_evolution.nodes.evolve import (
+    Progress,
+    Session,
+    StopSignals,
+    WorkerError,
+    _git_commit,
+)
+from fb_evolution.pipeline import Pipeline, StopRequested, load_config_arena, write_config
+from fb_evolution.study import (
+    STUDY_PRESETS,
+    StudyDirectory,
+    experiment_config,
+    load_study,
+    load_study_dir,
+    prepare_family,
+    write_study_config,
+)
+from fb_sim.arena import load_arena
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="study",
+        description="Family Bootstrapping across many generated trails: generate a task family "
+                    "that passes the acceptance test, evolve every trail from EMO, ESO and "
+                    "random starts, and report the paired tests across trails, relatedness vs "
+                    "convergence and the automatic choice of ancestors.",
+        epilog="Examples:\n"
+               "  study                                   N = 30 trails, the paper's numbers\n"
+               "  study --preset study-quick              4 small trails, a few minutes\n"
+               "  study --trails 10 --family-seed 3 --output runs/study10\n"
+               "  study --family my-family.yaml           trails from an existing family file\n"
+               "  study --resume runs/study10             continue an interrupted study\n"
+               "Results: STUDY_DIR/summary.md, summary.json, trails/*.md, relatedness.csv, "
+               "figures/ (fb_evolution README: 'The study').",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--preset", choices=STUDY_PRESETS, default="study",
+                        help="the study's numbers (default: study, N = 30 on the paper preset)")
+    parser.add_argument("--config", type=Path, metavar="FILE",
+                        help="a YAML file overriding any part of the study preset")
+    parser.add_argument("--set", dest="assignments", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="override one value, e.g. --set family.trails=10 or "
+                             "--set experiment.overrides.target.runs=5 (repeatable)")
+    parser.add_argument("--seed", type=int, help="master seed of the evolution")
+    parser.add_argument("--trails", type=int, metavar="N", help="trails to generate")
+    parser.add_argument("--family-seed", type=int, metavar="S", help="the generator's seed")
+    parser.add_argument("--family", type=Path, metavar="FILE",
+                        help="use the trails of this family file instead of generating them")
+    parser.add_argument("--output", type=Path, metavar="STUDY_DIR",
+                        help="study directory (default: runs/study-seed<seed>-<time>)")
+    parser.add_argument("--resume", type=Path, metavar="STUDY_DIR",
+                        help="continue the study in STUDY_DIR with its recorded config")
+    parser.add_argument("--analyse", type=Path, metavar="STUDY_DIR",
+                        help="only (re)write the summary, tables and figures of a study")
+    parser.add_argument("--workers", type=int, default=1, metavar="K",
+                        help="simulator worker processes to start (default 1)")
+    parser.add_argument("--external-workers", metavar="NS[,NS...]",
+                        help="use simulator nodes already running under these namespaces")
+    parser.add_argument("--worker-timeout", type=float, default=120.0, metavar="S",
+                        help="seconds a worker may take for one batch (default 120)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bars")
+    return parser
+
+
+def _say(text: str) -> None:
+    print(f"study: {text}", file=sys.stderr, flush=True)
+
+
+def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
+    """Validate the command line and create (or reopen) the study directory."""
+    if args.resume:
+        if args.config or args.assignments or args.seed is not None or args.output or \
+                args.trails is not None or args.family_seed is not None or args.family:
+            raise ConfigError("command line", "--resume",
+                              "takes the study's recorded config: do not combine it with "
+                              "other settings")
+        load_study_dir(args.resume)
+        return args.resume
+    assignments = list(args.assignments)
+    if args.trails is not None:
+        assignments.append(f"family.trails={args.trails}")
+    if args.family_seed is not None:
+        assignments.append(f"family.seed={args.family_seed}")
+    if args.family is not None:
+        if not args.family.exists():
+            raise ConfigError(str(args.family), "--family", "no such file")
+        assignments.append(f"family.file={args.family.resolve()}")
+    study = load_study(args.preset, args.config, assignments, args.seed)
+    if study.arena_file is not None:
+        load_arena(study.arena_file)
+    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
+    root = args.output or Path("runs") / f"{args.preset}-seed{study.seed}-{stamp}"
+    if root.exists() and any(root.iterdir()):
+        raise ConfigError(str(root), "--output",
+                          "exists and is not empty: choose another or --resume it")
+    root.mkdir(parents=True, exist_ok=True)
+    write_study_config(study, StudyDirectory(root), {
+        "command": ["study", *raw], "preset": args.preset, "commit": _git_commit(),
+        "started": datetime.now(UTC).isoformat()})
+    return root
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of `ros2 run fb_evolution study`."""
+    raw = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser().parse_args(rclpy.utilities.remove_ros_args(raw))
+    if args.analyse:
+        from fb_evolution.study_report import analyse_study
+
+        try:
+            load_study_dir(args.analyse)
+            summary = analyse_study(args.analyse)
+        except (ConfigError, ValueError) as error:
+            print(f"study: error: {error}", file=sys.stderr)
+            return 2
+        _say(f"{summary['trails']} trails analysed; summary in {args.analyse / 'summary.md'}")
+        return 0
+    try:
+        root = _setup(args, raw)
+        study = load_study_dir(root)
+    except (ConfigError, ValueError) as error:
+        print(f"study: error: {error}", file=sys.stderr)
+        return 2
+    files = StudyDirectory(root)
+    stop = StopSignals()
+    stop.install()
+    session = progress = None
+    try:
+        if not files.family.exists():
+            _say(f"generating {study.family.trails} trails (generator seed "
+                 f"{study.family.seed})")
+        family = prepare_family(study, files, progress=None if args.quiet else _say)
+        stop.check()
+        arena = load_arena(family)
+        run_dir = files.experiment
+        if (run_dir / "config.yaml").exists():
+            config = load_run_config(run_dir / "config.yaml")
+        else:
+            config = experiment_config(study, family, arena.target_task_names)
+            run_dir.mkdir(parents=True, exist_ok=True)
+            write_config(config, run_dir, {"command": ["study", *raw], "study": str(root),
+                                           "commit": _git_commit(),
+                                           "started": datetime.now(UTC).isoformat()})
+        load_config_arena(config)
+        _say(f"{len(config.target.tasks)} trails x {len(config.target.ancestries)} starts; "
+             f"study directory {root}")
+        session = Session(args, run_dir, config.arena_file, stop)
+        stop.check()
+        progress = Progress(session.node, args.quiet)
+        pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
+                            progress.start, stop.requested)
+        pipeline.run()
+        progress.close()
+        from fb_evolution.study_report import analyse_study
+
+        analyse_study(root)
+        _say(f"done; summary in {files.summary_md}")
+        return 0
+    except (StopRequested, KeyboardInterrupt):
+        if progress is not None:
+            progress.close()
+        signum = stop.signum or signal.SIGINT
+        _say(f"{signal.Signals(signum).name} received; every finished generation is saved.")
+        _say(f"resume with: study --resume {root}")
+        return 128 + signum
+    except (ConfigError, ValueError, RuntimeError, WorkerError) as error:
+        print(f"study: error: {error}\nstudy: resume with: study --resume {root}",
+              file=sys.stderr)
+        return 1
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        if session is not None:
+            session.close()
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

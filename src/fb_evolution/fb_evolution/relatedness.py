@@ -1,0 +1,173 @@
+"""How related a target trail is to the source task and to a set of family ancestors.
+
+Two kinds of measure per trail (DESIGN.md: a seeded run succeeds when some ancestors already reach
+3 of the 4 lights at generation 0, so "related" should mean "the ancestors' behaviour already
+covers the trail"):
+
+structural (the maze and the lights only, no genomes):
+  light_to_source_m   mean over the trail's 4 lights of the free-space distance to the nearest
+                      source light, m;
+  route_overlap       share of the trail's shortest route (start -> light 1 -> ... -> light 4)
+                      within `radius` of the source task's routes (the union of the shortest free
+                      paths from the start to every source light);
+  route_length_m      the trail's shortest route, m.
+behavioural (one ancestor set, generation 0):
+  at_least_k          share of the set reaching >= k of the trail's lights, k = 1..4;
+  path_overlap        mean over the set of the share of the trail's route within `radius` of the
+                      ancestor's own path on the source task.
+
+Distances are along free space (fb_sim.acceptance.FreeSpace: where the body fits), the same grid
+the acceptance test uses. Pure library: evaluation is the fast engine, in-process.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from fb_controller.rover import load_rover
+from fb_sim.acceptance import FreeSpace, trail_route
+from fb_sim.arena import TRAIL_LENGTH, Arena
+from fb_sim.fast import evaluate_genomes_fast
+
+DEFAULT_RADIUS = 0.075
+"""m: a point of a route counts as covered within this distance (half a 15 cm corridor)."""
+
+STRUCTURAL = ("light_to_source_m", "route_overlap", "route_length_m")
+BEHAVIOURAL = ("at_least_1", "at_least_2", "at_least_3", "at_least_4", "path_overlap")
+
+
+def route_points(space: FreeSpace, arena: Arena, task: str) -> np.ndarray:
+    """The trail's shortest free route as points (R, 2), m; ValueError if a light is unreachable."""
+    route = trail_route(space, arena, task)
+    if route.unreachable:
+        lights = ", ".join(str(i + 1) for i in route.unreachable)
+        raise ValueError(f"{task}: light(s) {lights} cannot be reached, the trail has no route")
+    return space.points[list(route.nodes)]
+
+
+def source_route_points(space: FreeSpace, source_lights: np.ndarray) -> np.ndarray:
+    """The union of the shortest free paths from the start to every reachable source light,
+    (S, 2) m (each light entered at its nearest node within the body radius)."""
+    dist, pred = space.distances([space.start_node])
+    nodes: set[int] = {space.start_node}
+    for light in np.asarray(source_lights, dtype=np.float64).reshape(-1, 2):
+        near = space.nodes_within(light, space.radius)
+        near = near[np.isfinite(dist[near])]
+        if near.size:
+            nodes.update(space.path(pred, int(near[np.argmin(dist[near])])))
+    return space.points[sorted(nodes)]
+
+
+def covered_share(points: np.ndarray, cover: np.ndarray, radius: float) -> float:
+    """Share of `points` (R, 2) within `radius` (straight line) of any of `cover` (C, 2)."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    cover = np.asarray(cover, dtype=np.float64).reshape(-1, 2)
+    if points.shape[0] == 0 or cover.shape[0] == 0:
+        return 0.0
+    d2 = ((points[:, np.newaxis, :] - cover[np.newaxis, :, :]) ** 2).sum(axis=2)
+    return float((d2.min(axis=1) <= radius * radius).mean())
+
+
+def path_overlaps(route: np.ndarray, trajectories: np.ndarray, radius: float) -> np.ndarray:
+    """Per path, the share of the route (R, 2) within `radius` of its poses: trajectories
+    (N, T, 3) -> (N,)."""
+    return np.array([covered_share(route, path[:, :2], radius) for path in trajectories])
+
+
+def light_to_source_distances(
+    space: FreeSpace, lights: np.ndarray, source_lights: np.ndarray
+) -> np.ndarray:
+    """Free-space distance from each light (L, 2) to the nearest source light, (L,) m (inf where
+    there is no free path)."""
+    field = space.distance_to_points(np.asarray(source_lights, dtype=np.float64))
+    out = []
+    for light in np.asarray(lights, dtype=np.float64).reshape(-1, 2):
+        near = space.nodes_within(light, space.radius)
+        step = np.sqrt(((space.points[near] - light) ** 2).sum(axis=1))
+        out.append(float((field[near] + step).min()) if near.size else np.inf)
+    return np.array(out)
+
+
+def structural_measures(
+    space: FreeSpace, arena: Arena, task: str, source_task: str, radius: float = DEFAULT_RADIUS
+) -> dict[str, float]:
+    """The structural measures of one trail against the source task (module docstring)."""
+    source_lights = arena.task(source_task).lights
+    route = trail_route(space, arena, task)
+    points = route_points(space, arena, task)
+    return {
+        "light_to_source_m": float(
+            light_to_source_distances(space, arena.task(task).lights, source_lights).mean()
+        ),
+        "route_overlap": covered_share(points, source_route_points(space, source_lights), radius),
+        "route_length_m": float(route.length),
+    }
+
+
+@dataclass(frozen=True)
+class SourcePaths:
+    """An ancestor set's paths on the source task, computed once and reused for every trail."""
+
+    name: str
+    genomes: np.ndarray  # (N, 55)
+    trajectories: np.ndarray  # (N, max_steps + 1, 3)
+
+
+def source_paths(arena: Arena, source_task: str, name: str, genomes: np.ndarray) -> SourcePaths:
+    """Drive every genome (N, 55) of a set on the source task and keep its path."""
+    results = evaluate_genomes_fast(arena, source_task, genomes, record_trajectories=True)
+    return SourcePaths(name, np.asarray(genomes, dtype=np.float64), results.trajectories)
+
+
+def behavioural_measures(
+    space: FreeSpace, arena: Arena, task: str, paths: SourcePaths, radius: float = DEFAULT_RADIUS
+) -> dict[str, float]:
+    """The behavioural measures of one ancestor set on one trail (module docstring)."""
+    reached = evaluate_genomes_fast(arena, task, paths.genomes).lights_reached
+    measures = {f"at_least_{k}": float(np.mean(reached >= k)) for k in range(1, TRAIL_LENGTH + 1)}
+    route = route_points(space, arena, task)
+    measures["path_overlap"] = float(path_overlaps(route, paths.trajectories, radius).mean())
+    return measures
+
+
+def trail_measures(
+    arena: Arena,
+    tasks: Sequence[str],
+    source_task: str,
+    sets: Sequence[tuple[str, np.ndarray]],
+    radius: float = DEFAULT_RADIUS,
+    space: FreeSpace | None = None,
+) -> dict[str, dict[str, object]]:
+    """Every measure of every trail: task -> {"structural": {...}, "behavioural": {set name:
+    {...}}}. sets: (name, genomes (N, 55)) per ancestor set."""
+    space = FreeSpace(arena, load_rover().radius) if space is None else space
+    paths = [source_paths(arena, source_task, name, X) for name, X in sets]
+    return {
+        task: {
+            "structural": structural_measures(space, arena, task, source_task, radius),
+            "behavioural": {
+                p.name: behavioural_measures(space, arena, task, p, radius) for p in paths
+            },
+        }
+        for task in tasks
+    }
+
+
+__all__ = [
+    "BEHAVIOURAL",
+    "DEFAULT_RADIUS",
+    "STRUCTURAL",
+    "SourcePaths",
+    "behavioural_measures",
+    "covered_share",
+    "light_to_source_distances",
+    "path_overlaps",
+    "route_points",
+    "source_paths",
+    "source_route_points",
+    "structural_measures",
+    "trail_measures",
+]

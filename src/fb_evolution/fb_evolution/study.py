@@ -1,0 +1,515 @@
+"""Family Bootstrapping across many generated trails: the study (pure library; `study` is its node).
+
+A study is one generated task family (fb_sim.families: N trails of 4 lights that pass the
+acceptance test, on one maze, with one source task) and one FB experiment over all of its trails:
+the source stage once (ESO, EMO), then every trail from EMO, ESO and random starts (the
+experiment preset's numbers, `paper` by default). Then, per trail, the outcome per start and the
+trail's relatedness to the source task and to each ancestor set; across trails, the paired tests
+of the starts, the correlations of relatedness with convergence, and how often the automatic
+choice of ancestors (fb_evolution.library: a generation-0 probe) picks the set that turns out best.
+
+Study directory (every step resumes from its files):
+  study.yaml, provenance.json   the study's config and where it came from (seeds, commit)
+  family.yaml                   the family (an arena file, its generator seed inside)
+  experiment/                   an evolve run directory over every trail (its own README layout)
+  library.sqlite                the experiment's EMO and ESO ancestor sets (fb_evolution.library)
+  trails/<trail>.md             one results table per trail (P, M, B and spread per start)
+  summary.json, summary.md      the study summary (outcomes, tests, relatedness, auto choice)
+  relatedness.csv               one row per trail and start: measures and outcomes
+  figures/outcomes.png, figures/relatedness.png
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import asdict, dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from fb_controller.config import ConfigError, ConfigReader, load_yaml
+from fb_evolution.experiment import ExperimentConfig, merge, parse_assignment, parse_experiment
+from fb_evolution.experiment import preset_path as experiment_preset_path
+from fb_evolution.pipeline import Pipeline, atomic_write_text
+from fb_evolution.stats import (
+    format_table2_markdown,
+    spearman,
+    table2_rows,
+    wilcoxon_signed_rank,
+)
+
+STUDY_PRESETS = ("study", "study-quick")
+STARTS = ("EMO", "ESO", "random")
+PAIRS = (("EMO", "ESO"), ("EMO", "random"), ("ESO", "random"))
+METRICS = ("success_rate", "mean_P", "best_time")
+"""Per trail and start: share of runs with a solver; mean over runs of P (%); best time found."""
+OUTCOMES = ("first_solver_generation", "final_P")
+"""Convergence per trail and start: median over runs of the generation of the first solver
+(runs that never solve count as generations + 1); mean over runs of the final P (%)."""
+
+
+# --------------------------------------------------------------------------- configuration
+
+
+@dataclass(frozen=True)
+class FamilySpec:
+    """Where the study's trails come from: an existing family file, or generated."""
+
+    file: str | None
+    trails: int
+    seed: int
+    settings: dict = field(default_factory=dict)  # fb_sim.families.GeneratorSettings overrides
+    source: str = "arena"  # "arena": the base arena's source task; "generated": a new layout
+    source_lights: int | None = None  # generated source layout: exactly this many lights
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """Everything that defines a study (recorded as study.yaml)."""
+
+    seed: int
+    arena_file: str | None  # the base maze (None: fb_sim's shipped arena)
+    family: FamilySpec
+    preset: str  # the experiment preset the trails are evolved with
+    experiment: dict  # overrides merged over the preset (same layout as evolve --config)
+    radius: float  # relatedness: m within which a route point counts as covered
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "seed": self.seed,
+            "arena_file": self.arena_file,
+            "family": asdict(self.family),
+            "experiment": {"preset": self.preset, "overrides": self.experiment},
+            "relatedness": {"radius": self.radius},
+        }
+
+
+def study_preset_path(name: str) -> Path:
+    if name not in STUDY_PRESETS:
+        raise ValueError(f"unknown study preset {name!r}; presets: {', '.join(STUDY_PRESETS)}")
+    return Path(str(resources.files("fb_evolution") / "config" / f"{name}.yaml"))
+
+
+def load_study(
+    preset: str = "study",
+    config_file: Path | None = None,
+    assignments: Sequence[str] = (),
+    seed: int | None = None,
+) -> StudyConfig:
+    """The study preset, then a partial config file, then each `key=value`, then `seed`."""
+    data = load_yaml(study_preset_path(preset))
+    source = f"study preset {preset}"
+    if config_file is not None:
+        override = load_yaml(config_file)
+        if override is not None:
+            ConfigReader(config_file).mapping(override, "", any_keys=True)
+            data = merge(data, override)
+        source = str(config_file)
+    for text in assignments:
+        data = merge(data, parse_assignment(text))
+        source = f"{source} with --set overrides"
+    if seed is not None:
+        data["seed"] = seed
+    return parse_study(data, source)
+
+
+def parse_study(data: Any, source: str) -> StudyConfig:
+    """Validate plain data into a StudyConfig; ConfigError names `source` and the field."""
+    check = ConfigReader(source)
+    top = check.mapping(data, "", required=("seed", "family", "experiment", "relatedness"),
+                        optional=("arena_file",))
+    fam = check.mapping(top["family"], "family", required=("file", "trails", "seed"),
+                        optional=("settings", "source", "source_lights"))
+    exp = check.mapping(top["experiment"], "experiment", required=("preset",),
+                        optional=("overrides",))
+    rel = check.mapping(top["relatedness"], "relatedness", required=("radius",))
+    arena_file = top.get("arena_file")
+    if arena_file is not None:
+        arena_file = check.string(arena_file, "arena_file")
+    file = fam["file"]
+    if file is not None:
+        file = check.string(file, "family.file")
+    settings = fam.get("settings") or {}
+    check.mapping(settings, "family.settings", any_keys=True)
+    source_lights = fam.get("source_lights")
+    if source_lights is not None:
+        source_lights = check.integer(source_lights, "family.source_lights", 1, 1000)
+    family = FamilySpec(
+        file=file,
+        trails=check.integer(fam["trails"], "family.trails", 1, 10_000),
+        seed=check.integer(fam["seed"], "family.seed", 0, 2**63 - 1),
+        settings=dict(settings),
+        source=check.string(fam.get("source", "arena"), "family.source",
+                            ("arena", "generated")),
+        source_lights=source_lights,
+    )
+    preset = check.string(exp["preset"], "experiment.preset", ("paper", "smoke"))
+    overrides = exp.get("overrides") or {}
+    check.mapping(overrides, "experiment.overrides", any_keys=True)
+    for key in ("arena_file", "seed"):
+        if key in overrides:
+            raise check.error(f"experiment.overrides.{key}",
+                              f"is set by the study (top-level '{key}'), not here")
+    if "tasks" in (overrides.get("target") or {}):
+        raise check.error("experiment.overrides.target.tasks",
+                          "the study evolves every trail of its family: do not list tasks")
+    return StudyConfig(
+        seed=check.integer(top["seed"], "seed", 0, 2**63 - 1),
+        arena_file=arena_file,
+        family=family,
+        preset=preset,
+        experiment=dict(overrides),
+        radius=check.number(rel["radius"], "relatedness.radius", 0.0, 1.0, min_inclusive=False),
+    )
+
+
+def experiment_config(study: StudyConfig, family_file: Path, trails: Sequence[str]
+                      ) -> ExperimentConfig:
+    """The FB experiment over every trail of the family: the preset, the study's overrides, the
+    family as the arena, the study's seed."""
+    data = merge(load_yaml(experiment_preset_path(study.preset)), study.experiment)
+    data["arena_file"] = str(Path(family_file).resolve())
+    data["seed"] = study.seed
+    data["target"]["tasks"] = list(trails)
+    return parse_experiment(data, f"study experiment (preset {study.preset} + overrides)")
+
+
+# --------------------------------------------------------------------------- files
+
+
+class StudyDirectory:
+    """The files of one study (module docstring)."""
+
+    def __init__(self, root: Path) -> None:
+        self.root = Path(root)
+
+    config_file = property(lambda self: self.root / "study.yaml")
+    provenance = property(lambda self: self.root / "provenance.json")
+    family = property(lambda self: self.root / "family.yaml")
+    experiment = property(lambda self: self.root / "experiment")
+    library = property(lambda self: self.root / "library.sqlite")
+    summary_json = property(lambda self: self.root / "summary.json")
+    summary_md = property(lambda self: self.root / "summary.md")
+    relatedness_csv = property(lambda self: self.root / "relatedness.csv")
+    figures = property(lambda self: self.root / "figures")
+
+    def trail_table(self, trail: str) -> Path:
+        return self.root / "trails" / f"{trail}.md"
+
+
+def write_study_config(study: StudyConfig, files: StudyDirectory, provenance: dict) -> None:
+    atomic_write_text(files.config_file, yaml.safe_dump(study.to_dict(), sort_keys=False))
+    atomic_write_text(files.provenance, json.dumps(provenance, indent=1))
+
+
+def load_study_dir(root: Path) -> StudyConfig:
+    files = StudyDirectory(root)
+    if not files.config_file.exists():
+        raise ConfigError(str(root), "study.yaml", "no study here (not a study directory)")
+    return parse_study(load_yaml(files.config_file), str(files.config_file))
+
+
+def prepare_family(study: StudyConfig, files: StudyDirectory,
+                   progress: Callable[[str], None] | None = None) -> Path:
+    """The study's family file: copied from family.file, or generated (once; kept on resume)."""
+    if files.family.exists():
+        return files.family
+    from fb_sim.arena import load_arena
+
+    if study.family.file is not None:
+        arena = load_arena(study.family.file)  # validates it
+        if not arena.target_task_names or not arena.source_task_names:
+            raise ConfigError(study.family.file, "tasks",
+                              "a study's family needs a source task and target trails")
+        atomic_write_text(files.family, Path(study.family.file).read_text())
+        return files.family
+    from fb_sim.families import (
+        generate_family,
+        generate_source_layout,
+        load_generator_settings,
+        write_family,
+    )
+
+    base = load_arena(study.arena_file)
+    settings = load_generator_settings(overrides=study.family.settings)
+    source_lights = None
+    if study.family.source == "generated":
+        source_lights = generate_source_layout(base, study.family.seed, settings,
+                                               lights=study.family.source_lights)
+    family = generate_family(base, study.family.trails, study.family.seed, settings,
+                             source_lights=source_lights, progress=progress)
+    write_family(files.family, family)
+    return files.family
+
+
+# --------------------------------------------------------------------------- outcomes
+
+
+@dataclass(frozen=True)
+class TrailOutcome:
+    """One start on one trail, over its runs (from the experiment's results files)."""
+
+    trail: str
+    start: str
+    runs: int
+    generations: int
+    success_rate: float  # share of runs with at least one solver at the end
+    mean_P: float  # mean over runs of the % of the final population solving
+    best_time: float  # best target time over all runs (1: never solved)
+    first_solver_generation: float  # median over runs; runs never solving count generations + 1
+    first_solver_per_run: tuple[int | None, ...]
+
+    @property
+    def final_P(self) -> float:
+        return self.mean_P
+
+
+def trail_outcome(result: Mapping[str, Any]) -> TrailOutcome:
+    """A TrailOutcome from a target group's results JSON (pipeline.finish_group)."""
+    solved = np.asarray(result["solved_fraction_per_run"], dtype=np.float64)
+    best = np.asarray(result["best_per_run"], dtype=np.float64)
+    firsts = tuple(result["first_solver_generation_per_run"])
+    generations = int(result["generations"])
+    censored = [generations + 1 if g is None else int(g) for g in firsts]
+    return TrailOutcome(
+        trail=result["task"], start=result["ancestry"], runs=int(result["runs"]),
+        generations=generations,
+        success_rate=float((solved > 0).mean()),
+        mean_P=float(100.0 * solved.mean()),
+        best_time=float(best.min()),
+        first_solver_generation=float(np.median(censored)),
+        first_solver_per_run=firsts,
+    )
+
+
+def collect_outcomes(pipeline: Pipeline) -> dict[str, dict[str, TrailOutcome]]:
+    """start -> trail -> outcome, for every finished target group."""
+    out: dict[str, dict[str, TrailOutcome]] = {}
+    for group in pipeline.groups:
+        if group.stage != "target" or not pipeline.done(group):
+            continue
+        result = json.loads(pipeline.files.results(group.name).read_text())
+        out.setdefault(group.ancestry, {})[group.task] = trail_outcome(result)
+    return out
+
+
+def start_summary(outcomes: Mapping[str, TrailOutcome]) -> dict[str, float | int]:
+    """Across trails, for one start: the mean of each per-trail metric and trail counts."""
+    values = list(outcomes.values())
+    return {
+        "trails": len(values),
+        "trails_solved_in_some_run": sum(o.success_rate > 0 for o in values),
+        "trails_solved_in_every_run": sum(o.success_rate == 1 for o in values),
+        "success_rate": float(np.mean([o.success_rate for o in values])),
+        "mean_P": float(np.mean([o.mean_P for o in values])),
+        "median_best_time": float(np.median([o.best_time for o in values])),
+    }
+
+
+def paired_tests(outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+                 pairs: Sequence[tuple[str, str]] = PAIRS,
+                 metrics: Sequence[str] = METRICS) -> list[dict[str, Any]]:
+    """Wilcoxon signed-rank across trails (paired by trail), per pair of starts and metric.
+
+    Effect size: matched-pairs rank-biserial correlation, > 0 when the first start's values
+    are larger (for best_time: slower). Trails missing a start are left out of that pair."""
+    rows = []
+    for a, b in pairs:
+        if a not in outcomes or b not in outcomes:
+            continue
+        trails = [t for t in outcomes[a] if t in outcomes[b]]
+        if not trails:
+            continue
+        for metric in metrics:
+            va = [getattr(outcomes[a][t], metric) for t in trails]
+            vb = [getattr(outcomes[b][t], metric) for t in trails]
+            test = wilcoxon_signed_rank(va, vb)
+            rows.append({
+                "a": a, "b": b, "metric": metric, "trails": len(trails),
+                "mean_a": float(np.mean(va)), "mean_b": float(np.mean(vb)),
+                "a_better": sum(_better(metric, x, y) for x, y in zip(va, vb, strict=True)),
+                "b_better": sum(_better(metric, y, x) for x, y in zip(va, vb, strict=True)),
+                "W": test.statistic, "p_value": test.p_value, "effect_size": test.effect_size,
+            })
+    return rows
+
+
+def _better(metric: str, x: float, y: float) -> bool:
+    return x < y if metric == "best_time" else x > y
+
+
+def best_start(outcomes: Mapping[str, Mapping[str, TrailOutcome]], trail: str,
+               starts: Sequence[str]) -> str | None:
+    """The start that turned out best on a trail: most runs solving, then higher mean P, then
+    the faster best time; None when the leading starts tie on all three."""
+    keyed = sorted(((outcomes[s][trail].success_rate, outcomes[s][trail].mean_P,
+                     -outcomes[s][trail].best_time), s) for s in starts
+                   if s in outcomes and trail in outcomes[s])
+    if not keyed:
+        return None
+    if len(keyed) > 1 and keyed[-1][0] == keyed[-2][0]:
+        return None
+    return keyed[-1][1]
+
+
+# --------------------------------------------------------------------------- relatedness
+
+
+def correlation_rows(measures: Mapping[str, Mapping[str, Any]],
+                     outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+                     set_names: Mapping[str, str]) -> list[dict[str, Any]]:
+    """Spearman correlation across trails of each measure with each convergence outcome, per
+    seeded start (its own behavioural measures) and for random starts (structural only).
+
+    measures: relatedness.trail_measures output; set_names: start -> ancestor set name."""
+    rows = []
+    for start in STARTS:
+        if start not in outcomes:
+            continue
+        trails = [t for t in outcomes[start] if t in measures]
+        if len(trails) < 3:
+            continue
+        columns: dict[str, list[float]] = {}
+        for name in measures[trails[0]]["structural"]:
+            columns[name] = [measures[t]["structural"][name] for t in trails]
+        if start in set_names:
+            for name in measures[trails[0]]["behavioural"][set_names[start]]:
+                columns[name] = [measures[t]["behavioural"][set_names[start]][name]
+                                 for t in trails]
+        for outcome in OUTCOMES:
+            ys = [getattr(outcomes[start][t], outcome) for t in trails]
+            for name, xs in columns.items():
+                c = spearman(xs, ys)
+                rows.append({"start": start, "measure": name, "outcome": outcome,
+                             "rho": c.rho, "p_value": c.p_value, "trails": c.n})
+    return rows
+
+
+# --------------------------------------------------------------------------- writing
+
+
+def trail_table_markdown(pipeline: Pipeline, trail: str, outcomes: Mapping[str, Any]) -> str:
+    """The per-trail results table: Table 2's rows and spread for each start, and the
+    convergence figures."""
+    times = {a: {trail: per_task[trail]} for a, per_task in pipeline.final_target_times().items()
+             if trail in per_task}
+    table = format_table2_markdown(table2_rows(times, [trail]))
+    lines = [f"# Trail {trail}", "", table, "",
+             "| start | runs solving | mean P % | best time | first solver (median gen.) |",
+             "|---|---:|---:|---:|---:|"]
+    for start in STARTS:
+        o = outcomes.get(start, {}).get(trail)
+        if o is None:
+            continue
+        first = ("never" if o.success_rate == 0 else f"{o.first_solver_generation:g}")
+        best = "–" if o.best_time >= 1 else f"{o.best_time:.3f}"
+        lines.append(f"| {start} | {round(o.success_rate * o.runs)}/{o.runs} | {o.mean_P:.1f} | "
+                     f"{best} | {first} |")
+    return "\n".join(lines) + "\n"
+
+
+def _fmt(value: Any, digits: int = 3) -> str:
+    if value is None:
+        return "–"
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "–"
+        return f"{value:.{digits}g}"
+    return str(value)
+
+
+def summary_markdown(summary: Mapping[str, Any]) -> str:
+    """The study summary in words and tables (summary.md)."""
+    lines = [f"# Study over {summary['trails']} generated trails", ""]
+    p = summary["provenance"]
+    lines += [f"Family `{summary['family']['name']}` (sha256 `{summary['family']['sha256'][:12]}…`"
+              f", generator seed {summary['family']['generator_seed']}); evolution seed "
+              f"{summary['seed']}; commit `{p.get('commit', 'unknown')}`; command "
+              f"`{' '.join(p.get('command', []))}`.", ""]
+    lines += ["## Outcomes per start, across trails", "",
+              "| start | trails | solved in some run | solved in every run | mean success rate "
+              "| mean P % | median best time |", "|---|---:|---:|---:|---:|---:|---:|"]
+    for start, s in summary["starts"].items():
+        lines.append(f"| {start} | {s['trails']} | {s['trails_solved_in_some_run']} | "
+                     f"{s['trails_solved_in_every_run']} | {s['success_rate']:.2f} | "
+                     f"{s['mean_P']:.1f} | {s['median_best_time']:.3f} |")
+    lines += ["", "## Paired tests across trails (Wilcoxon signed-rank, two-sided)", "",
+              "Effect: matched-pairs rank-biserial correlation, > 0 when the first start's value "
+              "is larger (for best time: slower). Wins: trails where each start is better.", "",
+              "| a | b | metric | mean a | mean b | wins a | wins b | W | p | effect |",
+              "|---|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in summary["paired_tests"]:
+        lines.append(f"| {r['a']} | {r['b']} | {r['metric']} | {r['mean_a']:.3g} | "
+                     f"{r['mean_b']:.3g} | {r['a_better']} | {r['b_better']} | "
+                     f"{r['W']:.1f} | {r['p_value']:.3g} | {r['effect_size']:+.2f} |")
+    auto = summary["auto_choice"]
+    lines += ["", "## Automatic choice of ancestors (generation-0 probe)", "",
+              f"Sets in the library: {', '.join(auto['sets'])}. On {auto['decided']} trails one "
+              f"seeded start turned out better than the other; the probe picked that one on "
+              f"{auto['agreed']} of them"
+              + (f" ({auto['agreed'] / auto['decided']:.0%})" if auto["decided"] else "")
+              + f". Ties (both starts equal on runs solving, P and best time): {auto['ties']}.",
+              ""]
+    lines += ["## Relatedness and convergence (Spearman across trails)", "",
+              "| start | measure | outcome | rho | p | trails |", "|---|---|---|---:|---:|---:|"]
+    for r in summary["correlations"]:
+        lines.append(f"| {r['start']} | {r['measure']} | {r['outcome']} | {_fmt(r['rho'], 2)} | "
+                     f"{_fmt(r['p_value'])} | {r['trails']} |")
+    lines += ["", "Figures: " + ", ".join(f"`{f}`" for f in summary["figures"]), ""]
+    return "\n".join(lines)
+
+
+def write_relatedness_csv(path: Path, measures: Mapping[str, Mapping[str, Any]],
+                          outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+                          set_names: Mapping[str, str]) -> None:
+    rows = []
+    for start, per_trail in outcomes.items():
+        for trail, o in per_trail.items():
+            row: dict[str, Any] = {"trail": trail, "start": start}
+            row |= measures[trail]["structural"]
+            if start in set_names:
+                row |= measures[trail]["behavioural"][set_names[start]]
+            row |= {"success_rate": o.success_rate, "mean_P": o.mean_P,
+                    "best_time": o.best_time,
+                    "first_solver_generation": o.first_solver_generation}
+            rows.append(row)
+    names = list(dict.fromkeys(k for row in rows for k in row))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=names)
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+__all__ = [
+    "METRICS",
+    "OUTCOMES",
+    "PAIRS",
+    "STARTS",
+    "STUDY_PRESETS",
+    "FamilySpec",
+    "StudyConfig",
+    "StudyDirectory",
+    "TrailOutcome",
+    "best_start",
+    "collect_outcomes",
+    "correlation_rows",
+    "experiment_config",
+    "load_study",
+    "load_study_dir",
+    "paired_tests",
+    "parse_study",
+    "prepare_family",
+    "start_summary",
+    "summary_markdown",
+    "trail_outcome",
+    "trail_table_markdown",
+    "write_relatedness_csv",
+    "write_study_config",
+]

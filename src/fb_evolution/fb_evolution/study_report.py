@@ -1,0 +1,222 @@
+"""The study's analysis and figures, from a study directory (fb_evolution.study's layout).
+
+Needs no ROS and evaluates nothing the experiment has not already decided: the relatedness
+measures and the automatic-choice probe are generation-0 evaluations of the ancestors, in-process
+with the fast engine (the numbers the simulator nodes give).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from fb_evolution.experiment import load_run_config
+from fb_evolution.library import AncestorLibrary, choose, probe_sets, sets_from_run
+from fb_evolution.pipeline import Pipeline, atomic_write_text, file_sha256, load_config_arena
+from fb_evolution.relatedness import trail_measures
+from fb_evolution.study import (
+    STARTS,
+    StudyDirectory,
+    TrailOutcome,
+    best_start,
+    collect_outcomes,
+    correlation_rows,
+    load_study_dir,
+    paired_tests,
+    start_summary,
+    summary_markdown,
+    trail_table_markdown,
+    write_relatedness_csv,
+)
+from fb_sim.draw import PATH_COLOURS
+from fb_sim.fast import evaluate_genomes_fast
+
+START_COLOURS = {"EMO": PATH_COLOURS[0], "ESO": PATH_COLOURS[1], "random": PATH_COLOURS[2]}
+
+
+class _NoEvaluation:
+    def evaluate(self, task: str, genomes: np.ndarray) -> Any:
+        raise RuntimeError("the study report does not evolve")
+
+
+def fill_library(files: StudyDirectory) -> list[str]:
+    """Store the experiment's EMO and ESO ancestor sets in the study's library (once)."""
+    with AncestorLibrary(files.library) as library:
+        known = set(library.names())
+        for ancestor_set in sets_from_run(files.experiment):
+            if ancestor_set.name not in known:
+                library.add(ancestor_set)
+        return library.names()
+
+
+def auto_choice(files: StudyDirectory, trails: list[str], outcomes: Mapping[str, Any],
+                evaluate: Callable[[str, np.ndarray], Any]) -> dict[str, Any]:
+    """Per trail, the set the generation-0 probe picks and the seeded start that turned out
+    best; how often they agree (trails where the seeded starts tie are not counted)."""
+    with AncestorLibrary(files.library) as library:
+        sets = library.load_all()
+    start_of = {s.name: s.ancestry for s in sets}
+    per_trail = {}
+    agreed = decided = ties = 0
+    seeded = [s for s in ("EMO", "ESO") if s in outcomes]
+    for trail in trails:
+        probes = probe_sets(sets, trail, evaluate)
+        picked = choose(probes)
+        best = best_start(outcomes, trail, seeded)
+        per_trail[trail] = {
+            "picked": picked.name, "picked_start": start_of[picked.name], "best_start": best,
+            "probes": {p.name: {"at_least": list(p.at_least), "best_time": p.best_time}
+                       for p in probes},
+        }
+        if best is None:
+            ties += 1
+        else:
+            decided += 1
+            agreed += start_of[picked.name] == best
+    return {"sets": [s.name for s in sets], "decided": decided, "agreed": agreed, "ties": ties,
+            "per_trail": per_trail}
+
+
+def figure_outcomes(outcomes: Mapping[str, Mapping[str, TrailOutcome]], trails: list[str],
+                    output: Path) -> Path:
+    """Per trail and start: share of runs solving (top) and mean P (bottom)."""
+    fig, axes = plt.subplots(2, 1, figsize=(max(6.0, 0.34 * len(trails) + 2), 5.4), sharex=True)
+    x = np.arange(len(trails))
+    starts = [s for s in STARTS if s in outcomes]
+    width = 0.8 / max(1, len(starts))
+    for k, start in enumerate(starts):
+        offset = (k - (len(starts) - 1) / 2) * width
+        rate = [outcomes[start][t].success_rate if t in outcomes[start] else np.nan
+                for t in trails]
+        p = [outcomes[start][t].mean_P if t in outcomes[start] else np.nan for t in trails]
+        axes[0].bar(x + offset, rate, width, color=START_COLOURS[start], label=start)
+        axes[1].bar(x + offset, p, width, color=START_COLOURS[start])
+    axes[0].set_ylabel("runs solving (share)")
+    axes[0].set_ylim(0, 1.05)
+    axes[1].set_ylabel("final P, % (mean over runs)")
+    axes[1].set_ylim(0, 102)
+    axes[1].set_xticks(x, trails, rotation=90, fontsize=7)
+    axes[0].legend(fontsize=8, ncol=3, loc="upper right")
+    axes[0].set_title("per-trail outcome of each start", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(output, dpi=110)
+    plt.close(fig)
+    return output
+
+
+FIGURE_MEASURES = ("at_least_3", "path_overlap", "route_overlap", "light_to_source_m")
+
+
+def figure_relatedness(measures: Mapping[str, Any],
+                       outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+                       set_names: Mapping[str, str], output: Path) -> Path:
+    """Scatter of relatedness measures (columns) against convergence (rows), per seeded start."""
+    outcome_rows = (("first_solver_generation", "first solver\n(median generation)"),
+                    ("final_P", "final P, %"))
+    fig, axes = plt.subplots(len(outcome_rows), len(FIGURE_MEASURES),
+                             figsize=(3.1 * len(FIGURE_MEASURES), 5.6), squeeze=False)
+    for column, measure in enumerate(FIGURE_MEASURES):
+        for row, (outcome, label) in enumerate(outcome_rows):
+            ax = axes[row, column]
+            for start, name in set_names.items():
+                if start not in outcomes:
+                    continue
+                trails = [t for t in outcomes[start] if t in measures]
+                xs = [measures[t]["structural"].get(measure,
+                      measures[t]["behavioural"][name].get(measure)) for t in trails]
+                ys = [getattr(outcomes[start][t], outcome) for t in trails]
+                ax.scatter(xs, ys, s=14, alpha=0.75, color=START_COLOURS[start], label=start)
+            if row == len(outcome_rows) - 1:
+                ax.set_xlabel(measure, fontsize=9)
+            if column == 0:
+                ax.set_ylabel(label, fontsize=9)
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle("relatedness of each trail vs convergence of seeded runs (one dot per trail)",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(output, dpi=110)
+    plt.close(fig)
+    return output
+
+
+def analyse_study(root: Path) -> dict[str, Any]:
+    """Write trails/*.md, relatedness.csv, figures/, summary.json and summary.md in the study
+    directory from its finished (or partly finished) experiment; returns the summary."""
+    files = StudyDirectory(root)
+    study = load_study_dir(root)
+    config = load_run_config(files.experiment / "config.yaml")
+    pipeline = Pipeline(config, files.experiment, _NoEvaluation())
+    arena = load_config_arena(config)
+    outcomes = collect_outcomes(pipeline)
+    trails = [t for t in config.target.tasks if any(t in o for o in outcomes.values())]
+    if not trails:
+        raise ValueError(f"{root}: no trail has finished yet; nothing to analyse")
+    for trail in trails:
+        atomic_write_text(files.trail_table(trail), trail_table_markdown(pipeline, trail,
+                                                                         outcomes))
+    summary: dict[str, Any] = {
+        "trails": len(trails), "seed": study.seed,
+        "provenance": json.loads(files.provenance.read_text()) if files.provenance.exists()
+        else {},
+        "family": {"name": arena.name, "file": str(files.family),
+                   "sha256": file_sha256(files.family), "generator_seed": study.family.seed,
+                   "source_task": config.source.task},
+        "experiment": config.to_dict(),
+        "starts": {s: start_summary(outcomes[s]) for s in STARTS if s in outcomes},
+        "paired_tests": paired_tests(outcomes),
+        "per_trail": {t: {s: outcomes[s][t].__dict__ for s in outcomes if t in outcomes[s]}
+                      for t in trails},
+    }
+    seeded = [s for s in ("EMO", "ESO") if s in outcomes]
+    if seeded:
+        fill_library(files)
+
+        def evaluate(task: str, genomes: np.ndarray) -> Any:
+            return evaluate_genomes_fast(arena, task, genomes)
+
+        summary["auto_choice"] = auto_choice(files, trails, outcomes, evaluate)
+        sets = []
+        set_names = {}
+        for start in seeded:
+            with np.load(pipeline.files.ancestors(start)) as data:
+                sets.append((start, np.array(data["X"])))
+            set_names[start] = start
+        measures = trail_measures(arena, trails, config.source.task, sets, study.radius)
+    else:
+        summary["auto_choice"] = {"sets": [], "decided": 0, "agreed": 0, "ties": 0,
+                                  "per_trail": {}}
+        set_names = {}
+        measures = trail_measures(arena, trails, config.source.task, [], study.radius)
+    summary["relatedness"] = measures
+    summary["correlations"] = correlation_rows(measures, outcomes, set_names)
+    write_relatedness_csv(files.relatedness_csv, measures, outcomes, set_names)
+    files.figures.mkdir(parents=True, exist_ok=True)
+    made = [figure_outcomes(outcomes, trails, files.figures / "outcomes.png")]
+    if set_names:
+        made.append(figure_relatedness(measures, outcomes, set_names,
+                                       files.figures / "relatedness.png"))
+    summary["figures"] = [str(p.relative_to(files.root)) for p in made]
+    atomic_write_text(files.summary_json, json.dumps(summary, indent=1, default=_plain))
+    atomic_write_text(files.summary_md, summary_markdown(summary))
+    return summary
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, tuple):
+        return list(value)
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+__all__ = ["analyse_study", "auto_choice", "figure_outcomes", "figure_relatedness",
+           "fill_library"]

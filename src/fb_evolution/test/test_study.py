@@ -1,0 +1,180 @@
+"""The study's statistics and relatedness measures on hand-made examples (values worked by hand),
+and its configuration's errors."""
+
+import math
+
+import numpy as np
+import pytest
+
+from fb_controller.config import ConfigError
+from fb_controller.rover import load_rover
+from fb_evolution.relatedness import (
+    covered_share,
+    light_to_source_distances,
+    path_overlaps,
+    route_points,
+    source_route_points,
+    structural_measures,
+)
+from fb_evolution.stats import spearman
+from fb_evolution.study import (
+    TrailOutcome,
+    best_start,
+    correlation_rows,
+    experiment_config,
+    load_study,
+    paired_tests,
+    start_summary,
+    trail_outcome,
+)
+from fb_sim.acceptance import FreeSpace
+from fb_sim.arena import load_arena
+
+
+def outcome(trail, start, success, p, best, first=10.0):
+    return TrailOutcome(trail, start, 10, 500, success, p, best, first, ())
+
+
+def test_trail_outcome_from_a_results_file_counts_unsolved_runs_as_censored():
+    # 4 runs: P 0, 0.5, 1, 0 -> success 2/4, mean P 37.5 %; first solvers 3 and 7, two never:
+    # censored at 501 -> median of (3, 7, 501, 501) = (7 + 501) / 2 = 254.
+    result = {"task": "G01", "ancestry": "EMO", "runs": 4, "generations": 500,
+              "solved_fraction_per_run": [0.0, 0.5, 1.0, 0.0],
+              "best_per_run": [1.0, 0.4, 0.3, 1.0],
+              "first_solver_generation_per_run": [None, 7, 3, None]}
+    o = trail_outcome(result)
+    assert (o.trail, o.start, o.runs) == ("G01", "EMO", 4)
+    assert o.success_rate == 0.5 and o.mean_P == 37.5 and o.best_time == 0.3
+    assert o.first_solver_generation == 254.0 and o.final_P == 37.5
+
+
+def test_paired_wilcoxon_across_trails_by_hand():
+    # success rates on 5 trails; EMO - ESO = 1, 0, 0, 0.8, 0.7: three non-zero differences,
+    # ranks 3, 2, 1, all positive: W+ = 6, W- = 0 -> W = min = 0, effect (6 - 0) / 6 = +1,
+    # exact two-sided p = 2 / 2^3 = 0.25.
+    emo = [1.0, 1.0, 0.5, 1.0, 0.8]
+    eso = [0.0, 1.0, 0.5, 0.2, 0.1]
+    outcomes = {
+        "EMO": {f"G{i}": outcome(f"G{i}", "EMO", s, 100 * s, 0.5) for i, s in enumerate(emo)},
+        "ESO": {f"G{i}": outcome(f"G{i}", "ESO", s, 100 * s, 0.5) for i, s in enumerate(eso)},
+    }
+    rows = paired_tests(outcomes, pairs=[("EMO", "ESO")], metrics=["success_rate"])
+    assert len(rows) == 1
+    row = rows[0]
+    assert row["W"] == 0.0 and row["effect_size"] == 1.0
+    assert row["p_value"] == pytest.approx(0.25)
+    assert (row["a_better"], row["b_better"]) == (3, 0)
+    assert row["mean_a"] == pytest.approx(0.86) and row["mean_b"] == pytest.approx(0.36)
+    # best_time: lower is better, so the wins count the other way
+    outcomes["ESO"]["G0"] = outcome("G0", "ESO", 0.0, 0.0, 0.3)
+    row = paired_tests(outcomes, pairs=[("EMO", "ESO")], metrics=["best_time"])[0]
+    assert (row["a_better"], row["b_better"]) == (0, 1)
+
+
+def test_start_summary_and_best_start():
+    per_trail = {"A": outcome("A", "EMO", 1.0, 90.0, 0.4), "B": outcome("B", "EMO", 0.0, 0.0, 1.0),
+                 "C": outcome("C", "EMO", 0.5, 30.0, 0.6)}
+    s = start_summary(per_trail)
+    assert s["trails"] == 3 and s["trails_solved_in_some_run"] == 2
+    assert s["trails_solved_in_every_run"] == 1
+    assert s["success_rate"] == pytest.approx(0.5) and s["mean_P"] == pytest.approx(40.0)
+    assert s["median_best_time"] == 0.6
+    outcomes = {"EMO": per_trail,
+                "ESO": {"A": outcome("A", "ESO", 1.0, 95.0, 0.5),  # same runs, more P: ESO
+                        "B": outcome("B", "ESO", 0.0, 0.0, 1.0),   # identical: a tie
+                        "C": outcome("C", "ESO", 0.3, 50.0, 0.2)}}  # fewer runs solving: EMO
+    assert best_start(outcomes, "A", ["EMO", "ESO"]) == "ESO"
+    assert best_start(outcomes, "B", ["EMO", "ESO"]) is None
+    assert best_start(outcomes, "C", ["EMO", "ESO"]) == "EMO"
+
+
+def test_spearman_by_hand():
+    # ranks of y: 1 3 2 4; d = 0 -1 1 0, sum d^2 = 2: rho = 1 - 6 * 2 / (4 * 15) = 0.8
+    c = spearman([1, 2, 3, 4], [10, 30, 20, 40])
+    assert c.rho == pytest.approx(0.8) and c.n == 4 and 0 < c.p_value < 1
+    assert spearman([1, 2, 3], [3, 2, 1]).rho == pytest.approx(-1.0)
+    constant = spearman([1, 2, 3], [5, 5, 5])
+    assert constant.rho is None and constant.p_value is None
+    with pytest.raises(ValueError, match="at least 3"):
+        spearman([1, 2], [1, 2])
+    with pytest.raises(ValueError, match="equal lengths"):
+        spearman([1, 2, 3], [1, 2, 3, 4])
+
+
+def test_correlation_rows_pair_each_start_with_its_own_set():
+    trails = ["A", "B", "C", "D"]
+    measures = {t: {"structural": {"route_length_m": 1.0 + i},
+                    "behavioural": {"EMO": {"at_least_3": 0.1 * i}, "ESO": {"at_least_3": 0.0}}}
+                for i, t in enumerate(trails)}
+    outcomes = {"EMO": {t: outcome(t, "EMO", 1.0, 10.0 * i, 0.5, first=50 - i)
+                        for i, t in enumerate(trails)},
+                "ESO": {t: outcome(t, "ESO", 0.0, 0.0, 1.0) for t in trails}}
+    rows = correlation_rows(measures, outcomes, {"EMO": "EMO", "ESO": "ESO"})
+    by = {(r["start"], r["measure"], r["outcome"]): r for r in rows}
+    assert by[("EMO", "at_least_3", "final_P")]["rho"] == pytest.approx(1.0)
+    assert by[("EMO", "at_least_3", "first_solver_generation")]["rho"] == pytest.approx(-1.0)
+    assert by[("EMO", "route_length_m", "final_P")]["trails"] == 4
+    assert by[("ESO", "at_least_3", "final_P")]["rho"] is None  # constant: undefined
+
+
+def test_study_config_and_its_errors(tmp_path):
+    study = load_study("study")
+    assert study.family.trails == 30 and study.preset == "paper"
+    quick = load_study("study-quick", assignments=["family.trails=2"], seed=4)
+    assert quick.family.trails == 2 and quick.seed == 4
+    config = experiment_config(quick, tmp_path / "family.yaml", ["G1", "G2"])
+    assert config.target.tasks == ("G1", "G2") and config.seed == 4
+    assert config.arena_file == str((tmp_path / "family.yaml").resolve())
+    assert config.target.runs == 3 and config.record_best_paths is False
+    with pytest.raises(ConfigError, match=r"family\.trails.*must be"):
+        load_study("study", assignments=["family.trails=0"])
+    with pytest.raises(ConfigError, match=r"experiment\.overrides\.target\.tasks"):
+        load_study("study", assignments=["experiment.overrides.target.tasks=[T1]"])
+    with pytest.raises(ConfigError, match=r"family\.source.*arena, generated"):
+        load_study("study", assignments=["family.source=somewhere"])
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("relatedness: {radius: -1}\n")
+    with pytest.raises(ConfigError, match=rf"{bad}.*relatedness\.radius"):
+        load_study("study", bad)
+
+
+# --------------------------------------------------------------------------- relatedness
+
+
+def test_covered_share_and_path_overlaps_by_hand():
+    route = np.array([[0.0, 0.0], [0.1, 0.0], [0.2, 0.0], [0.3, 0.0]])
+    cover = np.array([[0.0, 0.05], [0.1, 0.2]])
+    # distances to the nearest cover point: 0.05, 0.112, 0.206, 0.304 -> within 0.075: 1 of 4
+    assert covered_share(route, cover, 0.075) == 0.25
+    assert covered_share(route, cover, 0.12) == 0.5
+    assert covered_share(route, np.zeros((0, 2)), 1.0) == 0.0
+    paths = np.zeros((2, 3, 3))
+    paths[0, :, 0] = [0.0, 0.1, 0.2]  # drives along the first three route points
+    paths[1, :, 1] = 1.0  # far away
+    assert np.array_equal(path_overlaps(route, paths, 0.01), [0.75, 0.0])
+
+
+@pytest.fixture(scope="module")
+def shipped():
+    arena = load_arena()
+    return arena, FreeSpace(arena, load_rover().radius)
+
+
+def test_structural_measures_on_the_shipped_family(shipped):
+    arena, space = shipped
+    source = arena.task("source").lights
+    # a trail light that is a source light is at distance ~0 (the nearest grid node)
+    d = light_to_source_distances(space, source[:2], source)
+    assert np.all(d < space.step)
+    # T1's last light (c0 r4) is a source light, its first (c5 r1) is 15 cm from the nearest
+    # source light (c5 r2) along the side corridor.
+    d = light_to_source_distances(space, arena.task("T1").lights, source)
+    assert d[3] < space.step and 0.14 < d[0] < 0.17
+    routes = source_route_points(space, source)
+    assert routes.shape[1] == 2 and len(routes) > 100
+    m = structural_measures(space, arena, "T1", "source")
+    assert 0.0 < m["route_overlap"] <= 1.0
+    assert m["route_length_m"] == pytest.approx(1.65, abs=0.01)  # docs/results/acceptance.txt
+    assert math.isclose(m["light_to_source_m"], float(d.mean()))
+    points = route_points(space, arena, "T1")
+    assert np.allclose(points[0], arena.start[:2])
