@@ -25,6 +25,7 @@ setup(
         "evolve = fb_evolution.nodes.evolve:main",
         "replay = fb_evolution.nodes.replay:main",
         "report = fb_evolution.report:main",
+        "library = fb_evolution.library:main",
         "study = fb_evolution.nodes.study:main",
     ]},
 )

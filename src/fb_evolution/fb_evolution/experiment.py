@@ -15,7 +15,11 @@ import yaml
 from fb_controller.config import ConfigError, ConfigReader, load_yaml
 
 PRESETS = ("paper", "smoke")
-ANCESTRIES = ("EMO", "ESO", "random")
+ANCESTRIES = ("EMO", "ESO", "random", "auto")
+"""Target-stage starts: the run's own EMO or ESO ancestors, random genomes (the baseline), or
+`auto`: per task the most related ancestor set of the library `ancestors.library`
+(fb_evolution.library, probed at generation 0 on the task)."""
+SOURCE_SEEDED = ("EMO", "ESO")
 
 
 @dataclass(frozen=True)
@@ -60,6 +64,17 @@ class ExperimentConfig:
     target: TargetStage
     nsga2: OperatorSettings
     record_best_paths: bool
+    ancestor_library: str | None = None
+    """The ancestor library (SQLite file) that `auto` seeds from; evolve also stores the run's
+    own source-stage ancestors in it (config key ancestors.library)."""
+
+    @property
+    def needs_source_stage(self) -> bool:
+        """Whether the run evolves a source stage: when EMO or ESO seed a target task, and (as
+        always before `auto` existed) whenever `auto` is not among the ancestries; so only a run
+        of `auto` (with or without `random`) skips it."""
+        ancestries = set(self.target.ancestries)
+        return bool(ancestries & set(SOURCE_SEEDED)) or "auto" not in ancestries
 
     def to_dict(self) -> dict[str, Any]:
         """The plain data of the config file (loads back to the same config)."""
@@ -67,6 +82,7 @@ class ExperimentConfig:
         data["target"]["tasks"] = list(self.target.tasks)
         data["target"]["ancestries"] = list(self.target.ancestries)
         data["record"] = {"best_paths": data.pop("record_best_paths")}
+        data["ancestors"] = {"library": data.pop("ancestor_library")}
         return data
 
 
@@ -131,7 +147,7 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
     """Validate plain data into an ExperimentConfig; ConfigError names `source` and the field."""
     check = ConfigReader(source)
     top = check.mapping(data, "", required=("seed", "source", "target", "nsga2", "record"),
-                        optional=("arena_file",))
+                        optional=("arena_file", "ancestors"))
     src = check.mapping(top["source"], "source",
                         required=("task", "runs", "population", "generations", "ancestors"))
     tgt = check.mapping(top["target"], "target",
@@ -142,6 +158,10 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
     arena_file = top.get("arena_file")
     if arena_file is not None:
         arena_file = check.string(arena_file, "arena_file")
+    anc = check.mapping(top.get("ancestors") or {}, "ancestors", optional=("library",))
+    library = anc.get("library")
+    if library is not None:
+        library = check.string(library, "ancestors.library")
     source_stage = SourceStage(
         task=check.string(src["task"], "source.task"),
         runs=check.integer(src["runs"], "source.runs", 1, 1000),
@@ -165,7 +185,11 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
         raise check.error("target.tasks", "must not name a task twice")
     if len(set(ancestries)) != len(ancestries):
         raise check.error("target.ancestries", "must not name an ancestry twice")
-    seeded = {"EMO", "ESO"} & set(ancestries)
+    if "auto" in ancestries and library is None:
+        raise check.error("ancestors.library",
+                          "target.ancestries holds auto: name the ancestor library (an SQLite "
+                          "file of fb_evolution.library) that auto seeds from")
+    seeded = set(SOURCE_SEEDED) & set(ancestries)
     if seeded and source_stage.ancestors > target_stage.population:
         raise check.error("source.ancestors",
                           f"must be <= target.population ({target_stage.population}): the "
@@ -186,8 +210,10 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
     seed = check.integer(top["seed"], "seed", 0, 2**63 - 1)
     return ExperimentConfig(seed=seed, arena_file=arena_file, source=source_stage,
                             target=target_stage, nsga2=operators,
-                            record_best_paths=check.boolean(rec["best_paths"], "record.best_paths"))
+                            record_best_paths=check.boolean(rec["best_paths"],
+                                                            "record.best_paths"),
+                            ancestor_library=library)
 
 
-__all__ = ["ANCESTRIES", "PRESETS", "ConfigError", "ExperimentConfig", "load_experiment",
-           "load_run_config", "parse_experiment", "preset_path"]
+__all__ = ["ANCESTRIES", "PRESETS", "SOURCE_SEEDED", "ConfigError", "ExperimentConfig",
+           "load_experiment", "load_run_config", "parse_experiment", "preset_path"]

@@ -6,6 +6,11 @@ is one evaluation batch (runs x population genomes: few, large service calls). R
 independent: each has its own NSGA-II state and random generator, derived from the master seed,
 the group's name and the run index, so a seed reproduces every run whatever evaluates it.
 
+A target group of ancestry `auto` is seeded not from this run's source stage but from the
+ancestor library (fb_evolution.library): before it starts, every stored set of the run's maze is
+probed on the task at generation 0, and the most related one is written to the run directory
+(ancestors/auto-<task>.json and .npz), once: a resume reuses that choice.
+
 Everything lands in a run directory (layout in the package README). After every generation the
 group's states are checkpointed atomically; a finished group writes its final populations, and
 an interrupted pipeline continues from the files (`resume`) to exactly the uninterrupted result.
@@ -31,7 +36,15 @@ import yaml
 
 from fb_controller.genome import GENE_LOWER, GENE_UPPER
 from fb_evolution.ancestors import emo_ancestors, eso_ancestors
-from fb_evolution.experiment import ExperimentConfig
+from fb_evolution.experiment import SOURCE_SEEDED, ExperimentConfig
+from fb_evolution.library import (
+    AncestorLibrary,
+    LibraryError,
+    choose,
+    maze_sha256,
+    no_sets_message,
+    probe_sets,
+)
 from fb_evolution.nsga2 import NSGA2Config, NSGA2State, ask, initialize, tell
 from fb_sim.arena import Arena, default_arena_path, load_arena
 from fb_sim.engine import EpisodeResults
@@ -73,7 +86,7 @@ class Group:
     name: str  # "source-ESO", "source-EMO", "target-T1-EMO", ...
     stage: str  # "source" | "target"
     task: str
-    ancestry: str  # "EMO" | "ESO" | "random"
+    ancestry: str  # "EMO" | "ESO" | "random" | "auto"
     runs: int
     population: int
     generations: int
@@ -84,10 +97,12 @@ class Group:
 
 
 def plan(config: ExperimentConfig) -> list[Group]:
-    """The groups in the order they run: source ESO, source EMO, then every task x ancestry."""
+    """The groups in the order they run: source ESO, source EMO (unless the config needs no
+    source stage: `ExperimentConfig.needs_source_stage`), then every task x ancestry."""
     src, tgt = config.source, config.target
     groups = [Group(f"source-{a}", "source", src.task, a, src.runs, src.population,
-                    src.generations) for a in ("ESO", "EMO")]
+                    src.generations) for a in ("ESO", "EMO")] if config.needs_source_stage \
+        else []
     groups += [Group(f"target-{task}-{a}", "target", task, a, tgt.runs, tgt.population,
                      tgt.generations) for task in tgt.tasks for a in tgt.ancestries]
     return groups
@@ -182,6 +197,22 @@ class RunDirectory:
     def ancestors(self, ancestry: str) -> Path:
         return self.root / "ancestors" / f"{ancestry}.npz"
 
+    def auto_ancestors(self, task: str) -> Path:
+        """The library set chosen for `task` (X, F, objectives), seeds of target-<task>-auto."""
+        return self.root / "ancestors" / f"auto-{task}.npz"
+
+    def auto_choice(self, task: str) -> Path:
+        """The probe of every library set on `task` and the choice (JSON)."""
+        return self.root / "ancestors" / f"auto-{task}.json"
+
+    def seeds(self, group: Group) -> Path | None:
+        """The ancestors a target group starts from (None: random starts)."""
+        if group.stage != "target" or group.ancestry == "random":
+            return None
+        if group.ancestry == "auto":
+            return self.auto_ancestors(group.task)
+        return self.ancestors(group.ancestry)
+
     def results(self, group: str) -> Path:
         return self.root / "results" / f"{group}.json"
 
@@ -251,12 +282,25 @@ class Pipeline:
                            p_mutation=ops.p_mutation)
 
     def run(self) -> None:
-        """Every group not yet finished, in order; ancestors once the source stage is done."""
+        """Every group not yet finished, in order; ancestors once the source stage is done; the
+        library's choice before each `auto` group."""
+        self.run_source()
         for group in self.groups:
-            if group.stage == "target" and group.ancestry != "random":
+            if group.stage != "target":
+                continue
+            if group.ancestry in SOURCE_SEEDED:
                 self.ensure_ancestors()
+            elif group.ancestry == "auto":
+                self.ensure_auto_ancestors(group)
             self.run_group(group)
-        if any(g.stage == "source" for g in self.groups):
+
+    def run_source(self) -> None:
+        """The source groups not yet finished, then the family ancestors (if there is a source
+        stage; a no-op when it is done)."""
+        source = [g for g in self.groups if g.stage == "source"]
+        for group in source:
+            self.run_group(group)
+        if source:
             self.ensure_ancestors()
 
     def done(self, group: Group) -> bool:
@@ -273,8 +317,9 @@ class Pipeline:
                 states, history = _states_from_npz(data)
         else:
             seeds = None
-            if group.stage == "target" and group.ancestry != "random":
-                with np.load(self.files.ancestors(group.ancestry)) as data:
+            seeds_file = self.files.seeds(group)
+            if seeds_file is not None:
+                with np.load(seeds_file) as data:
                     seeds = np.array(data["X"])
             states = [initialize(cfg, run_seed(self.config.seed, group.name, r), X0=seeds)
                       for r in range(group.runs)]
@@ -335,6 +380,10 @@ class Pipeline:
             "best_per_run": F.max(axis=1).tolist() if group.stage == "source"
             else F[..., 0].min(axis=1).tolist(),
         }
+        if group.ancestry == "auto":
+            choice = json.loads(self.files.auto_choice(group.task).read_text())
+            summary["ancestor_set"] = choice["chosen"]
+            summary["ancestor_library"] = choice["library"]
         if group.stage == "target":
             summary["solved_fraction_per_run"] = (F[..., 0] < 1.0).mean(axis=1).tolist()
             solved_at = [int(np.argmax(h > 0)) + 1 if (h > 0).any() else None
@@ -362,6 +411,51 @@ class Pipeline:
             atomic_write_npz(path, X=chosen_X,
                              F=reported_objectives(chosen_F, OBJECTIVES[ancestry]),
                              objectives=np.array(OBJECTIVES[ancestry]))
+
+    def ensure_auto_ancestors(self, group: Group) -> dict[str, Any]:
+        """The library set seeding an `auto` group: the one written before (a resume: not
+        probed again), or probe every set of the run's maze in the library on the task with
+        this pipeline's evaluator, choose the most related (fb_evolution.library.choose) and
+        write ancestors/auto-<task>.npz (X, F, objectives) and then auto-<task>.json (every
+        probe, the choice, the library and its sha256), each atomically. -> the JSON's data.
+        LibraryError if the library is missing, holds no set of this maze, or the chosen set is
+        larger than the population."""
+        choice_file = self.files.auto_choice(group.task)
+        seeds_file = self.files.auto_ancestors(group.task)
+        if choice_file.exists() and seeds_file.exists():
+            return json.loads(choice_file.read_text())
+        if self.config.ancestor_library is None:
+            raise LibraryError(f"group {group.name}: ancestors.library names no ancestor library")
+        library_path = Path(self.config.ancestor_library)
+        arena = load_config_arena(self.config)
+        maze = maze_sha256(arena)
+        with AncestorLibrary(library_path, create=False) as library:
+            sets = library.load_all(maze=maze)
+            if not sets:
+                raise LibraryError(no_sets_message(library, arena))
+        library_sha256 = file_sha256(library_path)
+        probes = probe_sets(sets, group.task, self.evaluator.evaluate)
+        chosen = choose(probes)
+        chosen_set = sets[probes.index(chosen)]
+        if len(chosen_set) > group.population:
+            raise LibraryError(
+                f"group {group.name}: the chosen ancestor set {chosen.name!r} has "
+                f"{len(chosen_set)} genomes, more than target.population {group.population}; "
+                f"run with --set target.population={len(chosen_set)} (or more)")
+        record = {
+            "group": group.name, "task": group.task, "chosen": chosen.name,
+            "chosen_ancestry": chosen_set.ancestry, "chosen_size": len(chosen_set),
+            "library": str(library_path.resolve()), "library_sha256": library_sha256,
+            "maze_sha256": maze, "arena_sha256": arena.sha256,
+            "probes": [{"name": p.name, "ancestry": s.ancestry, "size": len(s),
+                        "at_least": list(p.at_least), "best_time": p.best_time,
+                        "score": list(p.score)} for p, s in zip(probes, sets, strict=True)],
+        }
+        atomic_write_npz(seeds_file, X=chosen_set.X, F=chosen_set.F,
+                         objectives=np.array(chosen_set.objectives))
+        # Written last: its presence (with the npz) marks the choice made.
+        atomic_write_text(choice_file, json.dumps(record, indent=1))
+        return record
 
     # --- results ---------------------------------------------------------------------------
 

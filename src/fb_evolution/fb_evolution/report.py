@@ -33,7 +33,11 @@ from fb_sim.arena import Arena
 from fb_sim.draw import PATH_COLOURS, draw_arena, draw_paths
 from fb_sim.engine import evaluate_genomes
 
-ANCESTRY_COLOURS = {"EMO": PATH_COLOURS[0], "ESO": PATH_COLOURS[1], "random": PATH_COLOURS[2]}
+ANCESTRY_COLOURS = {"EMO": PATH_COLOURS[0], "ESO": PATH_COLOURS[1], "random": PATH_COLOURS[2],
+                    "auto": PATH_COLOURS[3]}
+ANCESTRY_ORDER = ("EMO", "ESO", "auto", "random")
+RANK_TEST_PAIRS = (("EMO", "ESO"), ("EMO", "random"), ("ESO", "random"), ("auto", "random"),
+                   ("auto", "EMO"), ("auto", "ESO"))
 
 
 class _NoEvaluation:
@@ -42,19 +46,55 @@ class _NoEvaluation:
 
 
 def ancestor_light_shares(arena: Arena, pipeline: Pipeline) -> dict[str, dict[str, list[float]]]:
-    """ancestry -> task -> share of the ancestors reaching >= 1, 2, 3, 4 trail lights (gen 0)."""
+    """ancestry -> task -> share of the ancestors reaching >= 1, 2, 3, 4 trail lights (gen 0).
+    "auto": per task the library set chosen for it (ancestors/auto-<task>.npz), on that task."""
     shares: dict[str, dict[str, list[float]]] = {}
-    for ancestry in ("EMO", "ESO"):
-        path = pipeline.files.ancestors(ancestry)
-        if not path.exists():
-            continue
+
+    def add(ancestry: str, task: str, path: Path) -> None:
         with np.load(path) as data:
             X = np.array(data["X"])
+        reached = evaluate_genomes(arena, task, X).lights_reached
+        shares.setdefault(ancestry, {})[task] = [float(np.mean(reached >= k))
+                                                 for k in (1, 2, 3, 4)]
+
+    for ancestry in ("EMO", "ESO"):
+        path = pipeline.files.ancestors(ancestry)
+        if path.exists():
+            for task in pipeline.config.target.tasks:
+                add(ancestry, task, path)
+    if "auto" in pipeline.config.target.ancestries:
         for task in pipeline.config.target.tasks:
-            reached = evaluate_genomes(arena, task, X).lights_reached
-            shares.setdefault(ancestry, {})[task] = [float(np.mean(reached >= k))
-                                                     for k in (1, 2, 3, 4)]
+            path = pipeline.files.auto_ancestors(task)
+            if path.exists():
+                add("auto", task, path)
     return shares
+
+
+def auto_choices(pipeline: Pipeline) -> dict[str, dict[str, Any]]:
+    """task -> the library probe and choice of its `auto` group (ancestors/auto-<task>.json)."""
+    choices = {}
+    if "auto" in pipeline.config.target.ancestries:
+        for task in pipeline.config.target.tasks:
+            path = pipeline.files.auto_choice(task)
+            if path.exists():
+                choices[task] = json.loads(path.read_text())
+    return choices
+
+
+def auto_markdown(choices: dict[str, dict[str, Any]]) -> str:
+    """The `auto` seeds per task: the chosen library set and every probe's figures."""
+    lines = ["Ancestry auto: per task the ancestor-library set with the most genomes reaching the "
+             "most trail lights at generation 0 (then the best time); shares of the set "
+             "reaching >= 1..4 lights.", "",
+             "| task | set | chosen | n | >= 1 | >= 2 | >= 3 | >= 4 | best time |",
+             "|---|---|---|---:|---:|---:|---:|---:|---:|"]
+    for task, choice in choices.items():
+        for probe in choice["probes"]:
+            mark = "**yes**" if probe["name"] == choice["chosen"] else ""
+            lines.append(f"| {task} | {probe['name']} | {mark} | {probe['size']} | "
+                         + " | ".join(f"{v:.3f}" for v in probe["at_least"])
+                         + f" | {probe['best_time']:.3f} |")
+    return "\n".join(lines)
 
 
 def figure_best_paths(arena: Arena, pipeline: Pipeline, output: Path) -> Path | None:
@@ -175,7 +215,7 @@ def comparison_markdown(times: dict[str, dict[str, list[np.ndarray]]]) -> str:
             return "–"
         return f"{value:.3g}" if row == "P" else f"{value:.2f}"
 
-    for ancestry in ("EMO", "ESO", "random"):
+    for ancestry in ANCESTRY_ORDER:
         if ancestry not in times:
             continue
         summaries = {t: summarise_task(times[ancestry][t]) for t in tasks
@@ -212,14 +252,16 @@ def write_report(run_dir: Path) -> dict[str, Any]:
         rows = table2_rows(times, tasks)
         write_table2_csv(rows, run_dir / "table2.csv")
         table = format_table2_markdown(rows)
+        choices = auto_choices(pipeline)
         atomic_write_text(run_dir / "table2.md", f"# Table 2 of run {run_dir.name}\n\n"
                           "P: % of the final population solving the task (pooled over runs); "
                           "M: median normalised time to the last light (failures count 1); "
-                          "B: best time. Spread rows: per-run P.\n\n" + table + "\n")
+                          "B: best time. Spread rows: per-run P.\n\n" + table + "\n"
+                          + (f"\n{auto_markdown(choices)}\n" if choices else ""))
         atomic_write_text(run_dir / "comparison.md",
                           "# Our Table 2 beside the paper's\n\n" + comparison_markdown(times)
                           + "\n")
-        tests = rank_test_rows(times)
+        tests = rank_test_rows(times, pairs=RANK_TEST_PAIRS)
         lines = ["| task | a | b | metric | median a | median b | U | p | effect |",
                  "|---|---|---|---|---|---|---|---|---|"]
         lines += [f"| {r['task']} | {r['a']} | {r['b']} | {r['metric']} | {r['median_a']:.3g} | "
@@ -233,6 +275,9 @@ def write_report(run_dir: Path) -> dict[str, Any]:
                                  for t, runs in per_task.items()} for a, per_task in times.items()}
         summary["rank_tests"] = tests
     summary["ancestor_light_shares"] = ancestor_light_shares(arena, pipeline)
+    choices = auto_choices(pipeline)
+    if choices:
+        summary["auto_ancestors"] = choices
     figures = run_dir / "figures"
     figures.mkdir(exist_ok=True)
     made = [figure_best_paths(arena, pipeline, figures / "best_paths.png"),

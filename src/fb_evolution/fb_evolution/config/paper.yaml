@@ -10,7 +10,8 @@ source:                    # stage 1: the common source task, all lights on
   ancestors: 86            # family ancestors kept per ancestry
 target:                    # stage 2: the family of target tasks, seeded with the ancestors
   tasks: [T1, T2, T3, T4, T5, T6]
-  ancestries: [EMO, ESO, random]   # random: the bootstrap-problem baseline, no ancestors
+  ancestries: [EMO, ESO, random]   # random: the bootstrap-problem baseline, no ancestors;
+                   # auto: the most related set of ancestors.library (no source stage needed)
   runs: 10
   population: 86
   generations: 500
@@ -21,3 +22,6 @@ nsga2:
   p_mutation: null         # null: 1 / genome length per gene (Table 1: 1/55)
 record:
   best_paths: true         # drive each best genome through the node graph and record MCAP
+ancestors:
+  library: null            # an ancestor library (SQLite, `library --help`): `auto` seeds from it;
+                           # evolve --library FILE sets it and stores the run's EMO/ESO sets in it

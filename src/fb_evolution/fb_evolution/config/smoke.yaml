@@ -20,3 +20,5 @@ nsga2:
   p_mutation: null
 record:
   best_paths: true
+ancestors:
+  library: null

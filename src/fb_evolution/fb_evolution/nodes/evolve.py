@@ -5,6 +5,10 @@ evolves the source stage (ESO, EMO), selects the family ancestors, evolves every
 EMO, ESO and random starts, records each best path through the node graph to MCAP, and writes
 Table 2 and the figures. Every generation is evaluated through the simulators' evaluate_batch
 service and checkpointed; `--resume RUN_DIR` continues an interrupted run to the same result.
+
+With `--library FILE` the run's EMO and ESO ancestors are stored in that ancestor library after
+the source stage; `--ancestors auto --library FILE` skips the source stage and seeds every target
+task from the library's most related set instead (fb_evolution.library).
 """
 
 from __future__ import annotations
@@ -31,13 +35,28 @@ from rclpy.signals import SignalHandlerOptions
 from fb_controller.genome import GENOME_LENGTH
 from fb_controller.genome_file import write_genome_file
 from fb_controller.isolation import DomainClaim, claim_domain_id
-from fb_evolution.experiment import PRESETS, ConfigError, load_experiment, load_run_config
+from fb_evolution.experiment import (
+    PRESETS,
+    ConfigError,
+    ExperimentConfig,
+    load_experiment,
+    load_run_config,
+)
+from fb_evolution.library import (
+    AncestorLibrary,
+    LibraryError,
+    maze_sha256,
+    no_sets_message,
+    set_name,
+    sets_from_run,
+)
 from fb_evolution.nodes.lockstep import LockstepDriver, LockstepError
 from fb_evolution.pipeline import (
     MAXIMISED,
     GenerationReport,
     Group,
     Pipeline,
+    RunDirectory,
     StopRequested,
     load_config_arena,
     write_config,
@@ -226,8 +245,19 @@ def build_parser() -> argparse.ArgumentParser:
                "  evolve --preset smoke           a quick look, under a minute\n"
                "  evolve --set target.generations=100 --seed 3 --output runs/short\n"
                "  evolve --resume runs/short      continue an interrupted run\n"
+               "  evolve --library lib.sqlite     ...and store the run's EMO and ESO ancestors\n"
+               "  evolve --ancestors auto --library lib.sqlite --set target.tasks=[T3]\n"
+               "                                  no source stage: seed T3 from the library\n"
                "Results: RUN_DIR/table2.md, table2.csv, figures/, bags/, best/ (README: "
-               "'Where results go').",
+               "'Where results go').\n\n"
+               "Ancestor library (`library --help`): an SQLite file of family ancestors with\n"
+               "provenance. --library FILE on a run with a source stage stores its sets after\n"
+               "that stage as <arena name>/<source task>/<EMO|ESO>/seed<seed> (FILE is created\n"
+               "if missing; a name already there from another run is refused). --ancestors auto\n"
+               "replaces the target ancestries with [auto], plus random if the preset's (after\n"
+               "--config and --set) include random: for each task every library set of this\n"
+               "maze is probed at generation 0 and the one whose genomes reach the most trail\n"
+               "lights seeds the runs (RUN_DIR/ancestors/auto-<task>.json shows the probe).",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--preset", choices=PRESETS, default="paper",
@@ -251,6 +281,14 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--worker-timeout", type=float, default=120.0, metavar="S",
                         help="seconds a worker may take for one batch before its share is "
                              "sent elsewhere (default 120)")
+    parser.add_argument("--library", type=Path, metavar="FILE",
+                        help="an ancestor library (SQLite): store this run's EMO and ESO "
+                             "ancestors in it after the source stage, or, with --ancestors auto, "
+                             "seed from it (recorded in the config as ancestors.library)")
+    parser.add_argument("--ancestors", choices=("auto",),
+                        help="auto: no source stage; seed each target task from the most "
+                             "related set of --library (target ancestries become [auto] or "
+                             "[auto, random])")
     parser.add_argument("--no-record", action="store_true",
                         help="skip recording the best paths to MCAP")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -356,34 +394,106 @@ def _record(driver: LockstepDriver, pipeline: Pipeline, arena: Arena, quiet: boo
                   f"{result.target_time:.3f})", file=sys.stderr)
 
 
+def library_config(args: argparse.Namespace) -> ExperimentConfig:
+    """The experiment of a new run: the preset, --config, --set, --seed, then --library and
+    --ancestors auto (as overrides of ancestors.library and target.ancestries)."""
+    assignments = list(args.assignments)
+    if args.ancestors == "auto":
+        if args.library is None:
+            raise ConfigError("command line", "--ancestors",
+                              "auto seeds from an ancestor library: add --library FILE")
+        if not args.library.is_file():
+            raise ConfigError("command line", "--library",
+                              f"{args.library}: no such file; fill a library first (evolve "
+                              f"--library FILE on a normal run, or library add FILE RUN_DIR)")
+        base = load_experiment(args.preset, args.config, assignments, args.seed)
+        ancestries = ["auto"] + (["random"] if "random" in base.target.ancestries else [])
+        assignments.append(f"target.ancestries=[{', '.join(ancestries)}]")
+    if args.library is not None:
+        # JSON is YAML: the absolute path survives as a string; --resume works from anywhere.
+        assignments.append(f"ancestors.library={json.dumps(str(args.library.resolve()))}")
+    return load_experiment(args.preset, args.config, assignments, args.seed)
+
+
+def check_library(config: ExperimentConfig, run_dir: Path | None) -> None:
+    """Fail early (before any node starts) when the library cannot serve the run: `auto` needs
+    sets of the run's maze; a run that stores its sets needs their names free (or held by this
+    same run: a resume)."""
+    if config.ancestor_library is None:
+        return
+    arena = load_config_arena(config)
+    # A resumed run reuses the choices it wrote: the library may even be gone by then.
+    chosen = RunDirectory(run_dir) if run_dir is not None else None
+    needs_sets = "auto" in config.target.ancestries and any(
+        chosen is None or not chosen.auto_choice(task).exists()
+        for task in config.target.tasks)
+    if not needs_sets and not config.needs_source_stage:
+        return
+    with AncestorLibrary(config.ancestor_library, create=not needs_sets) as library:
+        if needs_sets and not library.names(maze=maze_sha256(arena)):
+            raise LibraryError(no_sets_message(library, arena))
+        if not config.needs_source_stage:
+            return
+        mine = str(run_dir.resolve()) if run_dir is not None else None
+        held = {r["name"]: r["run_dir"] for r in library.info()}
+        for ancestry in ("EMO", "ESO"):
+            name = set_name(arena.name, config.source.task, ancestry, config.seed)
+            if name in held and held[name] != mine:
+                raise LibraryError(
+                    f"{library.path}: a set named {name!r} is already stored (from "
+                    f"{held[name]}); remove it (library remove {library.path} {name}) or "
+                    f"choose another --seed")
+
+
+def store_source_sets(pipeline: Pipeline, quiet: bool) -> None:
+    """The run's EMO and ESO ancestors into its library (sets this run stored before, on an
+    interrupted run, are kept)."""
+    library_path = pipeline.config.ancestor_library
+    if library_path is None or not any(g.stage == "source" for g in pipeline.groups):
+        return
+    sets = sets_from_run(pipeline.files.root)
+    with AncestorLibrary(library_path) as library:
+        held = {r["name"]: r["run_dir"] for r in library.info()}
+        for ancestor_set in sets:
+            if held.get(ancestor_set.name) == ancestor_set.run_dir:
+                continue
+            library.add(ancestor_set)
+            if not quiet:
+                print(f"evolve: stored ancestor set {ancestor_set.name} ({len(ancestor_set)} "
+                      f"genomes) in {library_path}", file=sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of `ros2 run fb_evolution evolve`."""
     raw = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(rclpy.utilities.remove_ros_args(raw))
     try:
         if args.resume:
-            if args.config or args.assignments or args.seed is not None or args.output:
+            if (args.config or args.assignments or args.seed is not None or args.output
+                    or args.library or args.ancestors):
                 raise ConfigError("command line", "--resume",
                                   "takes the run's recorded config: do not combine it with "
-                                  "--config, --set, --seed or --output")
+                                  "--config, --set, --seed, --output, --library or --ancestors")
             run_dir = args.resume
             if not (run_dir / "config.yaml").exists():
                 raise ConfigError(str(run_dir), "config.yaml", "no run to resume here")
             config = load_run_config(run_dir / "config.yaml")
+            check_library(config, run_dir)
         else:
-            config = load_experiment(args.preset, args.config, args.assignments, args.seed)
+            config = library_config(args)
             stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
             run_dir = args.output or Path("runs") / f"{args.preset}-seed{config.seed}-{stamp}"
             if run_dir.exists() and any(run_dir.iterdir()):
                 raise ConfigError(str(run_dir), "--output",
                                   "exists and is not empty: choose another or --resume it")
+            check_library(config, run_dir)
             run_dir.mkdir(parents=True, exist_ok=True)
             write_config(config, run_dir, {
                 "command": ["evolve", *raw],
                 "preset": args.preset, "commit": _git_commit(),
                 "started": datetime.now(UTC).isoformat()})
         load_config_arena(config)  # fail early on a bad arena file
-    except (ConfigError, ValueError) as error:
+    except (ConfigError, ValueError, LibraryError) as error:
         print(f"evolve: error: {error}", file=sys.stderr)
         return 2
 
@@ -398,6 +508,8 @@ def main(argv: list[str] | None = None) -> int:
         pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
                             progress.start, stop.requested)
         print(f"evolve: run directory {run_dir}", file=sys.stderr)
+        pipeline.run_source()
+        store_source_sets(pipeline, args.quiet)
         pipeline.run()
         progress.close()
         if config.record_best_paths and not args.no_record:
@@ -415,7 +527,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"\nevolve: {signal.Signals(signum).name} received; every finished generation "
               f"is saved.\nevolve: resume with: evolve --resume {run_dir}", file=sys.stderr)
         return 128 + signum
-    except (WorkerError, LockstepError) as error:
+    except (WorkerError, LockstepError, LibraryError) as error:
         print(f"evolve: error: {error}\nevolve: resume with: evolve --resume {run_dir}",
               file=sys.stderr)
         return 1
