@@ -440,8 +440,9 @@ class Pipeline:
         if len(chosen_set) > group.population:
             raise LibraryError(
                 f"group {group.name}: the chosen ancestor set {chosen.name!r} has "
-                f"{len(chosen_set)} genomes, more than target.population {group.population}; "
-                f"run with --set target.population={len(chosen_set)} (or more)")
+                f"{len(chosen_set)} genomes, more than target.population {group.population}: "
+                f"start a new run with --set target.population={len(chosen_set)} (or more), "
+                f"or remove the set from the library")
         record = {
             "group": group.name, "task": group.task, "chosen": chosen.name,
             "chosen_ancestry": chosen_set.ancestry, "chosen_size": len(chosen_set),
