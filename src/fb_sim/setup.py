@@ -25,6 +25,7 @@ setup(
         "console_scripts": [
             "sim = fb_sim.nodes.sim:main",
             "acceptance = fb_sim.acceptance:main",
+            "families = fb_sim.families:main",
         ]
     },
 )

@@ -83,6 +83,9 @@ class Arena:
     source_file: str = ""
     sha256: str = ""
     """Digest of the file's bytes, to record which family a run used."""
+    generator: dict | None = field(default=None, repr=False)
+    """The optional top-level `generator` mapping of a generated family file (fb_sim.families):
+    plain data, not validated here (`families check` reads it); None when the file has none."""
 
     @property
     def bounds(self) -> tuple[float, float, float, float]:
@@ -139,7 +142,9 @@ def load_arena(path: str | Path | None = None, rover: RoverSpec | None = None) -
 def parse_arena(data: object, source: str, rover: RoverSpec) -> Arena:
     """Validate already-loaded arena data (as from YAML); `source` names it in errors."""
     check = ConfigReader(source)
-    top = check.mapping(data, "", required=("name", "walls", "start", "episode", "tasks"))
+    top = check.mapping(
+        data, "", required=("name", "walls", "start", "episode", "tasks"), optional=("generator",)
+    )
     name = check.string(top["name"], "name")
     radius = rover.radius
 
@@ -226,6 +231,10 @@ def parse_arena(data: object, source: str, rover: RoverSpec) -> Arena:
             description = check.string(spec["description"], field_path(tpath, "description"))
         tasks[task_name] = Task(name=task_name, kind=kind, lights=lights, description=description)
 
+    generator = None
+    if "generator" in top:
+        generator = check.mapping(top["generator"], "generator", any_keys=True)
+
     return Arena(
         name=name,
         walls=walls,
@@ -235,6 +244,7 @@ def parse_arena(data: object, source: str, rover: RoverSpec) -> Arena:
         light_reward=light_reward,
         tasks=tasks,
         source_file=source,
+        generator=generator,
     )
 
 
