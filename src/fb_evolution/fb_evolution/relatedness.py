@@ -136,18 +136,22 @@ def behavioural_measures(
 def trail_measures(
     arena: Arena,
     tasks: Sequence[str],
-    source_task: str,
-    sets: Sequence[tuple[str, np.ndarray]],
+    source_tasks: Sequence[str],
+    sets: Sequence[tuple[str, str, np.ndarray]],
     radius: float = DEFAULT_RADIUS,
     space: FreeSpace | None = None,
-) -> dict[str, dict[str, object]]:
-    """Every measure of every trail: task -> {"structural": {...}, "behavioural": {set name:
-    {...}}}. sets: (name, genomes (N, 55)) per ancestor set."""
+) -> dict[str, dict[str, dict[str, dict[str, float]]]]:
+    """Every measure of every trail: task -> {"structural": {source task: {...}},
+    "behavioural": {set name: {...}}}. sets: (name, its source task, genomes (N, 55)); each
+    set's paths are driven on its own source task."""
     space = FreeSpace(arena, load_rover().radius) if space is None else space
-    paths = [source_paths(arena, source_task, name, X) for name, X in sets]
+    paths = [source_paths(arena, source, name, X) for name, source, X in sets]
     return {
         task: {
-            "structural": structural_measures(space, arena, task, source_task, radius),
+            "structural": {
+                source: structural_measures(space, arena, task, source, radius)
+                for source in source_tasks
+            },
             "behavioural": {
                 p.name: behavioural_measures(space, arena, task, p, radius) for p in paths
             },

@@ -22,6 +22,7 @@ Study directory (every step resumes from its files):
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 from collections.abc import Callable, Mapping, Sequence
@@ -43,6 +44,7 @@ from fb_evolution.stats import (
     table2_rows,
     wilcoxon_signed_rank,
 )
+from fb_sim.arena import Arena
 
 STUDY_PRESETS = ("study", "study-quick")
 STARTS = ("EMO", "ESO", "random")
@@ -70,6 +72,16 @@ class FamilySpec:
 
 
 @dataclass(frozen=True)
+class SourceSpec:
+    """A further source task for the ancestor library: a generated light layout
+    (fb_sim.families.generate_source_layout with this seed and number of lights)."""
+
+    name: str
+    seed: int
+    lights: int | None = None
+
+
+@dataclass(frozen=True)
 class StudyConfig:
     """Everything that defines a study (recorded as study.yaml)."""
 
@@ -79,12 +91,14 @@ class StudyConfig:
     preset: str  # the experiment preset the trails are evolved with
     experiment: dict  # overrides merged over the preset (same layout as evolve --config)
     radius: float  # relatedness: m within which a route point counts as covered
+    extra_sources: tuple[SourceSpec, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         return {
             "seed": self.seed,
             "arena_file": self.arena_file,
             "family": asdict(self.family),
+            "extra_sources": [asdict(x) for x in self.extra_sources],
             "experiment": {"preset": self.preset, "overrides": self.experiment},
             "relatedness": {"radius": self.radius},
         }
@@ -123,7 +137,7 @@ def parse_study(data: Any, source: str) -> StudyConfig:
     """Validate plain data into a StudyConfig; ConfigError names `source` and the field."""
     check = ConfigReader(source)
     top = check.mapping(data, "", required=("seed", "family", "experiment", "relatedness"),
-                        optional=("arena_file",))
+                        optional=("arena_file", "extra_sources"))
     fam = check.mapping(top["family"], "family", required=("file", "trails", "seed"),
                         optional=("settings", "source", "source_lights"))
     exp = check.mapping(top["experiment"], "experiment", required=("preset",),
@@ -159,7 +173,20 @@ def parse_study(data: Any, source: str) -> StudyConfig:
     if "tasks" in (overrides.get("target") or {}):
         raise check.error("experiment.overrides.target.tasks",
                           "the study evolves every trail of its family: do not list tasks")
+    extra = []
+    for i, item in enumerate(check.sequence(top.get("extra_sources") or [], "extra_sources")):
+        path = f"extra_sources[{i}]"
+        spec = check.mapping(item, path, required=("name", "seed"), optional=("lights",))
+        lights = spec.get("lights")
+        extra.append(SourceSpec(
+            name=check.string(spec["name"], f"{path}.name"),
+            seed=check.integer(spec["seed"], f"{path}.seed", 0, 2**63 - 1),
+            lights=None if lights is None else check.integer(lights, f"{path}.lights", 1, 1000)))
+    names = [x.name for x in extra]
+    if len(set(names)) != len(names):
+        raise check.error("extra_sources", "must not name a source task twice")
     return StudyConfig(
+        extra_sources=tuple(extra),
         seed=check.integer(top["seed"], "seed", 0, 2**63 - 1),
         arena_file=arena_file,
         family=family,
@@ -169,15 +196,47 @@ def parse_study(data: Any, source: str) -> StudyConfig:
     )
 
 
-def experiment_config(study: StudyConfig, family_file: Path, trails: Sequence[str]
+def experiment_config(study: StudyConfig, family_file: Path, trails: Sequence[str],
+                      source_task: str | None = None, ancestries: Sequence[str] | None = None
                       ) -> ExperimentConfig:
     """The FB experiment over every trail of the family: the preset, the study's overrides, the
-    family as the arena, the study's seed."""
+    family as the arena, the study's seed (and optionally another source task and starts)."""
     data = merge(load_yaml(experiment_preset_path(study.preset)), study.experiment)
     data["arena_file"] = str(Path(family_file).resolve())
     data["seed"] = study.seed
     data["target"]["tasks"] = list(trails)
+    if source_task is not None:
+        data["source"]["task"] = source_task
+    if ancestries is not None:
+        data["target"]["ancestries"] = list(ancestries)
     return parse_experiment(data, f"study experiment (preset {study.preset} + overrides)")
+
+
+def experiment_configs(study: StudyConfig, family_file: Path, arena: Arena
+                       ) -> dict[str, ExperimentConfig]:
+    """One experiment per source task of the family, by directory name: "experiment" for the
+    preset's source task (every start: EMO, ESO, random), "experiment-<source>" for each other
+    source task (its seeded starts only: random starts do not depend on the source task)."""
+    trails = arena.target_task_names
+    main = experiment_config(study, family_file, trails)
+    if main.source.task not in arena.source_task_names:
+        raise ConfigError(str(family_file), "tasks",
+                          f"has no source task {main.source.task!r} (the experiment's "
+                          f"source.task); source tasks: {', '.join(arena.source_task_names)}")
+    configs = {"experiment": main}
+    seeded = [a for a in main.target.ancestries if a in ("EMO", "ESO")]
+    for source in arena.source_task_names:
+        if source != main.source.task and seeded:
+            configs[f"experiment-{source}"] = experiment_config(study, family_file, trails,
+                                                                source, seeded)
+    return configs
+
+
+def start_label(ancestry: str, source_task: str, main_source: str) -> str:
+    """How a start is named in the study: "EMO", "ESO", "random" for the main source task,
+    "EMO@<source>" for ancestors of another source task."""
+    return ancestry if source_task == main_source or ancestry == "random" else \
+        f"{ancestry}@{source_task}"
 
 
 # --------------------------------------------------------------------------- files
@@ -193,6 +252,11 @@ class StudyDirectory:
     provenance = property(lambda self: self.root / "provenance.json")
     family = property(lambda self: self.root / "family.yaml")
     experiment = property(lambda self: self.root / "experiment")
+
+    def experiments(self) -> list[Path]:
+        """The experiment directories: "experiment" first, then one per further source task."""
+        others = sorted(p for p in self.root.glob("experiment-*") if p.is_dir())
+        return [self.experiment, *others] if self.experiment.exists() else others
     library = property(lambda self: self.root / "library.sqlite")
     summary_json = property(lambda self: self.root / "summary.json")
     summary_md = property(lambda self: self.root / "summary.md")
@@ -244,6 +308,14 @@ def prepare_family(study: StudyConfig, files: StudyDirectory,
                                                lights=study.family.source_lights)
     family = generate_family(base, study.family.trails, study.family.seed, settings,
                              source_lights=source_lights, progress=progress)
+    if study.extra_sources:
+        if any(x.name in base.task_names or x.name == family.source_task
+               for x in study.extra_sources):
+            raise ConfigError("study", "extra_sources", "a name clashes with a task of the "
+                              f"arena: {', '.join(base.task_names)}")
+        family = dataclasses.replace(family, extra_sources=tuple(
+            (x.name, generate_source_layout(base, x.seed, settings, lights=x.lights))
+            for x in study.extra_sources))
     write_family(files.family, family)
     return files.family
 
@@ -288,14 +360,21 @@ def trail_outcome(result: Mapping[str, Any]) -> TrailOutcome:
     )
 
 
-def collect_outcomes(pipeline: Pipeline) -> dict[str, dict[str, TrailOutcome]]:
-    """start -> trail -> outcome, for every finished target group."""
-    out: dict[str, dict[str, TrailOutcome]] = {}
+def collect_outcomes(pipeline: Pipeline, main_source: str | None = None,
+                     into: dict[str, dict[str, TrailOutcome]] | None = None
+                     ) -> dict[str, dict[str, TrailOutcome]]:
+    """start label -> trail -> outcome, for every finished target group of one experiment
+    (labels by start_label against `main_source`, default the experiment's own source task),
+    added to `into` if given."""
+    out = {} if into is None else into
+    main = pipeline.config.source.task if main_source is None else main_source
     for group in pipeline.groups:
         if group.stage != "target" or not pipeline.done(group):
             continue
         result = json.loads(pipeline.files.results(group.name).read_text())
-        out.setdefault(group.ancestry, {})[group.task] = trail_outcome(result)
+        label = start_label(group.ancestry, pipeline.config.source.task, main)
+        out.setdefault(label, {})[group.task] = dataclasses.replace(trail_outcome(result),
+                                                                    start=label)
     return out
 
 
@@ -363,25 +442,25 @@ def best_start(outcomes: Mapping[str, Mapping[str, TrailOutcome]], trail: str,
 
 def correlation_rows(measures: Mapping[str, Mapping[str, Any]],
                      outcomes: Mapping[str, Mapping[str, TrailOutcome]],
-                     set_names: Mapping[str, str]) -> list[dict[str, Any]]:
+                     sources: Mapping[str, str]) -> list[dict[str, Any]]:
     """Spearman correlation across trails of each measure with each convergence outcome, per
-    seeded start (its own behavioural measures) and for random starts (structural only).
+    start: the structural measures against the start's source task, and for a seeded start its
+    own set's behavioural measures.
 
-    measures: relatedness.trail_measures output; set_names: start -> ancestor set name."""
+    measures: trail -> {"structural": {source task: {name: value}}, "behavioural": {start:
+    {name: value}}} (relatedness.trail_measures); sources: start -> its source task."""
     rows = []
-    for start in STARTS:
-        if start not in outcomes:
-            continue
+    for start in outcomes:
         trails = [t for t in outcomes[start] if t in measures]
-        if len(trails) < 3:
+        if len(trails) < 3 or start not in sources:
             continue
         columns: dict[str, list[float]] = {}
-        for name in measures[trails[0]]["structural"]:
-            columns[name] = [measures[t]["structural"][name] for t in trails]
-        if start in set_names:
-            for name in measures[trails[0]]["behavioural"][set_names[start]]:
-                columns[name] = [measures[t]["behavioural"][set_names[start]][name]
-                                 for t in trails]
+        structural = [measures[t]["structural"][sources[start]] for t in trails]
+        for name in structural[0]:
+            columns[name] = [m[name] for m in structural]
+        if start in measures[trails[0]]["behavioural"]:
+            for name in measures[trails[0]]["behavioural"][start]:
+                columns[name] = [measures[t]["behavioural"][start][name] for t in trails]
         for outcome in OUTCOMES:
             ys = [getattr(outcomes[start][t], outcome) for t in trails]
             for name, xs in columns.items():
@@ -391,20 +470,34 @@ def correlation_rows(measures: Mapping[str, Mapping[str, Any]],
     return rows
 
 
+def study_pairs(starts: Sequence[str]) -> list[tuple[str, str]]:
+    """The pairs the study tests: EMO vs ESO, each vs random, and each seeded start of the main
+    source task vs the same ancestry from another source task."""
+    pairs = [p for p in PAIRS if p[0] in starts and p[1] in starts]
+    pairs += [(s.split("@")[0], s) for s in starts if "@" in s and s.split("@")[0] in starts]
+    return pairs
+
+
+def ordered_starts(starts: Sequence[str]) -> list[str]:
+    """EMO, ESO, random first, then the other source tasks' starts in name order."""
+    return [s for s in STARTS if s in starts] + sorted(s for s in starts if s not in STARTS)
+
+
 # --------------------------------------------------------------------------- writing
 
 
-def trail_table_markdown(pipeline: Pipeline, trail: str, outcomes: Mapping[str, Any]) -> str:
-    """The per-trail results table: Table 2's rows and spread for each start, and the
-    convergence figures."""
-    times = {a: {trail: per_task[trail]} for a, per_task in pipeline.final_target_times().items()
-             if trail in per_task}
+def trail_table_markdown(times: Mapping[str, Mapping[str, Sequence[Any]]], trail: str,
+                         outcomes: Mapping[str, Mapping[str, TrailOutcome]]) -> str:
+    """The per-trail results table: Table 2's rows and spread for each start (times: start ->
+    trail -> per-run final target times, as Pipeline.final_target_times), and the convergence
+    figures."""
+    times = {a: {trail: per_task[trail]} for a, per_task in times.items() if trail in per_task}
     table = format_table2_markdown(table2_rows(times, [trail]))
     lines = [f"# Trail {trail}", "", table, "",
              "| start | runs solving | mean P % | best time | first solver (median gen.) |",
              "|---|---:|---:|---:|---:|"]
-    for start in STARTS:
-        o = outcomes.get(start, {}).get(trail)
+    for start in ordered_starts(list(outcomes)):
+        o = outcomes[start].get(trail)
         if o is None:
             continue
         first = ("never" if o.success_rate == 0 else f"{o.first_solver_generation:g}")
@@ -449,13 +542,14 @@ def summary_markdown(summary: Mapping[str, Any]) -> str:
                      f"{r['mean_b']:.3g} | {r['a_better']} | {r['b_better']} | "
                      f"{r['W']:.1f} | {r['p_value']:.3g} | {r['effect_size']:+.2f} |")
     auto = summary["auto_choice"]
+    share = f" ({auto['agreed'] / auto['decided']:.0%})" if auto["decided"] else ""
     lines += ["", "## Automatic choice of ancestors (generation-0 probe)", "",
-              f"Sets in the library: {', '.join(auto['sets'])}. On {auto['decided']} trails one "
-              f"seeded start turned out better than the other; the probe picked that one on "
-              f"{auto['agreed']} of them"
-              + (f" ({auto['agreed'] / auto['decided']:.0%})" if auto["decided"] else "")
-              + f". Ties (both starts equal on runs solving, P and best time): {auto['ties']}.",
-              ""]
+              f"Sets in the library: {', '.join(f'`{n}`' for n in auto['sets'])}. On "
+              f"{auto['decided']} trails one seeded start turned out best (most runs solving, "
+              f"then mean P, then best time); the probe's pick was that start on "
+              f"{auto['agreed']} of them{share}. Trails where the best seeded starts tie: "
+              f"{auto['ties']}. Picks per start: "
+              + ", ".join(f"{k} {v}" for k, v in auto.get("picks", {}).items()) + ".", ""]
     lines += ["## Relatedness and convergence (Spearman across trails)", "",
               "| start | measure | outcome | rho | p | trails |", "|---|---|---|---:|---:|---:|"]
     for r in summary["correlations"]:
@@ -467,14 +561,16 @@ def summary_markdown(summary: Mapping[str, Any]) -> str:
 
 def write_relatedness_csv(path: Path, measures: Mapping[str, Mapping[str, Any]],
                           outcomes: Mapping[str, Mapping[str, TrailOutcome]],
-                          set_names: Mapping[str, str]) -> None:
+                          sources: Mapping[str, str]) -> None:
+    """One row per trail and start: its structural measures (against the start's source task),
+    its set's behavioural ones (seeded starts) and its outcome."""
     rows = []
-    for start, per_trail in outcomes.items():
-        for trail, o in per_trail.items():
-            row: dict[str, Any] = {"trail": trail, "start": start}
-            row |= measures[trail]["structural"]
-            if start in set_names:
-                row |= measures[trail]["behavioural"][set_names[start]]
+    for start in ordered_starts(list(outcomes)):
+        for trail, o in outcomes[start].items():
+            row: dict[str, Any] = {"trail": trail, "start": start,
+                                   "source_task": sources.get(start, "")}
+            row |= measures[trail]["structural"].get(sources.get(start, ""), {})
+            row |= measures[trail]["behavioural"].get(start, {})
             row |= {"success_rate": o.success_rate, "mean_P": o.mean_P,
                     "best_time": o.best_time,
                     "first_solver_generation": o.first_solver_generation}
@@ -494,6 +590,7 @@ __all__ = [
     "STARTS",
     "STUDY_PRESETS",
     "FamilySpec",
+    "SourceSpec",
     "StudyConfig",
     "StudyDirectory",
     "TrailOutcome",
@@ -501,12 +598,16 @@ __all__ = [
     "collect_outcomes",
     "correlation_rows",
     "experiment_config",
+    "experiment_configs",
     "load_study",
     "load_study_dir",
+    "ordered_starts",
     "paired_tests",
     "parse_study",
     "prepare_family",
+    "start_label",
     "start_summary",
+    "study_pairs",
     "summary_markdown",
     "trail_outcome",
     "trail_table_markdown",

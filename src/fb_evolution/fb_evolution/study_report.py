@@ -24,15 +24,17 @@ from fb_evolution.library import AncestorLibrary, choose, probe_sets, sets_from_
 from fb_evolution.pipeline import Pipeline, atomic_write_text, file_sha256, load_config_arena
 from fb_evolution.relatedness import trail_measures
 from fb_evolution.study import (
-    STARTS,
     StudyDirectory,
     TrailOutcome,
     best_start,
     collect_outcomes,
     correlation_rows,
     load_study_dir,
+    ordered_starts,
     paired_tests,
+    start_label,
     start_summary,
+    study_pairs,
     summary_markdown,
     trail_table_markdown,
     write_relatedness_csv,
@@ -40,7 +42,14 @@ from fb_evolution.study import (
 from fb_sim.draw import PATH_COLOURS
 from fb_sim.fast import evaluate_genomes_fast
 
-START_COLOURS = {"EMO": PATH_COLOURS[0], "ESO": PATH_COLOURS[1], "random": PATH_COLOURS[2]}
+
+def start_colour(start: str, starts: list[str]) -> str:
+    """EMO, ESO, random as in evolve's figures; other sources' starts take the next colours."""
+    fixed = {"EMO": PATH_COLOURS[0], "ESO": PATH_COLOURS[1], "random": PATH_COLOURS[2]}
+    if start in fixed:
+        return fixed[start]
+    others = [s for s in starts if s not in fixed]
+    return PATH_COLOURS[3 + others.index(start) % (len(PATH_COLOURS) - 3)]
 
 
 class _NoEvaluation:
@@ -49,25 +58,29 @@ class _NoEvaluation:
 
 
 def fill_library(files: StudyDirectory) -> list[str]:
-    """Store the experiment's EMO and ESO ancestor sets in the study's library (once)."""
+    """Store every experiment's EMO and ESO ancestor sets in the study's library (once)."""
     with AncestorLibrary(files.library) as library:
         known = set(library.names())
-        for ancestor_set in sets_from_run(files.experiment):
-            if ancestor_set.name not in known:
-                library.add(ancestor_set)
+        for run_dir in files.experiments():
+            if not (run_dir / "ancestors").exists():
+                continue
+            for ancestor_set in sets_from_run(run_dir):
+                if ancestor_set.name not in known:
+                    library.add(ancestor_set)
         return library.names()
 
 
 def auto_choice(files: StudyDirectory, trails: list[str], outcomes: Mapping[str, Any],
-                evaluate: Callable[[str, np.ndarray], Any]) -> dict[str, Any]:
+                main_source: str, evaluate: Callable[[str, np.ndarray], Any]) -> dict[str, Any]:
     """Per trail, the set the generation-0 probe picks and the seeded start that turned out
-    best; how often they agree (trails where the seeded starts tie are not counted)."""
+    best; how often they agree (trails where the best seeded starts tie are not counted)."""
     with AncestorLibrary(files.library) as library:
         sets = library.load_all()
-    start_of = {s.name: s.ancestry for s in sets}
+    start_of = {s.name: start_label(s.ancestry, s.source_task, main_source) for s in sets}
+    seeded = [start_of[s.name] for s in sets if start_of[s.name] in outcomes]
     per_trail = {}
     agreed = decided = ties = 0
-    seeded = [s for s in ("EMO", "ESO") if s in outcomes]
+    picks: dict[str, int] = dict.fromkeys(ordered_starts(seeded), 0)
     for trail in trails:
         probes = probe_sets(sets, trail, evaluate)
         picked = choose(probes)
@@ -77,12 +90,14 @@ def auto_choice(files: StudyDirectory, trails: list[str], outcomes: Mapping[str,
             "probes": {p.name: {"at_least": list(p.at_least), "best_time": p.best_time}
                        for p in probes},
         }
+        picks[start_of[picked.name]] = picks.get(start_of[picked.name], 0) + 1
         if best is None:
             ties += 1
         else:
             decided += 1
             agreed += start_of[picked.name] == best
-    return {"sets": [s.name for s in sets], "decided": decided, "agreed": agreed, "ties": ties,
+    return {"sets": [s.name for s in sets], "starts": {s.name: start_of[s.name] for s in sets},
+            "decided": decided, "agreed": agreed, "ties": ties, "picks": picks,
             "per_trail": per_trail}
 
 
@@ -91,21 +106,23 @@ def figure_outcomes(outcomes: Mapping[str, Mapping[str, TrailOutcome]], trails: 
     """Per trail and start: share of runs solving (top) and mean P (bottom)."""
     fig, axes = plt.subplots(2, 1, figsize=(max(6.0, 0.34 * len(trails) + 2), 5.4), sharex=True)
     x = np.arange(len(trails))
-    starts = [s for s in STARTS if s in outcomes]
+    starts = list(outcomes)
     width = 0.8 / max(1, len(starts))
     for k, start in enumerate(starts):
         offset = (k - (len(starts) - 1) / 2) * width
         rate = [outcomes[start][t].success_rate if t in outcomes[start] else np.nan
                 for t in trails]
         p = [outcomes[start][t].mean_P if t in outcomes[start] else np.nan for t in trails]
-        axes[0].bar(x + offset, rate, width, color=START_COLOURS[start], label=start)
-        axes[1].bar(x + offset, p, width, color=START_COLOURS[start])
+        axes[0].bar(x + offset, rate, width, color=start_colour(start, starts),
+                    label=start)
+        axes[1].bar(x + offset, p, width, color=start_colour(start, starts))
     axes[0].set_ylabel("runs solving (share)")
     axes[0].set_ylim(0, 1.05)
     axes[1].set_ylabel("final P, % (mean over runs)")
     axes[1].set_ylim(0, 102)
     axes[1].set_xticks(x, trails, rotation=90, fontsize=7)
-    axes[0].legend(fontsize=8, ncol=3, loc="upper right")
+    axes[0].legend(fontsize=7, ncol=len(starts), loc="upper center",
+                   bbox_to_anchor=(0.5, -0.02))
     axes[0].set_title("per-trail outcome of each start", fontsize=10)
     fig.tight_layout()
     fig.savefig(output, dpi=110)
@@ -118,30 +135,33 @@ FIGURE_MEASURES = ("at_least_3", "path_overlap", "route_overlap", "light_to_sour
 
 def figure_relatedness(measures: Mapping[str, Any],
                        outcomes: Mapping[str, Mapping[str, TrailOutcome]],
-                       set_names: Mapping[str, str], output: Path) -> Path:
-    """Scatter of relatedness measures (columns) against convergence (rows), per seeded start."""
+                       sources: Mapping[str, str], output: Path) -> Path:
+    """Scatter of relatedness measures (columns) against convergence (rows), one dot per trail
+    and seeded start."""
     outcome_rows = (("first_solver_generation", "first solver\n(median generation)"),
                     ("final_P", "final P, %"))
+    starts = list(outcomes)
     fig, axes = plt.subplots(len(outcome_rows), len(FIGURE_MEASURES),
-                             figsize=(3.1 * len(FIGURE_MEASURES), 5.6), squeeze=False)
+                             figsize=(3.1 * len(FIGURE_MEASURES), 5.8), squeeze=False)
     for column, measure in enumerate(FIGURE_MEASURES):
         for row, (outcome, label) in enumerate(outcome_rows):
             ax = axes[row, column]
-            for start, name in set_names.items():
-                if start not in outcomes:
+            for start in starts:
+                trails = [t for t in outcomes[start]
+                          if t in measures and start in measures[t]["behavioural"]]
+                if not trails:
                     continue
-                trails = [t for t in outcomes[start] if t in measures]
-                xs = [measures[t]["structural"].get(measure,
-                      measures[t]["behavioural"][name].get(measure)) for t in trails]
+                xs = [{**measures[t]["structural"][sources[start]],
+                       **measures[t]["behavioural"][start]}[measure] for t in trails]
                 ys = [getattr(outcomes[start][t], outcome) for t in trails]
-                ax.scatter(xs, ys, s=14, alpha=0.75, color=START_COLOURS[start], label=start)
+                ax.scatter(xs, ys, s=14, alpha=0.7, color=start_colour(start, starts),
+                           label=start)
             if row == len(outcome_rows) - 1:
                 ax.set_xlabel(measure, fontsize=9)
             if column == 0:
                 ax.set_ylabel(label, fontsize=9)
     axes[0, 0].legend(fontsize=7)
-    fig.suptitle("relatedness of each trail vs convergence of seeded runs (one dot per trail)",
-                 fontsize=10)
+    fig.suptitle("relatedness of each trail vs convergence of the seeded runs", fontsize=10)
     fig.tight_layout()
     fig.savefig(output, dpi=110)
     plt.close(fig)
@@ -150,59 +170,72 @@ def figure_relatedness(measures: Mapping[str, Any],
 
 def analyse_study(root: Path) -> dict[str, Any]:
     """Write trails/*.md, relatedness.csv, figures/, summary.json and summary.md in the study
-    directory from its finished (or partly finished) experiment; returns the summary."""
+    directory from its finished (or partly finished) experiments; returns the summary."""
     files = StudyDirectory(root)
     study = load_study_dir(root)
-    config = load_run_config(files.experiment / "config.yaml")
-    pipeline = Pipeline(config, files.experiment, _NoEvaluation())
-    arena = load_config_arena(config)
-    outcomes = collect_outcomes(pipeline)
-    trails = [t for t in config.target.tasks if any(t in o for o in outcomes.values())]
+    pipelines = [Pipeline(load_run_config(d / "config.yaml"), d, _NoEvaluation())
+                 for d in files.experiments() if (d / "config.yaml").exists()]
+    if not pipelines:
+        raise ValueError(f"{root}: no experiment has started yet; nothing to analyse")
+    main = pipelines[0]
+    main_source = main.config.source.task
+    arena = load_config_arena(main.config)
+    outcomes: dict[str, dict[str, TrailOutcome]] = {}
+    times: dict[str, dict[str, list]] = {}
+    sources: dict[str, str] = {}
+    for pipeline in pipelines:
+        collect_outcomes(pipeline, main_source, into=outcomes)
+        source = pipeline.config.source.task
+        for ancestry, per_task in pipeline.final_target_times().items():
+            label = start_label(ancestry, source, main_source)
+            times[label] = per_task
+            sources[label] = main_source if ancestry == "random" else source
+    outcomes = {s: outcomes[s] for s in ordered_starts(list(outcomes))}
+    trails = [t for t in main.config.target.tasks if any(t in o for o in outcomes.values())]
     if not trails:
         raise ValueError(f"{root}: no trail has finished yet; nothing to analyse")
     for trail in trails:
-        atomic_write_text(files.trail_table(trail), trail_table_markdown(pipeline, trail,
-                                                                         outcomes))
+        atomic_write_text(files.trail_table(trail), trail_table_markdown(times, trail, outcomes))
     summary: dict[str, Any] = {
         "trails": len(trails), "seed": study.seed,
         "provenance": json.loads(files.provenance.read_text()) if files.provenance.exists()
         else {},
         "family": {"name": arena.name, "file": str(files.family),
                    "sha256": file_sha256(files.family), "generator_seed": study.family.seed,
-                   "source_task": config.source.task},
-        "experiment": config.to_dict(),
-        "starts": {s: start_summary(outcomes[s]) for s in STARTS if s in outcomes},
-        "paired_tests": paired_tests(outcomes),
+                   "source_task": main_source, "source_tasks": list(arena.source_task_names)},
+        "experiments": {p.files.root.name: p.config.to_dict() for p in pipelines},
+        "starts": {s: start_summary(o) for s, o in outcomes.items()},
+        "paired_tests": paired_tests(outcomes, study_pairs(list(outcomes))),
         "per_trail": {t: {s: outcomes[s][t].__dict__ for s in outcomes if t in outcomes[s]}
                       for t in trails},
     }
-    seeded = [s for s in ("EMO", "ESO") if s in outcomes]
-    if seeded:
+    sets = []
+    for pipeline in pipelines:
+        for ancestry in ("EMO", "ESO"):
+            path = pipeline.files.ancestors(ancestry)
+            label = start_label(ancestry, pipeline.config.source.task, main_source)
+            if path.exists() and label in outcomes:
+                with np.load(path) as data:
+                    sets.append((label, pipeline.config.source.task, np.array(data["X"])))
+    if sets:
         fill_library(files)
 
         def evaluate(task: str, genomes: np.ndarray) -> Any:
             return evaluate_genomes_fast(arena, task, genomes)
 
-        summary["auto_choice"] = auto_choice(files, trails, outcomes, evaluate)
-        sets = []
-        set_names = {}
-        for start in seeded:
-            with np.load(pipeline.files.ancestors(start)) as data:
-                sets.append((start, np.array(data["X"])))
-            set_names[start] = start
-        measures = trail_measures(arena, trails, config.source.task, sets, study.radius)
+        summary["auto_choice"] = auto_choice(files, trails, outcomes, main_source, evaluate)
     else:
-        summary["auto_choice"] = {"sets": [], "decided": 0, "agreed": 0, "ties": 0,
-                                  "per_trail": {}}
-        set_names = {}
-        measures = trail_measures(arena, trails, config.source.task, [], study.radius)
+        summary["auto_choice"] = {"sets": [], "starts": {}, "decided": 0, "agreed": 0,
+                                  "ties": 0, "picks": {}, "per_trail": {}}
+    used_sources = sorted(set(sources.values()))
+    measures = trail_measures(arena, trails, used_sources, sets, study.radius)
     summary["relatedness"] = measures
-    summary["correlations"] = correlation_rows(measures, outcomes, set_names)
-    write_relatedness_csv(files.relatedness_csv, measures, outcomes, set_names)
+    summary["correlations"] = correlation_rows(measures, outcomes, sources)
+    write_relatedness_csv(files.relatedness_csv, measures, outcomes, sources)
     files.figures.mkdir(parents=True, exist_ok=True)
     made = [figure_outcomes(outcomes, trails, files.figures / "outcomes.png")]
-    if set_names:
-        made.append(figure_relatedness(measures, outcomes, set_names,
+    if sets:
+        made.append(figure_relatedness(measures, outcomes, sources,
                                        files.figures / "relatedness.png"))
     summary["figures"] = [str(p.relative_to(files.root)) for p in made]
     atomic_write_text(files.summary_json, json.dumps(summary, indent=1, default=_plain))

@@ -23,8 +23,11 @@ from fb_evolution.study import (
     correlation_rows,
     experiment_config,
     load_study,
+    ordered_starts,
     paired_tests,
+    start_label,
     start_summary,
+    study_pairs,
     trail_outcome,
 )
 from fb_sim.acceptance import FreeSpace
@@ -101,20 +104,39 @@ def test_spearman_by_hand():
         spearman([1, 2, 3], [1, 2, 3, 4])
 
 
-def test_correlation_rows_pair_each_start_with_its_own_set():
+def test_correlation_rows_pair_each_start_with_its_own_set_and_source():
     trails = ["A", "B", "C", "D"]
-    measures = {t: {"structural": {"route_length_m": 1.0 + i},
-                    "behavioural": {"EMO": {"at_least_3": 0.1 * i}, "ESO": {"at_least_3": 0.0}}}
+    measures = {t: {"structural": {"source": {"route_length_m": 1.0 + i},
+                                   "sparse": {"route_length_m": 4.0 - i}},
+                    "behavioural": {"EMO": {"at_least_3": 0.1 * i}, "ESO": {"at_least_3": 0.0},
+                                    "EMO@sparse": {"at_least_3": 0.3 - 0.1 * i}}}
                 for i, t in enumerate(trails)}
-    outcomes = {"EMO": {t: outcome(t, "EMO", 1.0, 10.0 * i, 0.5, first=50 - i)
-                        for i, t in enumerate(trails)},
-                "ESO": {t: outcome(t, "ESO", 0.0, 0.0, 1.0) for t in trails}}
-    rows = correlation_rows(measures, outcomes, {"EMO": "EMO", "ESO": "ESO"})
+    rising = {t: outcome(t, "EMO", 1.0, 10.0 * i, 0.5, first=50 - i) for i, t in enumerate(trails)}
+    outcomes = {"EMO": rising,
+                "ESO": {t: outcome(t, "ESO", 0.0, 0.0, 1.0) for t in trails},
+                "EMO@sparse": rising}
+    sources = {"EMO": "source", "ESO": "source", "EMO@sparse": "sparse"}
+    rows = correlation_rows(measures, outcomes, sources)
     by = {(r["start"], r["measure"], r["outcome"]): r for r in rows}
     assert by[("EMO", "at_least_3", "final_P")]["rho"] == pytest.approx(1.0)
     assert by[("EMO", "at_least_3", "first_solver_generation")]["rho"] == pytest.approx(-1.0)
+    assert by[("EMO", "route_length_m", "final_P")]["rho"] == pytest.approx(1.0)
     assert by[("EMO", "route_length_m", "final_P")]["trails"] == 4
+    # the other source's start: its own set and its own source's structure
+    assert by[("EMO@sparse", "at_least_3", "final_P")]["rho"] == pytest.approx(-1.0)
+    assert by[("EMO@sparse", "route_length_m", "final_P")]["rho"] == pytest.approx(-1.0)
     assert by[("ESO", "at_least_3", "final_P")]["rho"] is None  # constant: undefined
+
+
+def test_start_labels_and_pairs():
+    assert start_label("EMO", "source", "source") == "EMO"
+    assert start_label("ESO", "sparse", "source") == "ESO@sparse"
+    assert start_label("random", "sparse", "source") == "random"
+    starts = ordered_starts(["ESO@sparse", "random", "EMO@sparse", "ESO", "EMO"])
+    assert starts == ["EMO", "ESO", "random", "EMO@sparse", "ESO@sparse"]
+    assert study_pairs(starts) == [("EMO", "ESO"), ("EMO", "random"), ("ESO", "random"),
+                                   ("EMO", "EMO@sparse"), ("ESO", "ESO@sparse")]
+    assert study_pairs(["EMO", "random"]) == [("EMO", "random")]
 
 
 def test_study_config_and_its_errors(tmp_path):

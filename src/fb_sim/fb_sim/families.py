@@ -443,6 +443,9 @@ class GeneratedFamily:
     attempts: int
     rejections: dict[str, int]
     seconds: float
+    extra_sources: tuple[tuple[str, np.ndarray], ...] = ()
+    """Further source tasks written after the first: (name, lights (L, 2)); the trails were
+    accepted against the first source task only (coverage check)."""
 
 
 class GenerationError(RuntimeError):
@@ -683,6 +686,12 @@ def family_document(family: GeneratedFamily) -> dict:
             "lights": _lights(family.source_lights),
         }
     }
+    for name, lights in family.extra_sources:
+        tasks[name] = {
+            "kind": "source",
+            "description": f"{len(lights)} lights on (a further generated source layout)",
+            "lights": _lights(lights),
+        }
     for trail in family.trails:
         tasks[trail.name] = {
             "kind": "target",

@@ -5,9 +5,11 @@ family:
   file: null
   trails: 4
   seed: 1
-  settings: {genomes: 2000}
+  settings: {genomes: 2000, max_route_share: 0.4, max_attempts: 40000}
   source: arena
   source_lights: null
+extra_sources:
+  - {name: source-sparse, seed: 2, lights: 5}
 experiment:
   preset: paper
   overrides:

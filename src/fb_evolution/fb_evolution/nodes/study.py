@@ -29,7 +29,7 @@ from fb_evolution.pipeline import Pipeline, StopRequested, load_config_arena, wr
 from fb_evolution.study import (
     STUDY_PRESETS,
     StudyDirectory,
-    experiment_config,
+    experiment_configs,
     load_study,
     load_study_dir,
     prepare_family,
@@ -154,24 +154,28 @@ def main(argv: list[str] | None = None) -> int:
         family = prepare_family(study, files, progress=None if args.quiet else _say)
         stop.check()
         arena = load_arena(family)
-        run_dir = files.experiment
-        if (run_dir / "config.yaml").exists():
-            config = load_run_config(run_dir / "config.yaml")
-        else:
-            config = experiment_config(study, family, arena.target_task_names)
-            run_dir.mkdir(parents=True, exist_ok=True)
-            write_config(config, run_dir, {"command": ["study", *raw], "study": str(root),
-                                           "commit": _git_commit(),
-                                           "started": datetime.now(UTC).isoformat()})
-        load_config_arena(config)
-        _say(f"{len(config.target.tasks)} trails x {len(config.target.ancestries)} starts; "
-             f"study directory {root}")
-        session = Session(args, run_dir, config.arena_file, stop)
+        configs = {}
+        for name, config in experiment_configs(study, family, arena).items():
+            run_dir = root / name
+            if (run_dir / "config.yaml").exists():
+                config = load_run_config(run_dir / "config.yaml")
+            else:
+                run_dir.mkdir(parents=True, exist_ok=True)
+                write_config(config, run_dir, {"command": ["study", *raw], "study": str(root),
+                                               "commit": _git_commit(),
+                                               "started": datetime.now(UTC).isoformat()})
+            load_config_arena(config)
+            configs[run_dir] = config
+        main_config = next(iter(configs.values()))
+        _say(f"{len(main_config.target.tasks)} trails; {len(configs)} source task(s): "
+             + ", ".join(c.source.task for c in configs.values()) + f"; study directory {root}")
+        session = Session(args, files.experiment, main_config.arena_file, stop)
         stop.check()
         progress = Progress(session.node, args.quiet)
-        pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
-                            progress.start, stop.requested)
-        pipeline.run()
+        for run_dir, config in configs.items():
+            pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
+                                progress.start, stop.requested)
+            pipeline.run()
         progress.close()
         from fb_evolution.study_report import analyse_study
 
