@@ -1,4 +1,4 @@
-# A quick look at the study: 4 trails, small populations and few generations (a few minutes).
+# A quick look at the study: 4 trails, smaller populations and fewer generations (about a minute).
 seed: 7
 arena_file: null
 family:
@@ -13,8 +13,8 @@ extra_sources:
 experiment:
   preset: paper
   overrides:
-    source: {runs: 3, population: 24, generations: 40, ancestors: 30}
-    target: {runs: 3, population: 30, generations: 40}
+    source: {runs: 5, population: 40, generations: 100, ancestors: 40}
+    target: {runs: 5, population: 40, generations: 100}
     record: {best_paths: false}
 relatedness:
   radius: 0.075
