@@ -34,6 +34,7 @@ __all__ = [
     "RankTest",
     "RunFigures",
     "TaskSummary",
+    "format_table2_cell",
     "format_table2_markdown",
     "hypervolume_2d",
     "mann_whitney_u",
@@ -186,7 +187,9 @@ def _columns(rows: Sequence[Mapping[str, object]]) -> list[str]:
     return columns
 
 
-def _format_cell(row_name: str, value: object) -> str:
+def format_table2_cell(row_name: str, value: object) -> str:
+    """One Table 2 value as printed: P rows to 0.1 %, runs_solving whole, times to 0.01; None
+    or NaN as a dash."""
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "–"
     if row_name == "runs_solving":
@@ -208,7 +211,7 @@ def format_table2_markdown(rows: Sequence[Mapping[str, object]]) -> str:
     ]
     for row in rows:
         name = str(row["row"])
-        cells = [_format_cell(name, row.get(c)) for c in columns]
+        cells = [format_table2_cell(name, row.get(c)) for c in columns]
         lines.append(f"| {row['ancestry']} | {name} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 

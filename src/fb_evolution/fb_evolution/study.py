@@ -39,7 +39,7 @@ from fb_evolution.experiment import ExperimentConfig, merge, parse_assignment, p
 from fb_evolution.experiment import preset_path as experiment_preset_path
 from fb_evolution.pipeline import Pipeline, atomic_write_text
 from fb_evolution.stats import (
-    format_table2_markdown,
+    format_table2_cell,
     spearman,
     table2_rows,
     wilcoxon_signed_rank,
@@ -492,10 +492,20 @@ def trail_table_markdown(times: Mapping[str, Mapping[str, Sequence[Any]]], trail
     trail -> per-run final target times, as Pipeline.final_target_times), and the convergence
     figures."""
     times = {a: {trail: per_task[trail]} for a, per_task in times.items() if trail in per_task}
-    table = format_table2_markdown(table2_rows(times, [trail]))
-    lines = [f"# Trail {trail}", "", table, "",
-             "| start | runs solving | mean P % | best time | first solver (median gen.) |",
-             "|---|---:|---:|---:|---:|"]
+    rows = table2_rows(times, [trail])
+    names = list(dict.fromkeys(r["row"] for r in rows))
+    by_start: dict[str, dict[str, Any]] = {}
+    for r in rows:
+        by_start.setdefault(str(r["ancestry"]), {})[str(r["row"])] = r[trail]
+    lines = [f"# Trail {trail}", "",
+             "Table 2's figures per start (P, M, B pooled over the runs' final populations; "
+             "spread of the per-run P; runs with a solver), then the convergence.", "",
+             "| start | " + " | ".join(names) + " |", "|---|" + "---:|" * len(names)]
+    for start in ordered_starts(list(by_start)):
+        lines.append(f"| {start} | " + " | ".join(format_table2_cell(n, by_start[start].get(n))
+                                                  for n in names) + " |")
+    lines += ["", "| start | runs solving | mean P % | best time | first solver (median gen.) |",
+              "|---|---:|---:|---:|---:|"]
     for start in ordered_starts(list(outcomes)):
         o = outcomes[start].get(trail)
         if o is None:
@@ -515,6 +525,33 @@ def _fmt(value: Any, digits: int = 3) -> str:
             return "–"
         return f"{value:.{digits}g}"
     return str(value)
+
+
+OUTCOME_TITLES = {"first_solver_generation": "generation of the first solver (median over runs)",
+                  "final_P": "final P (mean over runs)"}
+
+
+def correlation_tables(rows: Sequence[Mapping[str, Any]]) -> list[str]:
+    """The correlation rows as one markdown matrix per outcome: measures x starts."""
+    lines: list[str] = []
+    for outcome, title in OUTCOME_TITLES.items():
+        chosen = [r for r in rows if r["outcome"] == outcome]
+        if not chosen:
+            continue
+        starts = ordered_starts(list(dict.fromkeys(r["start"] for r in chosen)))
+        measures = list(dict.fromkeys(r["measure"] for r in chosen))
+        cell = {(r["measure"], r["start"]): r for r in chosen}
+        lines += [f"**{title}**", "", "| measure | " + " | ".join(starts) + " |",
+                  "|---|" + "---:|" * len(starts)]
+        for measure in measures:
+            cells = []
+            for start in starts:
+                r = cell.get((measure, start))
+                cells.append("" if r is None else "–" if r["rho"] is None else
+                             f"{r['rho']:+.2f} ({_fmt(r['p_value'], 2)})")
+            lines.append(f"| {measure} | " + " | ".join(cells) + " |")
+        lines.append("")
+    return lines
 
 
 def summary_markdown(summary: Mapping[str, Any]) -> str:
@@ -551,10 +588,10 @@ def summary_markdown(summary: Mapping[str, Any]) -> str:
               f"{auto['ties']}. Picks per start: "
               + ", ".join(f"{k} {v}" for k, v in auto.get("picks", {}).items()) + ".", ""]
     lines += ["## Relatedness and convergence (Spearman across trails)", "",
-              "| start | measure | outcome | rho | p | trails |", "|---|---|---|---:|---:|---:|"]
-    for r in summary["correlations"]:
-        lines.append(f"| {r['start']} | {r['measure']} | {r['outcome']} | {_fmt(r['rho'], 2)} | "
-                     f"{_fmt(r['p_value'])} | {r['trails']} |")
+              "rho (p) of each measure with the convergence of each start, across trails; – "
+              "where a column is constant (rho undefined). Structural measures are against "
+              "the start's own source task; behavioural ones are its own ancestor set's.", ""]
+    lines += correlation_tables(summary["correlations"])
     lines += ["", "Figures: " + ", ".join(f"`{f}`" for f in summary["figures"]), ""]
     return "\n".join(lines)
 
