@@ -147,7 +147,7 @@ def test_study_config_and_its_errors(tmp_path):
     config = experiment_config(quick, tmp_path / "family.yaml", ["G1", "G2"])
     assert config.target.tasks == ("G1", "G2") and config.seed == 4
     assert config.arena_file == str((tmp_path / "family.yaml").resolve())
-    assert config.target.runs == 3 and config.record_best_paths is False
+    assert config.target.runs == 5 and config.record_best_paths is False
     with pytest.raises(ConfigError, match=r"family\.trails.*must be"):
         load_study("study", assignments=["family.trails=0"])
     with pytest.raises(ConfigError, match=r"experiment\.overrides\.target\.tasks"):
