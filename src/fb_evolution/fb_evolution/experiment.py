@@ -122,8 +122,22 @@ def load_experiment(
     seed: int | None = None,
 ) -> ExperimentConfig:
     """The preset, then the config file, then each `key=value`, then `seed` if given."""
-    data = load_yaml(preset_path(preset))
-    source = f"preset {preset}"
+    data, source = layered(preset_path(preset), f"preset {preset}", config_file, assignments,
+                           seed)
+    return parse_experiment(data, source)
+
+
+def layered(
+    base: Path,
+    base_name: str,
+    config_file: Path | None = None,
+    assignments: Sequence[str] = (),
+    seed: int | None = None,
+) -> tuple[dict[str, Any], str]:
+    """A preset file's data with a partial config file, then each `key=value`, then `seed`
+    merged over it; -> (data, the name of its source for error messages)."""
+    data = load_yaml(base)
+    source = base_name
     if config_file is not None:
         override = load_yaml(config_file)
         if override is not None:
@@ -135,7 +149,7 @@ def load_experiment(
         source = f"{source} with --set overrides"
     if seed is not None:
         data["seed"] = seed
-    return parse_experiment(data, source)
+    return data, source
 
 
 def load_run_config(path: Path) -> ExperimentConfig:

@@ -35,7 +35,7 @@ import numpy as np
 import yaml
 
 from fb_controller.config import ConfigError, ConfigReader, load_yaml
-from fb_evolution.experiment import ExperimentConfig, merge, parse_assignment, parse_experiment
+from fb_evolution.experiment import ExperimentConfig, layered, merge, parse_experiment
 from fb_evolution.experiment import preset_path as experiment_preset_path
 from fb_evolution.pipeline import Pipeline, atomic_write_text
 from fb_evolution.stats import (
@@ -117,19 +117,8 @@ def load_study(
     seed: int | None = None,
 ) -> StudyConfig:
     """The study preset, then a partial config file, then each `key=value`, then `seed`."""
-    data = load_yaml(study_preset_path(preset))
-    source = f"study preset {preset}"
-    if config_file is not None:
-        override = load_yaml(config_file)
-        if override is not None:
-            ConfigReader(config_file).mapping(override, "", any_keys=True)
-            data = merge(data, override)
-        source = str(config_file)
-    for text in assignments:
-        data = merge(data, parse_assignment(text))
-        source = f"{source} with --set overrides"
-    if seed is not None:
-        data["seed"] = seed
+    data, source = layered(study_preset_path(preset), f"study preset {preset}", config_file,
+                           assignments, seed)
     return parse_study(data, source)
 
 

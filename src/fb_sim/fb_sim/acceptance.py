@@ -692,14 +692,16 @@ def check_family(
     return FamilyReport(arena, verdicts, settings, time.perf_counter() - begin)
 
 
-def _positive_int(text: str) -> int:
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1."""
     value = int(text)
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
     return value
 
 
-def _seed(text: str) -> int:
+def seed_value(text: str) -> int:
+    """argparse type: a seed, an integer >= 0."""
     value = int(text)
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
@@ -729,13 +731,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--genomes",
-        type=_positive_int,
+        type=positive_int,
         default=DEFAULT_GENOMES,
         help=f"random genomes per trail for check 1 (default {DEFAULT_GENOMES})",
     )
     parser.add_argument(
         "--seed",
-        type=_seed,
+        type=seed_value,
         default=DEFAULT_SEED,
         help=f"seed of the random genomes; each task draws its own from (seed, task name) "
         f"(default {DEFAULT_SEED})",

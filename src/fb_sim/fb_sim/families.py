@@ -47,7 +47,9 @@ from fb_sim.acceptance import (
     feasibility_verdict,
     hand_written,
     pick_engine,
+    positive_int,
     random_reach_fractions,
+    seed_value,
     task_rng,
     trail_route,
 )
@@ -908,20 +910,6 @@ exit status: 0 done / every trail passes; 1 gave up after max_attempts / a trail
 """
 
 
-def _positive_int(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
-    return value
-
-
-def _seed(text: str) -> int:
-    value = int(text)
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
-    return value
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="families",
@@ -941,8 +929,8 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    gen.add_argument("--trails", type=_positive_int, required=True, help="trails to generate")
-    gen.add_argument("--seed", type=_seed, default=1, help="generator seed (default 1)")
+    gen.add_argument("--trails", type=positive_int, required=True, help="trails to generate")
+    gen.add_argument("--seed", type=seed_value, default=1, help="generator seed (default 1)")
     gen.add_argument("--output", required=True, metavar="FILE", help="family file to write")
     gen.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     gen.add_argument(
@@ -974,7 +962,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     gen.add_argument(
         "--source-lights",
-        type=_positive_int,
+        type=positive_int,
         default=None,
         metavar="N",
         help="with a generated source layout: exactly N lights (default: as many as covering "
@@ -993,7 +981,7 @@ def build_parser() -> argparse.ArgumentParser:
     chk.add_argument("file", metavar="FILE", help="family file written by `families generate`")
     chk.add_argument(
         "--genomes",
-        type=_positive_int,
+        type=positive_int,
         default=None,
         help="random genomes per trail (default: the recorded setting)",
     )

@@ -94,6 +94,18 @@ class StopSignals:
         signal.signal(signal.SIGTERM, self)
         signal.signal(signal.SIGINT, self)
 
+    @staticmethod
+    def shielded(close: Callable[[], None]) -> None:
+        """Run the clean-up `close` with SIGINT and SIGTERM ignored (a second Ctrl-C cannot cut
+        it short), then give both their default handlers back."""
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        try:
+            close()
+        finally:
+            signal.signal(signal.SIGINT, signal.SIG_DFL)
+            signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
 
 class WorkerError(RuntimeError):
     """No simulator worker could evaluate a batch."""
@@ -532,12 +544,10 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return 1
     finally:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-        signal.signal(signal.SIGTERM, signal.SIG_IGN)
         if session is not None:
-            session.close()
-        signal.signal(signal.SIGINT, signal.SIG_DFL)
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+            StopSignals.shielded(session.close)
+        else:
+            StopSignals.shielded(lambda: None)
 
 
 if __name__ == "__main__":

@@ -194,12 +194,10 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return 1
     finally:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-        signal.signal(signal.SIGTERM, signal.SIG_IGN)
         if session is not None:
-            session.close()
-        signal.signal(signal.SIGINT, signal.SIG_DFL)
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+            StopSignals.shielded(session.close)
+        else:
+            StopSignals.shielded(lambda: None)
 
 
 if __name__ == "__main__":
