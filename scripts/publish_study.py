@@ -1,0 +1,95 @@
+"""Copy a finished study's small results into docs/results/families/ and write its README.md.
+
+The README is the study's own summary.md (every number in it comes from the study's files) with
+the provenance, the family's trails and wall times, around the hand-written discussion in
+docs/results/families/discussion.md.
+
+Usage: ./run python scripts/publish_study.py STUDY_DIR [DOCS_DIR]
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+from pathlib import Path
+
+SMALL_FILES = ("study.yaml", "provenance.json", "family.yaml", "summary.md", "summary.json",
+               "relatedness.csv")
+
+
+def wall_times(study: Path) -> str:
+    """Seconds spent per experiment and stage, from the groups' results files."""
+    lines = ["| experiment | source stage | target stage (all trails) | groups |",
+             "|---|---:|---:|---:|"]
+    for run in sorted(p for p in study.glob("experiment*") if p.is_dir()):
+        source = target = 0.0
+        groups = 0
+        for path in (run / "results").glob("*.json"):
+            r = json.loads(path.read_text())
+            groups += 1
+            if r["stage"] == "source":
+                source += r["seconds"]
+            else:
+                target += r["seconds"]
+        lines.append(f"| {run.name} | {source / 60:.1f} min | {target / 60:.1f} min | {groups} |")
+    return "\n".join(lines)
+
+
+def main() -> int:
+    study = Path(sys.argv[1]).resolve()
+    docs = Path(sys.argv[2]) if len(sys.argv) > 2 else Path("docs/results/families")
+    docs.mkdir(parents=True, exist_ok=True)
+    (docs / "trails").mkdir(exist_ok=True)
+    (docs / "figures").mkdir(exist_ok=True)
+    copies = [docs / name for name in SMALL_FILES]
+    for name in SMALL_FILES:
+        shutil.copy2(study / name, docs / name)
+    for table in sorted((study / "trails").glob("*.md")):
+        shutil.copy2(table, docs / "trails" / table.name)
+        copies.append(docs / "trails" / table.name)
+    for png in (study / "figures").glob("*.png"):
+        shutil.copy2(png, docs / "figures" / png.name)
+    # The published files speak of the repository, not of the machine they were made on.
+    where = f"runs/{study.name}"
+    for path in copies:
+        text = path.read_text().replace(str(study), where)
+        if study.parent.name == "runs":  # the repository the study ran in
+            text = text.replace(str(study.parent.parent), ".")
+        path.write_text(text)
+    summary = json.loads((docs / "summary.json").read_text())
+    provenance = summary["provenance"]
+    body = (docs / "summary.md").read_text().split("\n", 2)[2]  # without its title line
+    discussion = (docs / "discussion.md").read_text() if (docs / "discussion.md").exists() \
+        else "(discussion to be written)\n"
+    readme = f"""# Family Bootstrapping across {summary['trails']} generated trails
+
+Reproduce: `scripts/reproduce_study.sh` (it runs `{' '.join(provenance.get('command', []))}`
+and this script). Commit `{provenance.get('commit', 'unknown')}`, evolution seed {summary['seed']},
+generator seed {summary['family']['generator_seed']}; started {provenance.get('started', '?')}.
+The family is [family.yaml](family.yaml) (an arena file: walls and start of `fb-family-1`, the
+source tasks `{'`, `'.join(summary['family']['source_tasks'])}`, the trails with their acceptance
+verdicts); the study's config is [study.yaml](study.yaml).
+
+{discussion}
+{body}
+## Files
+
+- per-trail tables: [trails/](trails/); every measure and outcome per trail and start:
+  [relatedness.csv](relatedness.csv); everything as data: [summary.json](summary.json)
+- ![outcomes](figures/outcomes.png)
+- ![relatedness](figures/relatedness.png)
+
+Wall time on this 2-core machine (evolution only, from the groups' results files):
+
+{wall_times(study)}
+
+Trails: {', '.join(t.stem for t in sorted((docs / 'trails').glob('*.md')))}.
+"""
+    (docs / "README.md").write_text(readme)
+    print(f"published {study} to {docs}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

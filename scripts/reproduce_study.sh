@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Regenerate docs/results/families/ from scratch: the study preset (N = 30 generated trails,
+# generator seed 1, evolution seed 2015, the paper's numbers), then the published summary.
+# Usage: scripts/reproduce_study.sh [STUDY_DIR]   (default runs/study-n30; resumed if it exists)
+# About an hour on a 2-core machine.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+STUDY="${1:-runs/study-n30}"
+if [ -f "$STUDY/study.yaml" ]; then
+  ./run study --resume "$STUDY"
+else
+  ./run study --preset study --output "$STUDY"
+fi
+./run python scripts/publish_study.py "$STUDY" docs/results/families
