@@ -286,6 +286,7 @@ def prepare_family(study: StudyConfig, files: StudyDirectory,
         generate_family,
         generate_source_layout,
         load_generator_settings,
+        trail_names,
         write_family,
     )
 
@@ -295,13 +296,14 @@ def prepare_family(study: StudyConfig, files: StudyDirectory,
     if study.family.source == "generated":
         source_lights = generate_source_layout(base, study.family.seed, settings,
                                                lights=study.family.source_lights)
+    taken = [*base.task_names, *trail_names(study.family.trails)]
+    clashes = [x.name for x in study.extra_sources if x.name in taken]
+    if clashes:
+        raise ConfigError("study", "extra_sources", f"{', '.join(clashes)} clashes with a task "
+                          f"of the arena or a trail ({taken[0]}, ..., {taken[-1]})")
     family = generate_family(base, study.family.trails, study.family.seed, settings,
                              source_lights=source_lights, progress=progress)
     if study.extra_sources:
-        if any(x.name in base.task_names or x.name == family.source_task
-               for x in study.extra_sources):
-            raise ConfigError("study", "extra_sources", "a name clashes with a task of the "
-                              f"arena: {', '.join(base.task_names)}")
         family = dataclasses.replace(family, extra_sources=tuple(
             (x.name, generate_source_layout(base, x.seed, settings, lights=x.lights))
             for x in study.extra_sources))

@@ -2,6 +2,7 @@
 and its configuration's errors."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,13 +19,16 @@ from fb_evolution.relatedness import (
 )
 from fb_evolution.stats import spearman
 from fb_evolution.study import (
+    StudyDirectory,
     TrailOutcome,
     best_start,
     correlation_rows,
     experiment_config,
+    experiment_configs,
     load_study,
     ordered_starts,
     paired_tests,
+    prepare_family,
     start_label,
     start_summary,
     study_pairs,
@@ -200,3 +204,54 @@ def test_structural_measures_on_the_shipped_family(shipped):
     assert math.isclose(m["light_to_source_m"], float(d.mean()))
     points = route_points(space, arena, "T1")
     assert np.allclose(points[0], arena.start[:2])
+
+
+# --------------------------------------------------------------------------- the family
+
+
+def test_prepare_family_generates_with_extra_sources_and_one_experiment_per_source(tmp_path):
+    study = load_study("study-quick", assignments=[
+        "family.trails=2", "family.settings={genomes: 300, max_route_share: 0.4}"])
+    files = StudyDirectory(tmp_path)
+    path = prepare_family(study, files)
+    family = load_arena(path)
+    assert family.target_task_names == ("G01", "G02")
+    assert family.source_task_names == ("source", "source-sparse")
+    assert len(family.task("source-sparse").lights) == 5
+    assert np.array_equal(family.task("source").lights, load_arena().task("source").lights)
+    assert family.generator["seed"] == 1
+    before = path.read_bytes()
+    assert prepare_family(study, files) == path and path.read_bytes() == before  # kept
+    configs = experiment_configs(study, path, family)
+    assert list(configs) == ["experiment", "experiment-source-sparse"]
+    assert configs["experiment"].target.ancestries == ("EMO", "ESO", "random")
+    sparse = configs["experiment-source-sparse"]
+    assert sparse.source.task == "source-sparse" and sparse.target.ancestries == ("EMO", "ESO")
+    assert sparse.target.tasks == ("G01", "G02") and sparse.seed == study.seed
+
+
+def test_prepare_family_takes_a_given_file_and_refuses_one_without_trails(tmp_path):
+    given = tmp_path / "given.yaml"
+    given.write_text(Path(load_arena().source_file).read_text())
+    study = load_study("study", assignments=[f"family.file={given}"])
+    files = StudyDirectory(tmp_path / "study")
+    path = prepare_family(study, files)
+    assert path.read_bytes() == given.read_bytes()
+    assert experiment_configs(study, path, load_arena(path))["experiment"].target.tasks == (
+        "T1", "T2", "T3", "T4", "T5", "T6")
+    bare = tmp_path / "bare.yaml"
+    text = given.read_text()
+    bare.write_text(text[:text.index("  T1:")])
+    study = load_study("study", assignments=[f"family.file={bare}"])
+    with pytest.raises(ConfigError, match="needs a source task and target trails"):
+        prepare_family(study, StudyDirectory(tmp_path / "bare"))
+
+
+def test_extra_source_names_must_not_clash(tmp_path):
+    study = load_study("study-quick", assignments=[
+        "family.trails=1", "family.settings={genomes: 300, max_route_share: 0.4}",
+        "extra_sources=[{name: T1, seed: 2}]"])
+    with pytest.raises(ConfigError, match=r"extra_sources.*clashes"):
+        prepare_family(study, StudyDirectory(tmp_path))
+    with pytest.raises(ConfigError, match=r"extra_sources.*twice"):
+        load_study("study", assignments=["extra_sources=[{name: a, seed: 1}, {name: a, seed: 2}]"])
