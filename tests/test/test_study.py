@@ -68,6 +68,11 @@ def test_the_study_directory_is_complete(tiny):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["trails"] == 3 and summary["family"]["generator_seed"] == 5
     assert summary["family"]["sha256"] == family.sha256
+    for trail in trails:
+        structural = summary["relatedness"][trail]["structural"]["source"]
+        bootstrap = family.generator["trails"][trail]["acceptance"]["bootstrap"]
+        assert structural["random_at_least_3"] == bootstrap["at_least_counts"][2] / 800
+        assert 0 <= structural["route_overlap"] <= 1 and structural["route_length_m"] > 0.6
 
 
 def test_the_summary_agrees_with_the_experiments_results(tiny):

@@ -10,7 +10,9 @@ structural (the maze and the lights only, no genomes):
   route_overlap       share of the trail's shortest route (start -> light 1 -> ... -> light 4)
                       within `radius` of the source task's routes (the union of the shortest free
                       paths from the start to every source light);
-  route_length_m      the trail's shortest route, m.
+  route_length_m      the trail's shortest route, m;
+  random_at_least_3   (generated families, added by the study report) the share of the
+                      acceptance test's random genomes reaching >= 3 of the trail's lights.
 behavioural (one ancestor set, generation 0):
   at_least_k          share of the set reaching >= k of the trail's lights, k = 1..4;
   path_overlap        mean over the set of the share of the trail's route within `radius` of the

@@ -39,6 +39,7 @@ from fb_evolution.study import (
     trail_table_markdown,
     write_relatedness_csv,
 )
+from fb_sim.arena import Arena
 from fb_sim.draw import PATH_COLOURS
 from fb_sim.fast import evaluate_genomes_fast
 
@@ -168,6 +169,19 @@ def figure_relatedness(measures: Mapping[str, Any],
     return output
 
 
+def random_reach(arena: Arena) -> dict[str, float]:
+    """Per trail of a generated family, the share of the acceptance test's random genomes that
+    reached >= 3 lights (recorded in the file's `generator` mapping); {} for other arenas."""
+    trails = (arena.generator or {}).get("trails", {})
+    out = {}
+    for trail, entry in trails.items():
+        bootstrap = entry.get("acceptance", {}).get("bootstrap", {})
+        counts, genomes = bootstrap.get("at_least_counts"), bootstrap.get("genomes")
+        if counts and genomes:
+            out[trail] = counts[2] / genomes
+    return out
+
+
 def analyse_study(root: Path) -> dict[str, Any]:
     """Write trails/*.md, relatedness.csv, figures/, summary.json and summary.md in the study
     directory from its finished (or partly finished) experiments; returns the summary."""
@@ -229,6 +243,10 @@ def analyse_study(root: Path) -> dict[str, Any]:
                                   "ties": 0, "picks": {}, "per_trail": {}}
     used_sources = sorted(set(sources.values()))
     measures = trail_measures(arena, trails, used_sources, sets, study.radius)
+    for trail, share in random_reach(arena).items():
+        if trail in measures:
+            for per_source in measures[trail]["structural"].values():
+                per_source["random_at_least_3"] = share
     summary["relatedness"] = measures
     summary["correlations"] = correlation_rows(measures, outcomes, sources)
     write_relatedness_csv(files.relatedness_csv, measures, outcomes, sources)
