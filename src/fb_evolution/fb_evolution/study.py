@@ -577,7 +577,10 @@ def summary_markdown(summary: Mapping[str, Any]) -> str:
               f"then mean P, then best time); the probe's pick was that start on "
               f"{auto['agreed']} of them{share}. Trails where the best seeded starts tie: "
               f"{auto['ties']}. Picks per start: "
-              + ", ".join(f"{k} {v}" for k, v in auto.get("picks", {}).items()) + ".", ""]
+              + ", ".join(f"{k} {v}" for k, v in auto.get("picks", {}).items()) + ". "
+              "For comparison, a fixed choice is right on as many trails as that start was "
+              "best: " + ", ".join(f"{k} {v}" for k, v in auto.get("best_counts", {}).items())
+              + ".", ""]
     lines += ["## Relatedness and convergence (Spearman across trails)", "",
               "rho (p) of each measure with the convergence of each start, across trails; – "
               "where a column is constant (rho undefined). Structural measures are against "

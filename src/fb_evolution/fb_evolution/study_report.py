@@ -97,9 +97,11 @@ def auto_choice(files: StudyDirectory, trails: list[str], outcomes: Mapping[str,
         else:
             decided += 1
             agreed += start_of[picked.name] == best
+    # The baselines: a fixed choice of one start for every trail.
+    best_counts = {s: sum(e["best_start"] == s for e in per_trail.values()) for s in picks}
     return {"sets": [s.name for s in sets], "starts": {s.name: start_of[s.name] for s in sets},
             "decided": decided, "agreed": agreed, "ties": ties, "picks": picks,
-            "per_trail": per_trail}
+            "best_counts": best_counts, "per_trail": per_trail}
 
 
 def figure_outcomes(outcomes: Mapping[str, Mapping[str, TrailOutcome]], trails: list[str],
