@@ -133,14 +133,14 @@ def figure_outcomes(outcomes: Mapping[str, Mapping[str, TrailOutcome]], trails: 
     return output
 
 
-FIGURE_MEASURES = ("at_least_3", "path_overlap", "route_overlap", "light_to_source_m")
+FIGURE_MEASURES = ("route_length_m", "random_at_least_3", "at_least_2", "path_overlap")
 
 
 def figure_relatedness(measures: Mapping[str, Any],
                        outcomes: Mapping[str, Mapping[str, TrailOutcome]],
                        sources: Mapping[str, str], output: Path) -> Path:
     """Scatter of relatedness measures (columns) against convergence (rows), one dot per trail
-    and seeded start."""
+    and start (random starts: structural measures only)."""
     outcome_rows = (("first_solver_generation", "first solver\n(median generation)"),
                     ("final_P", "final P, %"))
     starts = list(outcomes)
@@ -150,12 +150,13 @@ def figure_relatedness(measures: Mapping[str, Any],
         for row, (outcome, label) in enumerate(outcome_rows):
             ax = axes[row, column]
             for start in starts:
-                trails = [t for t in outcomes[start]
-                          if t in measures and start in measures[t]["behavioural"]]
+                values = {t: {**measures[t]["structural"][sources[start]],
+                              **measures[t]["behavioural"].get(start, {})}.get(measure)
+                          for t in outcomes[start] if t in measures}
+                trails = [t for t, v in values.items() if v is not None]
                 if not trails:
                     continue
-                xs = [{**measures[t]["structural"][sources[start]],
-                       **measures[t]["behavioural"][start]}[measure] for t in trails]
+                xs = [values[t] for t in trails]
                 ys = [getattr(outcomes[start][t], outcome) for t in trails]
                 ax.scatter(xs, ys, s=14, alpha=0.7, color=start_colour(start, starts),
                            label=start)
@@ -164,7 +165,8 @@ def figure_relatedness(measures: Mapping[str, Any],
             if column == 0:
                 ax.set_ylabel(label, fontsize=9)
     axes[0, 0].legend(fontsize=7)
-    fig.suptitle("relatedness of each trail vs convergence of the seeded runs", fontsize=10)
+    fig.suptitle("relatedness of each trail vs convergence (one dot per trail and start)",
+                 fontsize=10)
     fig.tight_layout()
     fig.savefig(output, dpi=110)
     plt.close(fig)
