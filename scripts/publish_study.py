@@ -10,7 +10,9 @@ Usage: ./run python scripts/publish_study.py STUDY_DIR [DOCS_DIR]
 from __future__ import annotations
 
 import json
+import re
 import shutil
+import subprocess
 import sys
 from pathlib import Path
 
@@ -54,6 +56,8 @@ def main() -> int:
     where = f"runs/{study.name}"
     for path in copies:
         text = path.read_text().replace(str(study), where)
+        # the same study directory where it ran (maybe another checkout)
+        text = re.sub(rf"/[^\s\"']*/runs/{re.escape(study.name)}\b", where, text)
         if study.parent.name == "runs":  # the repository the study ran in
             text = text.replace(str(study.parent.parent), ".")
         path.write_text(text)
@@ -62,11 +66,14 @@ def main() -> int:
     body = (docs / "summary.md").read_text().split("\n", 2)[2]  # without its title line
     discussion = (docs / "discussion.md").read_text() if (docs / "discussion.md").exists() \
         else "(discussion to be written)\n"
+    analysed = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                              cwd=Path(__file__).parent).stdout.strip() or "unknown"
     readme = f"""# Family Bootstrapping across {summary['trails']} generated trails
 
 Reproduce: `scripts/reproduce_study.sh` (it runs `{' '.join(provenance.get('command', []))}`
-and this script). Commit `{provenance.get('commit', 'unknown')}`, evolution seed {summary['seed']},
-generator seed {summary['family']['generator_seed']}; started {provenance.get('started', '?')}.
+and this script). Evolved at commit `{provenance.get('commit', 'unknown')}`, evolution seed
+{summary['seed']}, generator seed {summary['family']['generator_seed']}; started
+{provenance.get('started', '?')}. Analysis (`study --analyse`) at commit `{analysed}`.
 The family is [family.yaml](family.yaml) (an arena file: walls and start of `fb-family-1`, the
 source tasks `{'`, `'.join(summary['family']['source_tasks'])}`, the trails with their acceptance
 verdicts); the study's config is [study.yaml](study.yaml).

@@ -462,9 +462,12 @@ def correlation_rows(measures: Mapping[str, Mapping[str, Any]],
 
 
 def study_pairs(starts: Sequence[str]) -> list[tuple[str, str]]:
-    """The pairs the study tests: EMO vs ESO, each vs random, and each seeded start of the main
-    source task vs the same ancestry from another source task."""
+    """The pairs the study tests: EMO vs ESO, each vs random, EMO vs ESO of every other source
+    task, and each seeded start of the main source task vs the same ancestry from another."""
     pairs = [p for p in PAIRS if p[0] in starts and p[1] in starts]
+    others = sorted({s.split("@")[1] for s in starts if "@" in s})
+    pairs += [(f"EMO@{x}", f"ESO@{x}") for x in others
+              if f"EMO@{x}" in starts and f"ESO@{x}" in starts]
     pairs += [(s.split("@")[0], s) for s in starts if "@" in s and s.split("@")[0] in starts]
     return pairs
 
@@ -495,16 +498,19 @@ def trail_table_markdown(times: Mapping[str, Mapping[str, Sequence[Any]]], trail
     for start in ordered_starts(list(by_start)):
         lines.append(f"| {start} | " + " | ".join(format_table2_cell(n, by_start[start].get(n))
                                                   for n in names) + " |")
-    lines += ["", "| start | runs solving | mean P % | best time | first solver (median gen.) |",
-              "|---|---:|---:|---:|---:|"]
+    lines += ["", "| start | runs solving | mean P % | best time | first solver: median generation "
+              "(never-solving runs count generations + 1) | first solver in the solving runs |",
+              "|---|---:|---:|---:|---:|---|"]
     for start in ordered_starts(list(outcomes)):
         o = outcomes[start].get(trail)
         if o is None:
             continue
         first = ("never" if o.success_rate == 0 else f"{o.first_solver_generation:g}")
+        solving = ", ".join(str(g) for g in sorted(g for g in o.first_solver_per_run
+                                                   if g is not None)) or "–"
         best = "–" if o.best_time >= 1 else f"{o.best_time:.3f}"
         lines.append(f"| {start} | {round(o.success_rate * o.runs)}/{o.runs} | {o.mean_P:.1f} | "
-                     f"{best} | {first} |")
+                     f"{best} | {first} | {solving} |")
     return "\n".join(lines) + "\n"
 
 

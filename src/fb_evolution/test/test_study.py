@@ -139,7 +139,8 @@ def test_start_labels_and_pairs():
     starts = ordered_starts(["ESO@sparse", "random", "EMO@sparse", "ESO", "EMO"])
     assert starts == ["EMO", "ESO", "random", "EMO@sparse", "ESO@sparse"]
     assert study_pairs(starts) == [("EMO", "ESO"), ("EMO", "random"), ("ESO", "random"),
-                                   ("EMO", "EMO@sparse"), ("ESO", "ESO@sparse")]
+                                   ("EMO@sparse", "ESO@sparse"), ("EMO", "EMO@sparse"),
+                                   ("ESO", "ESO@sparse")]
     assert study_pairs(["EMO", "random"]) == [("EMO", "random")]
 
 
