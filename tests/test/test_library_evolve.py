@@ -156,3 +156,15 @@ def test_library_errors_exit_2_before_any_node_starts(library, tmp_path):
     done = library_command("show", str(db), "nothing")
     assert done.returncode == 2 and done.stderr.startswith("library: error: ")
     assert "no ancestor set named 'nothing'; known sets: fb-family-1/" in done.stderr
+
+
+def test_a_library_path_given_by_set_is_made_absolute(tmp_path, monkeypatch):
+    """--set ancestors.library=relative.sqlite names a file relative to where evolve starts;
+    the recorded config holds it absolute, so --resume works from anywhere."""
+    from fb_evolution.nodes.evolve import build_parser, library_config
+
+    monkeypatch.chdir(tmp_path)
+    args = build_parser().parse_args(["--preset", "smoke", "--set",
+                                      "ancestors.library=lib.sqlite"])
+    config = library_config(args)
+    assert config.ancestor_library == str(tmp_path / "lib.sqlite")

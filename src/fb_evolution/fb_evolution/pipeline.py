@@ -430,19 +430,22 @@ class Pipeline:
         arena = load_config_arena(self.config)
         maze = maze_sha256(arena)
         with AncestorLibrary(library_path, create=False) as library:
-            sets = library.load_all(maze=maze)
-            if not sets:
+            stored = library.load_all(maze=maze)
+            if not stored:
                 raise LibraryError(no_sets_message(library, arena))
+        # A set larger than the population cannot seed it: it is not a candidate.
+        sets = [s for s in stored if len(s) <= group.population]
+        too_large = [s.name for s in stored if len(s) > group.population]
+        if not sets:
+            sizes = ", ".join(f"{s.name!r} {len(s)}" for s in stored)
+            raise LibraryError(
+                f"group {group.name}: every ancestor set of this maze has more genomes than "
+                f"target.population {group.population} ({sizes}): start a new run with --set "
+                f"target.population={min(len(s) for s in stored)} (or more)")
         library_sha256 = file_sha256(library_path)
         probes = probe_sets(sets, group.task, self.evaluator.evaluate)
         chosen = choose(probes)
         chosen_set = sets[probes.index(chosen)]
-        if len(chosen_set) > group.population:
-            raise LibraryError(
-                f"group {group.name}: the chosen ancestor set {chosen.name!r} has "
-                f"{len(chosen_set)} genomes, more than target.population {group.population}: "
-                f"start a new run with --set target.population={len(chosen_set)} (or more), "
-                f"or remove the set from the library")
         record = {
             "group": group.name, "task": group.task, "chosen": chosen.name,
             "chosen_ancestry": chosen_set.ancestry, "chosen_size": len(chosen_set),
@@ -451,6 +454,7 @@ class Pipeline:
             "probes": [{"name": p.name, "ancestry": s.ancestry, "size": len(s),
                         "at_least": list(p.at_least), "best_time": p.best_time,
                         "score": list(p.score)} for p, s in zip(probes, sets, strict=True)],
+            "skipped_larger_than_population": too_large,
         }
         atomic_write_npz(seeds_file, X=chosen_set.X, F=chosen_set.F,
                          objectives=np.array(chosen_set.objectives))

@@ -409,7 +409,7 @@ def test_auto_errors_no_set_for_the_maze_and_too_small_a_population(tmp_path, li
                                            r"\(1 sets\)"):
         Pipeline(config, tmp_path / "a", LocalEvaluator(arena)).run()
     small = auto_config(library_file, "target.population=4")
-    with pytest.raises(LibraryError, match=r"6 genomes, more than target\.population 4"):
+    with pytest.raises(LibraryError, match=r"more genomes than target\.population 4 \(.* 6"):
         Pipeline(small, tmp_path / "b", LocalEvaluator(arena)).run()
     assert not (tmp_path / "b" / "ancestors" / "auto-T1.json").exists()
     missing = auto_config(tmp_path / "missing.sqlite")
@@ -466,3 +466,21 @@ def test_the_library_command(tmp_path, source_run, capsys):
         main(["probe", str(db)])  # --task is required
     assert exit_info.value.code == 2
     assert "library: error:" in capsys.readouterr().err
+
+
+def test_auto_leaves_out_sets_larger_than_the_population(tmp_path, library_file, arena):
+    """A set that cannot seed the population is no candidate: the choice is among the rest and
+    the record names what was left out."""
+    db = tmp_path / "with-a-big-set.sqlite"
+    db.write_bytes(library_file.read_bytes())
+    with AncestorLibrary(db) as library:
+        # 9 copies of the T5 two-light genome: the most related by far, but 9 > population 8
+        two = library.load("hand/T5-two-lights").X[:1]
+        library.add(make_set("hand/too-big", np.repeat(two, 9, axis=0), arena))
+    run_dir = tmp_path / "run"
+    config = auto_config(db, "target.tasks=[T5]", "target.ancestries=[auto]")
+    Pipeline(config, run_dir, LocalEvaluator(arena)).run()
+    record = json.loads((run_dir / "ancestors" / "auto-T5.json").read_text())
+    assert record["skipped_larger_than_population"] == ["hand/too-big"]
+    assert "hand/too-big" not in [p["name"] for p in record["probes"]]
+    assert record["chosen"] == "hand/T5-two-lights"

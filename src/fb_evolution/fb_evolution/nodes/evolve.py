@@ -14,6 +14,7 @@ task from the library's most related set instead (fb_evolution.library).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import itertools
 import json
 import os
@@ -424,7 +425,12 @@ def library_config(args: argparse.Namespace) -> ExperimentConfig:
     if args.library is not None:
         # JSON is YAML: the absolute path survives as a string; --resume works from anywhere.
         assignments.append(f"ancestors.library={json.dumps(str(args.library.resolve()))}")
-    return load_experiment(args.preset, args.config, assignments, args.seed)
+    config = load_experiment(args.preset, args.config, assignments, args.seed)
+    if config.ancestor_library is not None and not Path(config.ancestor_library).is_absolute():
+        # given by --config or --set: relative to where evolve was started, made absolute
+        config = dataclasses.replace(config,
+                                     ancestor_library=str(Path(config.ancestor_library).resolve()))
+    return config
 
 
 def check_library(config: ExperimentConfig, run_dir: Path | None) -> None:
@@ -444,6 +450,12 @@ def check_library(config: ExperimentConfig, run_dir: Path | None) -> None:
     with AncestorLibrary(config.ancestor_library, create=not needs_sets) as library:
         if needs_sets and not library.names(maze=maze_sha256(arena)):
             raise LibraryError(no_sets_message(library, arena))
+        if needs_sets and not any(r["count"] <= config.target.population
+                                  for r in library.info() if r["maze_sha256"] ==
+                                  maze_sha256(arena)):
+            raise LibraryError(f"{library.path}: every ancestor set of this maze has more "
+                               f"genomes than target.population {config.target.population}: "
+                               f"raise it with --set target.population=N")
         if not config.needs_source_stage:
             return
         mine = str(run_dir.resolve()) if run_dir is not None else None
