@@ -247,6 +247,20 @@ class Progress:
             self.bar = None
 
 
+def add_worker_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of the evaluation session (Session): --workers, --external-workers,
+    --worker-timeout."""
+    parser.add_argument("--workers", type=int, default=1, metavar="K",
+                        help="simulator worker processes to start (default 1)")
+    parser.add_argument("--external-workers", metavar="NS[,NS...]",
+                        help="use simulator nodes already running under these namespaces "
+                             "(e.g. /w0,/w1, on any host of the ROS domain) instead of "
+                             "starting workers; a controller is started beside the first")
+    parser.add_argument("--worker-timeout", type=float, default=120.0, metavar="S",
+                        help="seconds a worker may take for one batch before its share is "
+                             "sent elsewhere (default 120)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="evolve",
@@ -285,15 +299,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="run directory (default: runs/<preset>-seed<seed>-<time>)")
     parser.add_argument("--resume", type=Path, metavar="RUN_DIR",
                         help="continue the run in RUN_DIR with its own recorded config")
-    parser.add_argument("--workers", type=int, default=1, metavar="K",
-                        help="simulator worker processes to start (default 1)")
-    parser.add_argument("--external-workers", metavar="NS[,NS...]",
-                        help="use simulator nodes already running under these namespaces "
-                             "(e.g. /w0,/w1, on any host of the ROS domain) instead of "
-                             "starting workers; a controller is started beside the first")
-    parser.add_argument("--worker-timeout", type=float, default=120.0, metavar="S",
-                        help="seconds a worker may take for one batch before its share is "
-                             "sent elsewhere (default 120)")
+    add_worker_arguments(parser)
     parser.add_argument("--library", type=Path, metavar="FILE",
                         help="an ancestor library (SQLite): store this run's EMO and ESO "
                              "ancestors in it after the source stage, or, with --ancestors auto, "

@@ -24,6 +24,7 @@ from fb_evolution.nodes.evolve import (
     StopSignals,
     WorkerError,
     _git_commit,
+    add_worker_arguments,
 )
 from fb_evolution.pipeline import Pipeline, StopRequested, load_config_arena, write_config
 from fb_evolution.study import (
@@ -47,7 +48,7 @@ def build_parser() -> argparse.ArgumentParser:
                     "convergence and the automatic choice of ancestors.",
         epilog="Examples:\n"
                "  study                                   N = 30 trails, the paper's numbers\n"
-               "  study --preset study-quick              4 small trails, a few minutes\n"
+               "  study --preset study-quick              4 small trails, about a minute\n"
                "  study --trails 10 --family-seed 3 --output runs/study10\n"
                "  study --family my-family.yaml           trails from an existing family file\n"
                "  study --resume runs/study10             continue an interrupted study\n"
@@ -74,12 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="continue the study in STUDY_DIR with its recorded config")
     parser.add_argument("--analyse", type=Path, metavar="STUDY_DIR",
                         help="only (re)write the summary, tables and figures of a study")
-    parser.add_argument("--workers", type=int, default=1, metavar="K",
-                        help="simulator worker processes to start (default 1)")
-    parser.add_argument("--external-workers", metavar="NS[,NS...]",
-                        help="use simulator nodes already running under these namespaces")
-    parser.add_argument("--worker-timeout", type=float, default=120.0, metavar="S",
-                        help="seconds a worker may take for one batch (default 120)")
+    add_worker_arguments(parser)
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     return parser
 
