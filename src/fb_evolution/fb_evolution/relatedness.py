@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fb_controller.rover import load_rover
-from fb_sim.acceptance import FreeSpace, trail_route
+from fb_sim.acceptance import FreeSpace, Route, trail_route
 from fb_sim.arena import TRAIL_LENGTH, Arena
 from fb_sim.fast import evaluate_genomes_fast
 
@@ -41,9 +41,11 @@ STRUCTURAL = ("light_to_source_m", "route_overlap", "route_length_m")
 BEHAVIOURAL = ("at_least_1", "at_least_2", "at_least_3", "at_least_4", "path_overlap")
 
 
-def route_points(space: FreeSpace, arena: Arena, task: str) -> np.ndarray:
-    """The trail's shortest free route as points (R, 2), m; ValueError if a light is unreachable."""
-    route = trail_route(space, arena, task)
+def route_points(space: FreeSpace, arena: Arena, task: str, route: Route | None = None
+                 ) -> np.ndarray:
+    """The trail's shortest free route (`route`, default computed) as points (R, 2), m;
+    ValueError if a light is unreachable."""
+    route = trail_route(space, arena, task) if route is None else route
     if route.unreachable:
         lights = ", ".join(str(i + 1) for i in route.unreachable)
         raise ValueError(f"{task}: light(s) {lights} cannot be reached, the trail has no route")
@@ -63,6 +65,21 @@ def source_route_points(space: FreeSpace, source_lights: np.ndarray) -> np.ndarr
     return space.points[sorted(nodes)]
 
 
+@dataclass(frozen=True)
+class SourceGeometry:
+    """What the structural measures need of a source task, computed once for every trail:
+    field (n,) the free-space distance of each grid node to the nearest source light, m;
+    routes (S, 2) the source routes' points (source_route_points)."""
+
+    field: np.ndarray
+    routes: np.ndarray
+
+
+def source_geometry(space: FreeSpace, source_lights: np.ndarray) -> SourceGeometry:
+    lights = np.asarray(source_lights, dtype=np.float64)
+    return SourceGeometry(space.distance_to_points(lights), source_route_points(space, lights))
+
+
 def covered_share(points: np.ndarray, cover: np.ndarray, radius: float) -> float:
     """Share of `points` (R, 2) within `radius` (straight line) of any of `cover` (C, 2)."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
@@ -79,12 +96,10 @@ def path_overlaps(route: np.ndarray, trajectories: np.ndarray, radius: float) ->
     return np.array([covered_share(route, path[:, :2], radius) for path in trajectories])
 
 
-def light_to_source_distances(
-    space: FreeSpace, lights: np.ndarray, source_lights: np.ndarray
-) -> np.ndarray:
+def light_to_source_distances(space: FreeSpace, lights: np.ndarray, field: np.ndarray
+                              ) -> np.ndarray:
     """Free-space distance from each light (L, 2) to the nearest source light, (L,) m (inf where
-    there is no free path)."""
-    field = space.distance_to_points(np.asarray(source_lights, dtype=np.float64))
+    there is no free path); field: SourceGeometry.field."""
     out = []
     for light in np.asarray(lights, dtype=np.float64).reshape(-1, 2):
         near = space.nodes_within(light, space.radius)
@@ -93,18 +108,15 @@ def light_to_source_distances(
     return np.array(out)
 
 
-def structural_measures(
-    space: FreeSpace, arena: Arena, task: str, source_task: str, radius: float = DEFAULT_RADIUS
-) -> dict[str, float]:
-    """The structural measures of one trail against the source task (module docstring)."""
-    source_lights = arena.task(source_task).lights
-    route = trail_route(space, arena, task)
-    points = route_points(space, arena, task)
+def structural_measures(space: FreeSpace, lights: np.ndarray, route: Route,
+                        source: SourceGeometry, radius: float = DEFAULT_RADIUS
+                        ) -> dict[str, float]:
+    """The structural measures (module docstring) of a trail, its lights (4, 2) and its route
+    (acceptance.trail_route, every light reachable), against one source task."""
+    points = space.points[list(route.nodes)]
     return {
-        "light_to_source_m": float(
-            light_to_source_distances(space, arena.task(task).lights, source_lights).mean()
-        ),
-        "route_overlap": covered_share(points, source_route_points(space, source_lights), radius),
+        "light_to_source_m": float(light_to_source_distances(space, lights, source.field).mean()),
+        "route_overlap": covered_share(points, source.routes, radius),
         "route_length_m": float(route.length),
     }
 
@@ -124,13 +136,12 @@ def source_paths(arena: Arena, source_task: str, name: str, genomes: np.ndarray)
     return SourcePaths(name, np.asarray(genomes, dtype=np.float64), results.trajectories)
 
 
-def behavioural_measures(
-    space: FreeSpace, arena: Arena, task: str, paths: SourcePaths, radius: float = DEFAULT_RADIUS
-) -> dict[str, float]:
-    """The behavioural measures of one ancestor set on one trail (module docstring)."""
+def behavioural_measures(arena: Arena, task: str, route: np.ndarray, paths: SourcePaths,
+                         radius: float = DEFAULT_RADIUS) -> dict[str, float]:
+    """The behavioural measures (module docstring) of one ancestor set on one trail, whose
+    route is the points (R, 2)."""
     reached = evaluate_genomes_fast(arena, task, paths.genomes).lights_reached
     measures = {f"at_least_{k}": float(np.mean(reached >= k)) for k in range(1, TRAIL_LENGTH + 1)}
-    route = route_points(space, arena, task)
     measures["path_overlap"] = float(path_overlaps(route, paths.trajectories, radius).mean())
     return measures
 
@@ -148,30 +159,34 @@ def trail_measures(
     set's paths are driven on its own source task."""
     space = FreeSpace(arena, load_rover().radius) if space is None else space
     paths = [source_paths(arena, source, name, X) for name, source, X in sets]
-    return {
-        task: {
-            "structural": {
-                source: structural_measures(space, arena, task, source, radius)
-                for source in source_tasks
-            },
-            "behavioural": {
-                p.name: behavioural_measures(space, arena, task, p, radius) for p in paths
-            },
+    geometry = {source: source_geometry(space, arena.task(source).lights)
+                for source in source_tasks}
+    measures = {}
+    for task in tasks:
+        route = trail_route(space, arena, task)
+        points = route_points(space, arena, task, route)
+        lights = arena.task(task).lights
+        measures[task] = {
+            "structural": {source: structural_measures(space, lights, route, g, radius)
+                           for source, g in geometry.items()},
+            "behavioural": {p.name: behavioural_measures(arena, task, points, p, radius)
+                            for p in paths},
         }
-        for task in tasks
-    }
+    return measures
 
 
 __all__ = [
     "BEHAVIOURAL",
     "DEFAULT_RADIUS",
     "STRUCTURAL",
+    "SourceGeometry",
     "SourcePaths",
     "behavioural_measures",
     "covered_share",
     "light_to_source_distances",
     "path_overlaps",
     "route_points",
+    "source_geometry",
     "source_paths",
     "source_route_points",
     "structural_measures",

@@ -14,6 +14,7 @@ from fb_evolution.relatedness import (
     light_to_source_distances,
     path_overlaps,
     route_points,
+    source_geometry,
     source_route_points,
     structural_measures,
 )
@@ -34,7 +35,7 @@ from fb_evolution.study import (
     study_pairs,
     trail_outcome,
 )
-from fb_sim.acceptance import FreeSpace
+from fb_sim.acceptance import FreeSpace, trail_route
 from fb_sim.arena import load_arena
 
 
@@ -190,16 +191,19 @@ def shipped():
 def test_structural_measures_on_the_shipped_family(shipped):
     arena, space = shipped
     source = arena.task("source").lights
+    geometry = source_geometry(space, source)
     # a trail light that is a source light is at distance ~0 (the nearest grid node)
-    d = light_to_source_distances(space, source[:2], source)
+    d = light_to_source_distances(space, source[:2], geometry.field)
     assert np.all(d < space.step)
     # T1's last light (c0 r4) is a source light, its first (c5 r1) is 15 cm from the nearest
     # source light (c5 r2) along the side corridor.
-    d = light_to_source_distances(space, arena.task("T1").lights, source)
+    d = light_to_source_distances(space, arena.task("T1").lights, geometry.field)
     assert d[3] < space.step and 0.14 < d[0] < 0.17
     routes = source_route_points(space, source)
     assert routes.shape[1] == 2 and len(routes) > 100
-    m = structural_measures(space, arena, "T1", "source")
+    assert np.array_equal(geometry.routes, routes)
+    route = trail_route(space, arena, "T1")
+    m = structural_measures(space, arena.task("T1").lights, route, geometry)
     assert 0.0 < m["route_overlap"] <= 1.0
     assert m["route_length_m"] == pytest.approx(1.65, abs=0.01)  # docs/results/acceptance.txt
     assert math.isclose(m["light_to_source_m"], float(d.mean()))
