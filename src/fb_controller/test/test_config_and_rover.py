@@ -72,3 +72,21 @@ def test_bad_rover_file_names_the_field(tmp_path):
     path.write_text(path.read_text().replace("count: 8, range: 1.0", "count: 8.5, range: 1.0"))
     with pytest.raises(ConfigError, match=r"field 'light.count'"):
         load_rover(path)
+
+
+def test_atomic_write_replaces_whole_or_not_at_all(tmp_path, monkeypatch):
+    import fb_controller.files as files
+
+    target = tmp_path / "sub" / "f.txt"
+    files.atomic_write_text(target, "first")
+    files.atomic_write_text(target, "second")
+    assert target.read_text() == "second"
+
+    def broken(*args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(files.os, "replace", broken)
+    with pytest.raises(KeyboardInterrupt):
+        files.atomic_write_bytes(target, b"third")
+    assert target.read_text() == "second"
+    assert [p.name for p in target.parent.iterdir()] == ["f.txt"]  # no temporary left

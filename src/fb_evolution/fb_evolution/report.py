@@ -20,8 +20,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from fb_controller.files import atomic_write_text
 from fb_evolution.experiment import load_run_config
-from fb_evolution.pipeline import Pipeline, atomic_write_text, load_config_arena
+from fb_evolution.pipeline import Pipeline, load_config_arena
 from fb_evolution.stats import (
     format_table2_markdown,
     rank_test_rows,

@@ -35,9 +35,10 @@ import numpy as np
 import yaml
 
 from fb_controller.config import ConfigError, ConfigReader, load_yaml
+from fb_controller.files import atomic_write_text
 from fb_evolution.experiment import ExperimentConfig, layered, merge, parse_experiment
 from fb_evolution.experiment import preset_path as experiment_preset_path
-from fb_evolution.pipeline import Pipeline, atomic_write_text
+from fb_evolution.pipeline import Pipeline
 from fb_evolution.stats import (
     format_table2_cell,
     spearman,

@@ -19,9 +19,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from fb_controller.files import atomic_write_text
 from fb_evolution.experiment import load_run_config
 from fb_evolution.library import AncestorLibrary, choose, probe_sets, sets_from_run
-from fb_evolution.pipeline import Pipeline, atomic_write_text, file_sha256, load_config_arena
+from fb_evolution.pipeline import Pipeline, file_sha256, load_config_arena
 from fb_evolution.relatedness import trail_measures
 from fb_evolution.study import (
     StudyDirectory,

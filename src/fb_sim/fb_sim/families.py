@@ -19,9 +19,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
-import os
 import sys
-import tempfile
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -33,6 +31,7 @@ import numpy as np
 import yaml
 
 from fb_controller.config import ConfigError, ConfigReader, field_path, load_yaml
+from fb_controller.files import atomic_write_text
 from fb_controller.rover import RoverSpec, load_rover
 from fb_sim.acceptance import (
     BOOTSTRAP_LIGHTS,
@@ -785,20 +784,10 @@ def family_text(family: GeneratedFamily) -> str:
 
 
 def write_family(path: Path, family: GeneratedFamily) -> Path:
-    """Write the family file atomically (a temporary file in the same directory, then
-    os.replace); the same family gives the same bytes. Returns the path."""
+    """Write the family file atomically (fb_controller.files); the same family gives the same
+    bytes. Returns the path."""
     path = Path(path)
-    text = family_text(family)
-    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as out:
-            out.write(text)
-            out.flush()
-            os.fsync(out.fileno())
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+    atomic_write_text(path, family_text(family))
     return path
 
 

@@ -17,6 +17,7 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import fb_controller.files
 from fb_controller.config import ConfigError
 from fb_sim import families
 from fb_sim.acceptance import (
@@ -465,7 +466,7 @@ def test_a_failed_write_leaves_no_file(tmp_path, family_seed5, monkeypatch):
     def broken(*args):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(families.os, "replace", broken)
+    monkeypatch.setattr(fb_controller.files.os, "replace", broken)
     with pytest.raises(KeyboardInterrupt):
         write_family(tmp_path / "f.yaml", family_seed5)
     assert list(tmp_path.iterdir()) == []
