@@ -2,7 +2,8 @@
 study: the library's score (shares reaching 4, 3, 2, 1 lights), the number of behaviourally
 distinct genomes reaching 4, 3, 2, 1 lights (behaviour: lights reached, F2, steps survived), and
 the mean number of lights reached. Prints, per score, on how many of the trails where one seeded
-start turned out best the score's pick is that start. An exploratory check on the study's own
+start turned out best the score's pick is that start, and how alike each set's genomes are
+(mean pairwise Euclidean distance of the 55 genes). An exploratory check on the study's own
 data: a score chosen by it would need another family to be tested on.
 
 Usage: ./run python scripts/probe_alternatives.py STUDY_DIR
@@ -60,6 +61,10 @@ def main() -> int:
             agree[name] = agree.get(name, 0) + (pick == entry["best_start"])
     for name, count in agree.items():
         print(f"{name:>20}: picks the best seeded start on {count} of {decided} trails")
+    for s in sets:  # how alike each set's genomes are
+        gaps = np.sqrt(((s.X[:, np.newaxis] - s.X[np.newaxis]) ** 2).sum(axis=2))
+        mean = gaps.sum() / (len(s.X) * (len(s.X) - 1))
+        print(f"{auto['starts'][s.name]:>20}: mean pairwise genome distance {mean:.1f}")
     return 0
 
 
