@@ -33,7 +33,7 @@ import numpy as np
 from fb_controller.genome import random_genomes
 from fb_sim import fast
 from fb_sim.arena import load_arena
-from fb_sim.engine import evaluate_genomes
+from fb_sim.engine import evaluate_genomes, surviving_genomes
 
 
 def best_time(run, repeats):
@@ -55,9 +55,8 @@ def survivors(arena, task, n, seed):
     rng = np.random.default_rng(seed)
     kept = []
     while sum(len(k) for k in kept) < n:
-        pool = random_genomes(20 * n, rng)
-        result = fast.evaluate_genomes_fast(arena, task, pool)
-        kept.append(pool[result.steps_survived == arena.max_steps])
+        kept.append(surviving_genomes(arena, task, random_genomes(20 * n, rng),
+                                      fast.evaluate_genomes_fast))
     return np.concatenate(kept)[:n]
 
 

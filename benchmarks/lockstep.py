@@ -19,7 +19,7 @@ from fb_controller.isolation import isolated_ros_domain
 from fb_evolution.nodes.lockstep import LockstepDriver
 from fb_evolution.processes import ChildProcess, python_module
 from fb_sim.arena import load_arena
-from fb_sim.engine import evaluate_genomes
+from fb_sim.engine import evaluate_genomes, surviving_genomes
 
 
 def main() -> None:
@@ -30,8 +30,7 @@ def main() -> None:
     arena = load_arena()
     # Long-lived genomes: random ones that survive the whole episode.
     candidates = random_genomes(2000, np.random.default_rng(1))
-    results = evaluate_genomes(arena, args.task, candidates)
-    genomes = candidates[results.steps_survived == arena.max_steps][: args.episodes]
+    genomes = surviving_genomes(arena, args.task, candidates)[: args.episodes]
     print(f"{len(genomes)} genomes surviving all {arena.max_steps} steps of {args.task}")
 
     started = time.perf_counter()

@@ -18,7 +18,7 @@ from fb_controller.genome import random_genomes
 from fb_evolution.nodes.lockstep import LockstepDriver, LockstepError
 from fb_evolution.recording import read_bag_poses
 from fb_sim.arena import load_arena
-from fb_sim.engine import evaluate_genomes
+from fb_sim.engine import surviving_genomes
 from fb_system_tests.processes import ChildProcess, python_module, wait_for
 from fb_system_tests.runs import assert_same_populations, populations
 
@@ -142,9 +142,7 @@ def test_sigkill_at_a_random_moment_loses_only_the_generation_in_progress(tmp_pa
 
 def surviving_genome():
     arena = load_arena()
-    genomes = random_genomes(2000, np.random.default_rng(1))
-    survived = evaluate_genomes(arena, "source", genomes).steps_survived == arena.max_steps
-    return genomes[np.flatnonzero(survived)[0]]
+    return surviving_genomes(arena, "source", random_genomes(2000, np.random.default_rng(1)))[0]
 
 
 def drive_catching(driver, genome, errors):

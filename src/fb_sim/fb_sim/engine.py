@@ -320,6 +320,19 @@ def evaluate_genomes(
     return run_episodes(arena, task, network, array.shape[0], record_trajectories, rover)
 
 
+def surviving_genomes(
+    arena: Arena,
+    task: Task | str,
+    genomes: np.ndarray,
+    evaluate: Callable[[Arena, Task | str, np.ndarray], EpisodeResults] | None = None,
+) -> np.ndarray:
+    """The genomes (N, 55) whose episode on `task` lasts all max_steps steps, in their order,
+    (K, 55): long-lived rovers for benchmarks and tests. `evaluate` defaults to
+    evaluate_genomes (fb_sim.fast.evaluate_genomes_fast gives the same)."""
+    results = (evaluate_genomes if evaluate is None else evaluate)(arena, task, genomes)
+    return genomes[results.steps_survived == arena.max_steps]
+
+
 __all__ = [
     "BatchEpisode",
     "EpisodeOverError",
@@ -331,5 +344,6 @@ __all__ = [
     "f1_obstacle_avoidance",
     "integrate_arc",
     "run_episodes",
+    "surviving_genomes",
     "touching_walls",
 ]

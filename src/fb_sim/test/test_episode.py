@@ -9,7 +9,9 @@ from sim_fixtures import make_arena
 from fb_controller.drive import network_output_to_wheel_speed
 from fb_controller.genome import random_genomes
 from fb_controller.network import Network
-from fb_sim.engine import BatchEpisode, evaluate_genomes, run_episodes
+from fb_sim.arena import load_arena
+from fb_sim.engine import BatchEpisode, evaluate_genomes, run_episodes, surviving_genomes
+from fb_sim.fast import evaluate_genomes_fast
 from fb_sim.reference import reference_move
 
 R = 0.0275
@@ -139,3 +141,14 @@ def test_batch_episode_input_errors(shipped_arena):
         episode.advance(np.array([[np.nan, 0.0], [0.0, 0.0]]))
     with pytest.raises(ValueError):
         BatchEpisode(shipped_arena, "T2", 0)
+
+
+def test_surviving_genomes_keeps_exactly_the_full_episodes_in_order():
+    arena = load_arena()
+    pool = random_genomes(300, np.random.default_rng(1))
+    lived = evaluate_genomes(arena, "source", pool).steps_survived
+    kept = surviving_genomes(arena, "source", pool)
+    assert 0 < len(kept) < len(pool)
+    np.testing.assert_array_equal(kept, pool[lived == arena.max_steps])
+    np.testing.assert_array_equal(
+        kept, surviving_genomes(arena, "source", pool, evaluate_genomes_fast))
