@@ -8,7 +8,7 @@ with the fast engine (the numbers the simulator nodes give).
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +21,13 @@ import numpy as np
 
 from fb_controller.files import atomic_write_text
 from fb_evolution.experiment import load_run_config
-from fb_evolution.library import AncestorLibrary, choose, probe_sets, sets_from_run
+from fb_evolution.library import (
+    AncestorLibrary,
+    AncestorSet,
+    choose,
+    probe_sets,
+    sets_from_run,
+)
 from fb_evolution.pipeline import Pipeline, file_sha256, load_config_arena
 from fb_evolution.relatedness import trail_measures
 from fb_evolution.study import (
@@ -72,12 +78,11 @@ def fill_library(files: StudyDirectory) -> list[str]:
         return library.names()
 
 
-def auto_choice(files: StudyDirectory, trails: list[str], outcomes: Mapping[str, Any],
+def auto_choice(sets: Sequence[AncestorSet], trails: list[str], outcomes: Mapping[str, Any],
                 main_source: str, evaluate: Callable[[str, np.ndarray], Any]) -> dict[str, Any]:
-    """Per trail, the set the generation-0 probe picks and the seeded start that turned out
-    best; how often they agree (trails where the best seeded starts tie are not counted)."""
-    with AncestorLibrary(files.library) as library:
-        sets = library.load_all()
+    """Per trail, the set of `sets` (the study's library) the generation-0 probe picks and the
+    seeded start that turned out best; how often they agree (trails where the best seeded
+    starts tie are not counted)."""
     start_of = {s.name: start_label(s.ancestry, s.source_task, main_source) for s in sets}
     seeded = [start_of[s.name] for s in sets if start_of[s.name] in outcomes]
     per_trail = {}
@@ -228,21 +233,21 @@ def analyse_study(root: Path) -> dict[str, Any]:
         "per_trail": {t: {s: outcomes[s][t].__dict__ for s in outcomes if t in outcomes[s]}
                       for t in trails},
     }
-    sets = []
-    for pipeline in pipelines:
-        for ancestry in ("EMO", "ESO"):
-            path = pipeline.files.ancestors(ancestry)
-            label = start_label(ancestry, pipeline.config.source.task, main_source)
-            if path.exists() and label in outcomes:
-                with np.load(path) as data:
-                    sets.append((label, pipeline.config.source.task, np.array(data["X"])))
-    if sets:
+    library_sets: list[AncestorSet] = []
+    if any((d / "ancestors").exists() for d in files.experiments()):
         fill_library(files)
+        with AncestorLibrary(files.library) as library:
+            library_sets = library.load_all()
+    labels = {s.name: start_label(s.ancestry, s.source_task, main_source) for s in library_sets}
+    sets = [(labels[s.name], s.source_task, s.X) for s in library_sets
+            if labels[s.name] in outcomes]
+    if sets:
 
         def evaluate(task: str, genomes: np.ndarray) -> Any:
             return evaluate_genomes_fast(arena, task, genomes)
 
-        summary["auto_choice"] = auto_choice(files, trails, outcomes, main_source, evaluate)
+        summary["auto_choice"] = auto_choice(library_sets, trails, outcomes, main_source,
+                                             evaluate)
     else:
         summary["auto_choice"] = {"sets": [], "starts": {}, "decided": 0, "agreed": 0,
                                   "ties": 0, "picks": {}, "per_trail": {}}
