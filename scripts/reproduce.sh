@@ -6,12 +6,15 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 RUN="${1:-runs/paper-seed2015}"
 SEED=2015
+# docs/results was made before nsga2.ties and the paper's ancestor rule existed: index ties
+# (parents) and 86 ancestors by rank then crowding (padded), pinned here so it reproduces.
+PINNED=(--set nsga2.ties=parents --set source.ancestors=86 --set target.population=86)
 mkdir -p docs/results
 ./run install/fb_sim/lib/fb_sim/acceptance --json docs/results/acceptance.json \
   | tee docs/results/acceptance.txt
 if [ -f "$RUN/config.yaml" ]; then
   ./run evolve --resume "$RUN"
 else
-  ./run evolve --preset paper --seed "$SEED" --output "$RUN"
+  ./run evolve --preset paper --seed "$SEED" "${PINNED[@]}" --output "$RUN"
 fi
 ./run python scripts/publish_results.py "$RUN" docs/results

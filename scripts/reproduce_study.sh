@@ -9,6 +9,10 @@ STUDY="${1:-runs/study-n30}"
 if [ -f "$STUDY/study.yaml" ]; then
   ./run study --resume "$STUDY"
 else
-  ./run study --preset study --output "$STUDY"
+  # made before nsga2.ties and the paper's ancestor rule existed: index ties (parents), 86
+  # ancestors by rank then crowding, pinned here so it reproduces
+  ./run study --preset study --set experiment.overrides.nsga2.ties=parents \
+    --set experiment.overrides.source.ancestors=86 \
+    --set experiment.overrides.target.population=86 --output "$STUDY"
 fi
 ./run python scripts/publish_study.py "$STUDY" docs/results/families

@@ -2,8 +2,13 @@
 
 DESIGN.md's definitions (paper section IV-C), over the final populations of the source runs:
 
-* EMO ancestors: the union of the runs' final fronts (rank 0 of each run's final population),
-  non-dominated sorting of that union, the k = 86 best by rank then crowding distance. If the
+* EMO ancestors, the paper's rule (``k=None``, config ``source.ancestors: nondominated``): the
+  union of the runs' final fronts (rank 0 of each run's final population), non-dominated sorting
+  of that union, and its whole non-dominated set ("the union is then sorted to obtain the
+  non-dominated set from all the runs. In the current study the later set contained 86
+  individuals"), best first by crowding within that set.
+* EMO ancestors, a fixed size k (today's 86, a variant the paper does not describe): the union
+  of the fronts sorted as above, the k best by rank then crowding distance. If the
   union of the fronts holds fewer than k genomes, all of them are taken and the rest is filled
   with the best of the other genomes of the final populations (again by rank then crowding,
   sorted among themselves). The paper's union held exactly 86, so it never needed a rule.
@@ -24,13 +29,14 @@ stored in :class:`~fb_evolution.nsga2.NSGA2State`.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fb_evolution.survival import non_dominated_rank, rank_and_crowding
 
-__all__ = ["N_ANCESTORS", "emo_ancestors", "eso_ancestors"]
+__all__ = ["N_ANCESTORS", "UnionFronts", "emo_ancestors", "eso_ancestors", "union_fronts"]
 
 N_ANCESTORS = 86
 """The paper's ancestor-set size (its EMO union's non-dominated set held 86 genomes)."""
@@ -88,21 +94,53 @@ def _ordered_by_tiers(
     return np.concatenate(chosen) if chosen else np.empty(0, dtype=np.intp)
 
 
+@dataclass(frozen=True)
+class UnionFronts:
+    """The sizes behind an EMO ancestor set: the union of the runs' final fronts (distinct
+    genomes), and how many of them are non-dominated in that union."""
+
+    union: int
+    nondominated: int
+
+
+def union_fronts(X_runs: Sequence[ArrayLike], F_runs: Sequence[ArrayLike]) -> UnionFronts:
+    """Sizes of the union of the runs' final fronts and of its non-dominated set (distinct
+    genomes). X_runs: per run (n_i, n_var); F_runs: per run (n_i, m) minimised objectives."""
+    xs, fs = _stack(X_runs, F_runs)
+    in_front = np.concatenate([non_dominated_rank(f) == 0 for f in fs])
+    X = np.vstack(xs)[in_front]
+    F = np.vstack(fs)[in_front]
+    distinct = _first_occurrence(X)
+    return UnionFronts(int(distinct.sum()), int((non_dominated_rank(F[distinct]) == 0).sum()))
+
+
 def emo_ancestors(
     X_runs: Sequence[ArrayLike],
     F_runs: Sequence[ArrayLike],
-    k: int = N_ANCESTORS,
+    k: int | None = N_ANCESTORS,
     unique: bool = True,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """EMO family ancestors from the final populations of the EMO source runs.
 
     X_runs: per run (n_i, n_var) final genomes; F_runs: per run (n_i, m) minimised objectives.
-    -> (X (k, n_var), F (k, m)), best first. Order of preference (see the module docstring):
+    -> (X (k, n_var), F (k, m)), best first. ``k=None``: the paper's rule, the whole
+    non-dominated set of the union of the run fronts (distinct genomes with ``unique``), by
+    crowding. An integer k, in this order of preference (see the module docstring):
     distinct members of the union of the run fronts by rank then crowding within that union;
     then distinct other genomes by rank then crowding among themselves; then (only with
     ``unique``) the duplicate copies in the same two tiers. Raises ValueError if the runs hold
     fewer than k genomes in all.
     """
+    if k is None:
+        xs, fs = _stack(X_runs, F_runs)
+        in_front = np.concatenate([non_dominated_rank(f) == 0 for f in fs])
+        X = np.vstack(xs)[in_front]
+        F = np.vstack(fs)[in_front]
+        keep = _first_occurrence(X) if unique else np.ones(X.shape[0], dtype=bool)
+        idx = np.flatnonzero(keep)
+        order = idx[_rank_crowding_order(F[idx])]
+        order = order[non_dominated_rank(F[order]) == 0]
+        return X[order], F[order]
     xs, fs = _stack(X_runs, F_runs)
     in_front = np.concatenate([non_dominated_rank(f) == 0 for f in fs])
     X = np.vstack(xs)

@@ -13,6 +13,7 @@ from typing import Any
 import yaml
 
 from fb_controller.config import ConfigError, ConfigReader, load_yaml
+from fb_evolution.survival import TIE_RULES
 
 PRESETS = ("paper", "smoke")
 ANCESTRIES = ("EMO", "ESO", "random", "auto")
@@ -20,38 +21,56 @@ ANCESTRIES = ("EMO", "ESO", "random", "auto")
 `auto`: per task the most related ancestor set of the library `ancestors.library`
 (fb_evolution.library, probed at generation 0 on the task)."""
 SOURCE_SEEDED = ("EMO", "ESO")
+NONDOMINATED = "nondominated"
+"""source.ancestors: the paper's rule, the whole non-dominated set of the union of the EMO runs'
+final fronts (its size also sizes the ESO set and, unless target.population is set, the target
+population)."""
+LEGACY_TIES = "parents"
+"""The tie rule of a config file without nsga2.ties: every run made before the option existed
+broke survival's ties by index, which keeps the parents (fb_evolution.survival)."""
 
 
 @dataclass(frozen=True)
 class SourceStage:
-    """Stage 1: `runs` ESO and `runs` EMO runs on the source task; `ancestors` kept per ancestry."""
+    """Stage 1: `runs` ESO and `runs` EMO runs on the source task; `ancestors` kept per ancestry:
+    "nondominated" (the paper's rule: the whole non-dominated set of the EMO union, and as many
+    ESO genomes) or a number k (the k best by rank, then crowding; padded with dominated genomes
+    when the non-dominated set is smaller)."""
 
     task: str
     runs: int
     population: int
     generations: int
-    ancestors: int
+    ancestors: int | str
+
+    @property
+    def fixed_ancestors(self) -> int | None:
+        """The fixed ancestor-set size, or None under the paper's "nondominated" rule."""
+        return None if self.ancestors == NONDOMINATED else int(self.ancestors)
 
 
 @dataclass(frozen=True)
 class TargetStage:
-    """Stage 2: `runs` runs per task and ancestry, the population seeded with the ancestors."""
+    """Stage 2: `runs` runs per task and ancestry, the population seeded with the ancestors.
+    `population` None: the size of the run's EMO ancestor set (known after the source stage)."""
 
     tasks: tuple[str, ...]
     ancestries: tuple[str, ...]
     runs: int
-    population: int
+    population: int | None
     generations: int
 
 
 @dataclass(frozen=True)
 class OperatorSettings:
-    """NSGA-II operator settings (SBX and polynomial mutation)."""
+    """NSGA-II settings: SBX and polynomial mutation, and survival's tie rule (`ties`:
+    fb_evolution.survival.TIE_RULES)."""
 
     eta_c: float
     eta_m: float
     p_crossover: float
     p_mutation: float | None
+    ties: str = LEGACY_TIES
 
 
 @dataclass(frozen=True)
@@ -157,6 +176,15 @@ def load_run_config(path: Path) -> ExperimentConfig:
     return parse_experiment(load_yaml(path), str(path))
 
 
+def _ancestors_rule(check: ConfigReader, value: Any) -> int | str:
+    if value == NONDOMINATED:
+        return NONDOMINATED
+    if isinstance(value, str):
+        raise check.error("source.ancestors", f"must be {NONDOMINATED} or an integer, got "
+                                              f"{value!r}")
+    return check.integer(value, "source.ancestors", 1, 100_000)
+
+
 def parse_experiment(data: Any, source: str) -> ExperimentConfig:
     """Validate plain data into an ExperimentConfig; ConfigError names `source` and the field."""
     check = ConfigReader(source)
@@ -167,7 +195,8 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
     tgt = check.mapping(top["target"], "target",
                         required=("tasks", "ancestries", "runs", "population", "generations"))
     ops = check.mapping(top["nsga2"], "nsga2",
-                        required=("eta_c", "eta_m", "p_crossover", "p_mutation"))
+                        required=("eta_c", "eta_m", "p_crossover", "p_mutation"),
+                        optional=("ties",))
     rec = check.mapping(top["record"], "record", required=("best_paths",))
     arena_file = top.get("arena_file")
     if arena_file is not None:
@@ -181,7 +210,7 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
         runs=check.integer(src["runs"], "source.runs", 1, 1000),
         population=check.integer(src["population"], "source.population", 4, 100_000),
         generations=check.integer(src["generations"], "source.generations", 1, 1_000_000),
-        ancestors=check.integer(src["ancestors"], "source.ancestors", 1, 100_000),
+        ancestors=_ancestors_rule(check, src["ancestors"]),
     )
     tasks = tuple(check.string(t, f"target.tasks[{i}]")
                   for i, t in enumerate(check.sequence(tgt["tasks"], "target.tasks", min_length=1)))
@@ -192,7 +221,8 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
     target_stage = TargetStage(
         tasks=tasks, ancestries=ancestries,
         runs=check.integer(tgt["runs"], "target.runs", 1, 1000),
-        population=check.integer(tgt["population"], "target.population", 4, 100_000),
+        population=None if tgt["population"] is None else check.integer(
+            tgt["population"], "target.population", 4, 100_000),
         generations=check.integer(tgt["generations"], "target.generations", 1, 1_000_000),
     )
     if len(set(tasks)) != len(tasks):
@@ -204,11 +234,20 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
                           "target.ancestries holds auto: name the ancestor library (an SQLite "
                           "file of fb_evolution.library) that auto seeds from")
     seeded = set(SOURCE_SEEDED) & set(ancestries)
-    if seeded and source_stage.ancestors > target_stage.population:
+    k = source_stage.fixed_ancestors
+    if target_stage.population is None and k is None and not seeded and "auto" in ancestries:
+        raise check.error("target.population",
+                          "is null (the size of the run's ancestor set), but this run has no "
+                          "source stage: set it, e.g. --set target.population=86")
+    if target_stage.population is None and k is not None:
+        target_stage = TargetStage(tasks, ancestries, target_stage.runs, k,
+                                   target_stage.generations)
+    if (seeded and k is not None and target_stage.population is not None
+            and k > target_stage.population):
         raise check.error("source.ancestors",
                           f"must be <= target.population ({target_stage.population}): the "
                           f"ancestors seed the target population, got {source_stage.ancestors}")
-    if seeded and source_stage.ancestors > source_stage.runs * source_stage.population:
+    if seeded and k is not None and k > source_stage.runs * source_stage.population:
         raise check.error("source.ancestors",
                           f"must be <= source.runs x source.population "
                           f"({source_stage.runs * source_stage.population}), "
@@ -220,6 +259,7 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
         p_crossover=check.number(ops["p_crossover"], "nsga2.p_crossover", 0.0, 1.0),
         p_mutation=None if p_mutation is None else check.number(p_mutation, "nsga2.p_mutation",
                                                                 0.0, 1.0),
+        ties=check.string(ops.get("ties", LEGACY_TIES), "nsga2.ties", TIE_RULES),
     )
     seed = check.integer(top["seed"], "seed", 0, 2**63 - 1)
     return ExperimentConfig(seed=seed, arena_file=arena_file, source=source_stage,
@@ -229,5 +269,6 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
                             ancestor_library=library)
 
 
-__all__ = ["ANCESTRIES", "PRESETS", "SOURCE_SEEDED", "ConfigError", "ExperimentConfig",
-           "load_experiment", "load_run_config", "parse_experiment", "preset_path"]
+__all__ = ["ANCESTRIES", "LEGACY_TIES", "NONDOMINATED", "PRESETS", "SOURCE_SEEDED", "ConfigError",
+           "ExperimentConfig", "load_experiment", "load_run_config", "parse_experiment",
+           "preset_path"]

@@ -18,7 +18,12 @@ Conventions:
   consecutive winners, then polynomial mutation (see :func:`make_offspring` for the draw order).
 * Survival: parents + offspring, best ``pop_size`` by rank then crowding (each front's crowding
   computed over the whole front); the survivors keep the rank and crowding of that merged
-  computation (as in Deb's code), and are stored best first.
+  computation (as in Deb's code), and are stored best first. Ties follow the config's tie rule
+  (``ties``, :mod:`fb_evolution.survival`): ``"random"`` (the default, as pymoo and Deb's code)
+  or ``"parents"`` (on ties the members already in the population are kept).
+* Draw order of a run's generator: ``ask`` draws the offspring's operators
+  (:func:`make_offspring`); ``tell`` draws nothing under ``"parents"``, and one permutation of
+  the points it ranks under ``"random"`` (pop_size at the first tell, 2 pop_size afterwards).
 """
 
 from __future__ import annotations
@@ -32,7 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fb_evolution.operators import ETA_C, ETA_M, P_SWAP, P_VAR, polynomial_mutation, sbx
-from fb_evolution.survival import binary_tournament, rank_and_crowding
+from fb_evolution.survival import TIE_RULES, binary_tournament, ranked_order, survivors
 
 __all__ = [
     "STATE_FORMAT",
@@ -71,6 +76,8 @@ class NSGA2Config:
     p_mutation: per-gene mutation probability; None means 1 / n_var (the paper's 1/55).
     p_var, p_swap: per-variable SBX probability and child exchange probability (0.5 each, as in
     Deb's code and pymoo).
+    ties: survival's tie rule, ``"random"`` (default) or ``"parents"`` (see
+    :mod:`fb_evolution.survival`).
     """
 
     pop_size: int
@@ -83,8 +90,11 @@ class NSGA2Config:
     p_mutation: float | None = None
     p_var: float = P_VAR
     p_swap: float = P_SWAP
+    ties: str = "random"
 
     def __post_init__(self) -> None:
+        if self.ties not in TIE_RULES:
+            raise NSGA2Error(f"ties must be one of {', '.join(TIE_RULES)}, got {self.ties!r}")
         xl = tuple(float(v) for v in np.atleast_1d(np.asarray(self.xl, dtype=np.float64)))
         xu = tuple(float(v) for v in np.atleast_1d(np.asarray(self.xu, dtype=np.float64)))
         object.__setattr__(self, "xl", xl)
@@ -384,24 +394,27 @@ def tell(state: NSGA2State, config: NSGA2Config, X: ArrayLike, F: ArrayLike) -> 
     """The next state, given the minimised objectives F (n, n_obj) of the genomes X (n, n_var).
 
     Before the first tell, X is the initial population (n = pop_size) and becomes the population.
-    Afterwards, parents and offspring are merged and the best pop_size by rank then crowding
-    survive (stored best first). ``generation`` goes up by one. For one objective F may be (n,).
+    Afterwards, parents and offspring are merged (parents first) and the best pop_size by rank
+    then crowding survive (stored best first), ties by ``config.ties``. ``generation`` goes up
+    by one. For one objective F may be (n,).
     """
     genomes = _check_population(X, config, "X")
     objectives = _check_objectives(F, genomes.shape[0], config)
+    rng = _generator(state.rng_state)
     if state.F is None:
         if genomes.shape[0] != config.pop_size:
             raise NSGA2Error(f"the initial population has {config.pop_size} genomes, "
                              f"got {genomes.shape[0]}")
-        rank, crowding = rank_and_crowding(objectives)
+        _, rank, crowding = ranked_order(objectives, config.ties, rng)
         return dataclasses.replace(state, generation=state.generation + 1, X=genomes,
-                                   F=objectives, rank=rank, crowding=crowding)
+                                   F=objectives, rank=rank, crowding=crowding,
+                                   rng_state=rng.bit_generator.state)
     merged_X = np.vstack([state.X, genomes])
     merged_F = np.vstack([state.F, objectives])
-    rank, crowding = rank_and_crowding(merged_F)
-    order = np.lexsort((np.arange(rank.shape[0]), -crowding, rank))[: config.pop_size]
+    order, rank, crowding = survivors(merged_F, config.pop_size, config.ties, rng)
     return dataclasses.replace(state, generation=state.generation + 1, X=merged_X[order],
-                               F=merged_F[order], rank=rank[order], crowding=crowding[order])
+                               F=merged_F[order], rank=rank[order], crowding=crowding[order],
+                               rng_state=rng.bit_generator.state)
 
 
 def non_dominated(state: NSGA2State) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

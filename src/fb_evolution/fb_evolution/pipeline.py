@@ -34,7 +34,7 @@ import yaml
 
 from fb_controller.files import atomic_write_bytes, atomic_write_text
 from fb_controller.genome import GENE_LOWER, GENE_UPPER
-from fb_evolution.ancestors import emo_ancestors, eso_ancestors
+from fb_evolution.ancestors import emo_ancestors, eso_ancestors, union_fronts
 from fb_evolution.experiment import SOURCE_SEEDED, ExperimentConfig
 from fb_evolution.library import (
     AncestorLibrary,
@@ -55,6 +55,10 @@ OBJECTIVES = {
     "target": ("target_time",),
 }
 MAXIMISED = {"f1_obstacle_avoidance": True, "f2_light_reaching": True, "target_time": False}
+
+
+class AncestorSetTooLarge(ValueError):
+    """The non-dominated ancestor set turned out larger than the fixed target.population."""
 
 
 class StopRequested(Exception):
@@ -87,7 +91,7 @@ class Group:
     task: str
     ancestry: str  # "EMO" | "ESO" | "random" | "auto"
     runs: int
-    population: int
+    population: int | None  # None: a target group before the ancestor set's size is known
     generations: int
 
     @property
@@ -95,14 +99,18 @@ class Group:
         return OBJECTIVES[self.ancestry] if self.stage == "source" else OBJECTIVES["target"]
 
 
-def plan(config: ExperimentConfig) -> list[Group]:
+def plan(config: ExperimentConfig, target_population: int | None = None) -> list[Group]:
     """The groups in the order they run: source ESO, source EMO (unless the config needs no
-    source stage: `ExperimentConfig.needs_source_stage`), then every task x ancestry."""
+    source stage: `ExperimentConfig.needs_source_stage`), then every task x ancestry.
+
+    The target groups' population is `target.population`, or when that is null (the size of the
+    ancestor set) `target_population`; None while neither is known (before the source stage)."""
     src, tgt = config.source, config.target
+    population = tgt.population if tgt.population is not None else target_population
     groups = [Group(f"source-{a}", "source", src.task, a, src.runs, src.population,
                     src.generations) for a in ("ESO", "EMO")] if config.needs_source_stage \
         else []
-    groups += [Group(f"target-{task}-{a}", "target", task, a, tgt.runs, tgt.population,
+    groups += [Group(f"target-{task}-{a}", "target", task, a, tgt.runs, population,
                      tgt.generations) for task in tgt.tasks for a in tgt.ancestries]
     return groups
 
@@ -247,14 +255,36 @@ class Pipeline:
         self.on_generation = on_generation or (lambda report: None)
         self.on_group_start = on_group_start or (lambda group, done: None)
         self.should_stop = should_stop or (lambda: False)
-        self.groups = plan(config)
+
+    @property
+    def groups(self) -> list[Group]:
+        """The groups of the run (`plan`), target populations resolved once they are known."""
+        return plan(self.config, self.target_population())
+
+    def target_population(self) -> int | None:
+        """target.population, or (when null) the size of the run's EMO ancestor set; None
+        while that set does not exist yet."""
+        if self.config.target.population is not None:
+            return self.config.target.population
+        return self.emo_set_size()
+
+    def emo_set_size(self) -> int | None:
+        """The number of EMO ancestors (None before they are chosen)."""
+        path = self.files.ancestors("EMO")
+        if not path.exists():
+            return None
+        with np.load(path) as data:
+            return int(data["X"].shape[0])
 
     def nsga2_config(self, group: Group) -> NSGA2Config:
         ops = self.config.nsga2
+        if group.population is None:
+            raise ValueError(f"group {group.name}: its population is the ancestor set's size, "
+                             f"not known before the source stage")
         return NSGA2Config(pop_size=group.population, xl=tuple(GENE_LOWER),
                            xu=tuple(GENE_UPPER), n_obj=len(group.objectives), eta_c=ops.eta_c,
                            eta_m=ops.eta_m, p_crossover=ops.p_crossover,
-                           p_mutation=ops.p_mutation)
+                           p_mutation=ops.p_mutation, ties=ops.ties)
 
     def run(self) -> None:
         """Every group not yet finished, in order; ancestors once the source stage is done; the
@@ -371,21 +401,37 @@ class Pipeline:
                              f"history_{k}": v for k, v in history.items()})
 
     def ensure_ancestors(self) -> None:
-        """Family ancestors from the finished source groups (DESIGN.md's definitions)."""
-        k = self.config.source.ancestors
-        for ancestry, select in (("EMO", emo_ancestors), ("ESO", eso_ancestors)):
+        """Family ancestors from the finished source groups (DESIGN.md's definitions): EMO first
+        (source.ancestors "nondominated": its whole non-dominated set; a number k: the k best),
+        then ESO of the same size. The EMO file also records the sizes of the union of the run
+        fronts and of its non-dominated set (`union_fronts`, `nondominated`)."""
+        k = self.config.source.fixed_ancestors
+        for ancestry in ("EMO", "ESO"):
             path = self.files.ancestors(ancestry)
             if path.exists():
                 continue
-            group = f"source-{ancestry}"
-            with np.load(self.files.population(group)) as data:
+            with np.load(self.files.population(f"source-{ancestry}")) as data:
                 X, F = np.array(data["X"]), np.array(data["F"])
             # The paper's sign back to minimised (the conversion is its own inverse).
             minimised = [reported_objectives(f, OBJECTIVES[ancestry]) for f in F]
-            chosen_X, chosen_F = select(list(X), minimised, k=k)
+            extra: dict[str, np.ndarray] = {}
+            if ancestry == "EMO":
+                chosen_X, chosen_F = emo_ancestors(list(X), minimised, k=k)
+                sizes = union_fronts(list(X), minimised)
+                extra = {"union_fronts": np.array(sizes.union),
+                         "nondominated": np.array(sizes.nondominated)}
+            else:
+                size = k if k is not None else self.emo_set_size()
+                chosen_X, chosen_F = eso_ancestors(list(X), minimised, k=size)
+            population = self.config.target.population
+            if population is not None and len(chosen_X) > population:
+                raise AncestorSetTooLarge(
+                    f"the {ancestry} ancestor set has {len(chosen_X)} genomes, more than "
+                    f"target.population {population}: start a new run with --set "
+                    f"target.population={len(chosen_X)} (or null: the set's size)")
             atomic_write_npz(path, X=chosen_X,
                              F=reported_objectives(chosen_F, OBJECTIVES[ancestry]),
-                             objectives=np.array(OBJECTIVES[ancestry]))
+                             objectives=np.array(OBJECTIVES[ancestry]), **extra)
 
     def ensure_auto_ancestors(self, group: Group) -> dict[str, Any]:
         """The library set seeding an `auto` group: the one written before (a resume: not

@@ -21,8 +21,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from fb_controller.files import atomic_write_text
+from fb_evolution.ancestors import union_fronts
 from fb_evolution.experiment import load_run_config
-from fb_evolution.pipeline import Pipeline, load_config_arena
+from fb_evolution.pipeline import OBJECTIVES, Pipeline, load_config_arena, reported_objectives
 from fb_evolution.stats import (
     format_table2_markdown,
     rank_test_rows,
@@ -237,6 +238,34 @@ def comparison_markdown(times: dict[str, dict[str, list[np.ndarray]]]) -> str:
     return "\n".join(lines)
 
 
+def ancestor_set_sizes(pipeline: Pipeline) -> dict[str, Any]:
+    """The rules and sizes behind the ancestor sets: the tie rule, source.ancestors, each set's
+    size, the union of the EMO run fronts and its non-dominated set (how many of the EMO
+    ancestors are dominated in that union: 0 under the paper's rule). Empty before the sets."""
+    config = pipeline.config
+    out: dict[str, Any] = {"ties": config.nsga2.ties, "rule": config.source.ancestors,
+                           "target_population": pipeline.target_population()}
+    emo = pipeline.files.ancestors("EMO")
+    if not emo.exists():
+        return {}
+    with np.load(emo) as data:
+        out["EMO"] = int(data["X"].shape[0])
+        if "nondominated" in data.files:
+            out["union_fronts"] = int(data["union_fronts"])
+            out["nondominated"] = int(data["nondominated"])
+    if "nondominated" not in out:  # a run made before the sizes were recorded: count them now
+        with np.load(pipeline.files.population("source-EMO")) as data:
+            X, F = np.array(data["X"]), np.array(data["F"])
+        sizes = union_fronts(list(X), [reported_objectives(f, OBJECTIVES["EMO"]) for f in F])
+        out["union_fronts"], out["nondominated"] = sizes.union, sizes.nondominated
+    out["EMO_dominated"] = out["EMO"] - min(out["EMO"], out["nondominated"])
+    eso = pipeline.files.ancestors("ESO")
+    if eso.exists():
+        with np.load(eso) as data:
+            out["ESO"] = int(data["X"].shape[0])
+    return out
+
+
 def write_report(run_dir: Path) -> dict[str, Any]:
     """Write table2.csv, table2.md, rank_tests.md, summary.json and figures/ in `run_dir`."""
     run_dir = Path(run_dir)
@@ -276,6 +305,9 @@ def write_report(run_dir: Path) -> dict[str, Any]:
                                  for t, runs in per_task.items()} for a, per_task in times.items()}
         summary["rank_tests"] = tests
     summary["ancestor_light_shares"] = ancestor_light_shares(arena, pipeline)
+    sets = ancestor_set_sizes(pipeline)
+    if sets:
+        summary["ancestor_sets"] = sets
     choices = auto_choices(pipeline)
     if choices:
         summary["auto_ancestors"] = choices

@@ -5,8 +5,19 @@ maximised negates them first. One objective is the same algorithm: the fronts ar
 groups of equal values, so ranking is sorting, and the single-objective (ESO) runs of the paper
 use exactly this code with ``m = 1``.
 
-Ties are broken deterministically (by index, i.e. by order in ``F``) wherever Deb's algorithm
-leaves the order open, except in the binary tournament, where Deb's coin toss is kept and drawn
+Where Deb's algorithm leaves an order open (equal rank and crowding in survival, which of
+several equal values is a front's boundary point in crowding), the *tie rule* decides
+(:data:`TIE_RULES`, the paper does not say):
+
+* ``"random"`` — ties are broken by a random permutation drawn from the run's generator, as
+  pymoo's rank-and-crowding survival (``randomized_argsort``) and Deb's C code (its quicksort on
+  a shuffled population) effectively do. Under a flat fitness (every target genome = 1 before
+  any rover finishes the trail) about half of the merged parents + offspring survive from each.
+* ``"parents"`` — ties go to the lower index, i.e. the order in ``F``; survival merges parents
+  first, so on ties the members already in the population are kept: under a flat fitness only
+  about one offspring enters per generation (the two boundary points of crowding).
+
+The binary tournament keeps Deb's coin toss for equal rank and crowding under both rules, drawn
 from the explicit generator.
 """
 
@@ -16,15 +27,22 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
+    "TIE_RULES",
     "binary_tournament",
+    "check_ties",
     "crowding_distance",
     "dominates",
     "non_dominated_fronts",
     "non_dominated_rank",
     "rank_and_crowding",
+    "ranked_order",
     "select_best",
+    "survivors",
     "tournament_winners",
 ]
+
+TIE_RULES = ("random", "parents")
+"""How survival breaks ties in (rank, crowding): see the module docstring."""
 
 
 def _as_objectives(F: ArrayLike) -> NDArray[np.float64]:
@@ -133,6 +151,56 @@ def _best_first(rank: NDArray[np.intp], crowding: NDArray[np.float64]) -> NDArra
     """Order by rank ascending, then crowding descending, then index ascending."""
     index = np.arange(rank.shape[0])
     return np.lexsort((index, -crowding, rank))
+
+
+def check_ties(ties: str) -> str:
+    """The tie rule, validated (ValueError naming the allowed rules)."""
+    if ties not in TIE_RULES:
+        raise ValueError(f"ties must be one of {', '.join(TIE_RULES)}, got {ties!r}")
+    return ties
+
+
+def ranked_order(
+    F: ArrayLike, ties: str = "parents", rng: np.random.Generator | None = None
+) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.float64]]:
+    """Every point best first by rank, then crowding (larger first), ties by the tie rule.
+
+    F: (n, m) -> (order (n,), rank (n,), crowding (n,)), rank and crowding indexed like F.
+    ``ties="parents"``: no randomness; equal values keep the order of F (the lower index is the
+    boundary point of crowding and wins a tie). ``ties="random"``: draws one
+    ``rng.permutation(n)`` and computes everything on F in that order, so which of equal values
+    is a boundary point, and who wins a tie, is random.
+    """
+    arr = _as_objectives(F)
+    n = arr.shape[0]
+    if check_ties(ties) == "random":
+        if rng is None:
+            raise ValueError("ties='random' needs a numpy Generator")
+        perm = rng.permutation(n)
+    else:
+        perm = np.arange(n)
+    rank_p, crowding_p = rank_and_crowding(arr[perm])
+    order = perm[_best_first(rank_p, crowding_p)]
+    rank = np.empty(n, dtype=np.intp)
+    crowding = np.empty(n, dtype=np.float64)
+    rank[perm] = rank_p
+    crowding[perm] = crowding_p
+    return order, rank, crowding
+
+
+def survivors(
+    F: ArrayLike, k: int, ties: str = "parents", rng: np.random.Generator | None = None
+) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.float64]]:
+    """NSGA-II survival of k of the n points of F (n, m) under a tie rule (:func:`ranked_order`).
+
+    -> (indices (k,) best first, rank (n,), crowding (n,) of all n points). ``ties="random"``
+    draws exactly one ``rng.permutation(n)``.
+    """
+    arr = _as_objectives(F)
+    if not 0 <= k <= arr.shape[0]:
+        raise ValueError(f"k must be in [0, {arr.shape[0]}], got {k}")
+    order, rank, crowding = ranked_order(arr, ties, rng)
+    return order[:k], rank, crowding
 
 
 def select_best(F: ArrayLike, k: int) -> NDArray[np.intp]:

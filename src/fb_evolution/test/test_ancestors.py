@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fb_evolution.ancestors import N_ANCESTORS, emo_ancestors, eso_ancestors
+from fb_evolution.ancestors import N_ANCESTORS, emo_ancestors, eso_ancestors, union_fronts
 
 
 def genomes(n, start):
@@ -91,3 +91,21 @@ def test_paper_sized_sets():
     np.testing.assert_array_equal(F[:, 0], np.sort(pooled)[:N_ANCESTORS])
     with pytest.raises(ValueError):
         emo_ancestors(X_runs, F_runs[:-1])
+
+
+def test_emo_nondominated_rule_is_the_union_fronts_non_dominated_set():
+    # the paper's rule (k=None): rank 0 of the union of the fronts, {a0, a1, a3, b0}, by
+    # crowding (a0, a3 inf; a1 3/2; b0 1); b1 (in B's front, dominated by a1) is left out
+    X, F = emo_ancestors([XA, XB], [FA, FB], k=None)
+    assert ids(X) == [0, 3, 1, 10]
+    assert np.array_equal(F, [*FA[[0, 3, 1]].tolist(), FB[0].tolist()])
+    sizes = union_fronts([XA, XB], [FA, FB])
+    assert (sizes.union, sizes.nondominated) == (5, 4)
+    # a fixed k pads with the dominated b1, then the rest: the variant the paper does not make
+    assert ids(emo_ancestors([XA, XB], [FA, FB], k=5)[0]) == [0, 3, 1, 10, 11]
+
+
+def test_emo_nondominated_rule_counts_each_genome_once():
+    X, _F = emo_ancestors([XA, XA], [FA, FA], k=None)
+    assert ids(X) == [0, 3, 1] and union_fronts([XA, XA], [FA, FA]).union == 3
+    assert ids(emo_ancestors([XA, XA], [FA, FA], k=None, unique=False)[0]) == [0, 3, 0, 3, 1, 1]

@@ -17,7 +17,7 @@ from fb_evolution.nsga2 import (
     non_dominated,
     tell,
 )
-from fb_evolution.survival import rank_and_crowding, select_best
+from fb_evolution.survival import ranked_order, select_best, survivors
 
 
 def two_objectives(X):
@@ -77,27 +77,39 @@ def test_initialize_random_and_seeded():
     assert g.bit_generator.state == before and np.array_equal(a.X, b.X)
 
 
-def test_ask_tell_generation_zero_and_values():
-    s0 = initialize(CONFIG, 1)
-    X, s0b = ask(s0, CONFIG)
+def generator_at(rng_state) -> np.random.Generator:
+    rng = np.random.default_rng()
+    rng.bit_generator.state = rng_state
+    return rng
+
+
+@pytest.mark.parametrize("ties", ["parents", "random"])
+def test_ask_tell_generation_zero_and_values(ties):
+    config = NSGA2Config(pop_size=14, xl=[-3.0] * 5, xu=[3.0] * 5, n_obj=2, ties=ties)
+    s0 = initialize(config, 1)
+    X, s0b = ask(s0, config)
     assert s0b is s0 and np.array_equal(X, s0.X)
-    s1 = tell(s0, CONFIG, X, two_objectives(X))
+    s1 = tell(s0, config, X, two_objectives(X))
     assert s1.generation == 1 and s0.F is None  # the old state is untouched
-    rank, crowding = rank_and_crowding(two_objectives(X))
+    _, rank, crowding = ranked_order(two_objectives(X), ties, generator_at(s0.rng_state))
     assert np.array_equal(s1.rank, rank) and np.array_equal(s1.crowding, crowding)
+    # tell draws nothing under parents, one permutation under random
+    assert (s1.rng_state == s0.rng_state) == (ties == "parents")
     # State arrays are read-only.
     with pytest.raises(ValueError):
         s1.X[0, 0] = 1.0
     # ask is pure: same state, same offspring, same new rng state.
-    Y1, t1 = ask(s1, CONFIG)
-    Y2, t2 = ask(s1, CONFIG)
+    Y1, t1 = ask(s1, config)
+    Y2, t2 = ask(s1, config)
     assert np.array_equal(Y1, Y2) and t1.rng_state == t2.rng_state != s1.rng_state
     assert Y1.shape == (14, 5) and np.all(np.abs(Y1) <= 3.0)
     # tell: merged survival by rank then crowding, survivors best first.
-    s2 = tell(t1, CONFIG, Y1, two_objectives(Y1))
+    s2 = tell(t1, config, Y1, two_objectives(Y1))
     merged_X = np.vstack([s1.X, Y1])
-    keep = select_best(two_objectives(merged_X), 14)
+    keep, _, _ = survivors(two_objectives(merged_X), 14, ties, generator_at(t1.rng_state))
     assert np.array_equal(s2.X, merged_X[keep]) and s2.generation == 2
+    if ties == "parents":  # today's rule: survival is select_best, ties to the lower index
+        assert np.array_equal(keep, select_best(two_objectives(merged_X), 14))
 
 
 def test_make_offspring_draw_order():
@@ -118,9 +130,10 @@ def test_same_seed_same_run_different_seed_different_run():
     assert not np.array_equal(a.X, c.X)
 
 
+@pytest.mark.parametrize("ties", ["random", "parents"])
 @pytest.mark.parametrize("pop_size", [14, 15])  # odd sizes drop the last child
-def test_checkpoint_resume_is_bit_identical(pop_size):
-    config = NSGA2Config(pop_size, [-3.0] * 5, [3.0] * 5, 2, p_crossover=0.9)
+def test_checkpoint_resume_is_bit_identical(pop_size, ties):
+    config = NSGA2Config(pop_size, [-3.0] * 5, [3.0] * 5, 2, p_crossover=0.9, ties=ties)
     uninterrupted = minimize(two_objectives, config, 20, seed=7)
 
     state = initialize(config, 7)
@@ -205,3 +218,22 @@ def test_checkpoint_with_other_bit_generators(bit_generator):
         state = NSGA2State.from_dict(json.loads(json.dumps(state.to_dict(), allow_nan=False)))
         state = tell(state, CONFIG, X, two_objectives(X))
     assert same_state(state, uninterrupted)
+
+
+def surviving_ancestors(ties: str, generations: int, seed: int) -> int:
+    """How many of 86 distinct seeded genomes are still in the population after `generations`
+    of a flat fitness (every genome 1, as a target task before any rover finishes)."""
+    config = NSGA2Config(86, [-1.0] * 55, [1.0] * 55, 1, ties=ties)
+    ancestors = np.random.default_rng(seed).uniform(-1.0, 1.0, (86, 55))
+    state = minimize(lambda X: np.ones(len(X)), config, generations + 1, seed, X0=ancestors)
+    return int((state.X[:, None, :] == ancestors[None]).all(axis=2).any(axis=1).sum())
+
+
+def test_flat_fitness_ties_parents_keep_the_population_random_replace_half():
+    # parents: only crowding's boundary point among the offspring enters (one per generation)
+    assert [surviving_ancestors("parents", g, 3) for g in (1, 2, 5)] == [85, 84, 81]
+    # random: survivors are a random half of parents + offspring (hypergeometric, mean 43,
+    # sd 3.3); after 5 generations about 86 / 2^5 are left
+    once = [surviving_ancestors("random", 1, seed) for seed in range(8)]
+    assert all(30 <= n <= 56 for n in once) and 38 <= np.mean(once) <= 48
+    assert all(surviving_ancestors("random", 5, seed) <= 12 for seed in range(4))

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from fb_controller.config import ConfigError
-from fb_evolution.experiment import load_experiment, parse_assignment
+from fb_evolution.experiment import load_experiment, parse_assignment, parse_experiment
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, plan, write_config
 from fb_sim.arena import load_arena
 
@@ -27,9 +27,11 @@ def test_the_paper_preset_has_table_1s_numbers():
     config = load_experiment("paper")
     assert (config.source.runs, config.source.population, config.source.generations) == (10, 56,
                                                                                           300)
-    assert (config.target.runs, config.target.population, config.target.generations) == (10, 86,
-                                                                                          500)
-    assert config.source.ancestors == 86 and config.nsga2.p_crossover == 1.0
+    assert (config.target.runs, config.target.generations) == (10, 500)
+    # the paper's ancestor rule (the whole non-dominated set), whose size sizes the population;
+    # survival's ties broken at random (pymoo, Deb's code): chosen before any run (DESIGN.md)
+    assert config.source.ancestors == "nondominated" and config.target.population is None
+    assert config.nsga2.ties == "random" and config.nsga2.p_crossover == 1.0
     assert config.target.tasks == ("T1", "T2", "T3", "T4", "T5", "T6")
     assert config.target.ancestries == ("EMO", "ESO", "random")
     names = [g.name for g in plan(config)]
@@ -48,7 +50,14 @@ def test_overrides_and_their_errors(tmp_path):
     with pytest.raises(ConfigError, match=r"target\.ancestries\[0\].*EMO, ESO, random"):
         load_experiment("paper", assignments=["target.ancestries=[best]"])
     with pytest.raises(ConfigError, match=r"source\.ancestors.*<= target\.population"):
-        load_experiment("paper", assignments=["source.ancestors=100"])
+        load_experiment("paper", assignments=["source.ancestors=100", "target.population=86"])
+    # a fixed k with a null population: the population is k
+    assert load_experiment("paper", assignments=["source.ancestors=100"]).target.population == 100
+    with pytest.raises(ConfigError, match=r"source\.ancestors.*nondominated or an integer"):
+        load_experiment("paper", assignments=["source.ancestors=all"])
+    with pytest.raises(ConfigError, match=r"nsga2\.ties.*random, parents.*'index'"):
+        load_experiment("paper", assignments=["nsga2.ties=index"])
+    assert load_experiment("paper", assignments=["nsga2.ties=parents"]).nsga2.ties == "parents"
     override.write_text("source: {runs: two}\n")
     with pytest.raises(ConfigError, match=rf"{override}.*source\.runs.*must be an integer"):
         load_experiment("paper", override)
@@ -117,3 +126,48 @@ def test_interrupted_and_resumed_equals_uninterrupted(tmp_path, arena, uninterru
     for key in expected:
         np.testing.assert_array_equal(expected[key], got[key], err_msg=key)
     assert not list((resumed / "checkpoints").glob("*.npz")), "checkpoints of finished groups"
+
+
+PAPER_RULE = ["source.ancestors=nondominated", "target.population=null"]
+
+
+@pytest.mark.parametrize("ties", ["random", "parents"])
+def test_nondominated_ancestors_size_the_target_population_and_resume(tmp_path, arena, ties):
+    config = load_experiment("smoke", assignments=TINY + PAPER_RULE + [f"nsga2.ties={ties}"],
+                             seed=5)
+    assert config.target.population is None and config.nsga2.ties == ties
+    whole = tmp_path / "whole"
+    run(config, whole, LocalEvaluator(arena))
+    got = read_all(whole)
+    sizes = Pipeline(config, whole, LocalEvaluator(arena))
+    k = got["EMO/X"].shape[0]
+    # the whole non-dominated set of the union of fronts, as many ESO genomes, and every
+    # target group (random starts too) of that size
+    assert int(got["EMO/nondominated"]) == k and int(got["EMO/union_fronts"]) >= k
+    assert got["ESO/X"].shape == (k, 55) and sizes.target_population() == k
+    for group in ("target-T1-EMO", "target-T5-ESO", "target-T5-random"):
+        assert got[f"{group}/X"].shape == (2, k, 55)
+    # interrupted at the stage boundary (before the size is known) and resumed: the same
+    resumed = tmp_path / "resumed"
+    with pytest.raises(KeyboardInterrupt):
+        run(config, resumed, InterruptAfter(LocalEvaluator(arena), 6))
+    Pipeline(config, resumed, LocalEvaluator(arena)).run()
+    again = read_all(resumed)
+    assert got.keys() == again.keys()
+    for key in got:
+        np.testing.assert_array_equal(got[key], again[key], err_msg=key)
+
+
+def test_ties_change_the_run_and_a_file_without_ties_means_parents(tmp_path, arena,
+                                                                   uninterrupted):
+    # TINY's smoke preset breaks ties at random; the same run under parents differs
+    parents = tiny_config()
+    parents_dir = tmp_path / "parents"
+    run(load_experiment("smoke", assignments=[*TINY, "nsga2.ties=parents"], seed=5), parents_dir,
+        LocalEvaluator(arena))
+    assert not np.array_equal(read_all(parents_dir)["source-EMO/X"],
+                              uninterrupted["source-EMO/X"])
+    # a config.yaml written before nsga2.ties existed was run with index ties: parents
+    data = parents.to_dict()
+    del data["nsga2"]["ties"]
+    assert parse_experiment(data, "old config.yaml").nsga2.ties == "parents"

@@ -7,19 +7,25 @@ source:                    # stage 1: the common source task, all lights on
   runs: 10                 # per ancestry (ESO: F2 alone; EMO: F1 and F2)
   population: 56
   generations: 300
-  ancestors: 86            # family ancestors kept per ancestry
+  ancestors: nondominated  # the paper: the whole non-dominated set of the union of the EMO
+                           # runs' final fronts ("contained 86 individuals" in the paper), and
+                           # as many ESO genomes (best by F2); a number k instead keeps the k
+                           # best by rank then crowding, padding with dominated genomes
 target:                    # stage 2: the family of target tasks, seeded with the ancestors
   tasks: [T1, T2, T3, T4, T5, T6]
   ancestries: [EMO, ESO, random]   # random: the bootstrap-problem baseline, no ancestors;
                    # auto: the most related set of ancestors.library (no source stage needed)
   runs: 10
-  population: 86
+  population: null         # null: the size of the EMO ancestor set (the paper's 86 was that)
   generations: 500
 nsga2:
   eta_c: 15.0              # SBX distribution index (ours to choose: DESIGN.md)
   eta_m: 20.0              # polynomial mutation distribution index
   p_crossover: 1.0         # Table 1: crossover rate 1
   p_mutation: null         # null: 1 / genome length per gene (Table 1: 1/55)
+  ties: random             # survival's tie rule, not in the paper: random (pymoo, Deb's code)
+                           # or parents (on ties the members already in the population stay;
+                           # under the target stage's flat fitness that keeps the ancestors)
 record:
   best_paths: true         # drive each best genome through the node graph and record MCAP
 ancestors:

@@ -6,7 +6,7 @@ source:
   runs: 2
   population: 12
   generations: 4
-  ancestors: 12
+  ancestors: 12            # fixed: two tiny runs' non-dominated set may exceed the population
 target:
   tasks: [T1, T2, T3, T4, T5, T6]
   ancestries: [EMO, ESO, random]
@@ -18,6 +18,7 @@ nsga2:
   eta_m: 20.0
   p_crossover: 1.0
   p_mutation: null
+  ties: random
 record:
   best_paths: true
 ancestors:

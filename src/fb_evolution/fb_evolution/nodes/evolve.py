@@ -456,9 +456,9 @@ def check_library(config: ExperimentConfig, run_dir: Path | None) -> None:
     with AncestorLibrary(config.ancestor_library, create=not needs_sets) as library:
         if needs_sets and not library.names(maze=maze_sha256(arena)):
             raise LibraryError(no_sets_message(library, arena))
-        if needs_sets and not any(r["count"] <= config.target.population
-                                  for r in library.info() if r["maze_sha256"] ==
-                                  maze_sha256(arena)):
+        if needs_sets and config.target.population is not None and not any(
+                r["count"] <= config.target.population
+                for r in library.info() if r["maze_sha256"] == maze_sha256(arena)):
             raise LibraryError(f"{library.path}: every ancestor set of this maze has more "
                                f"genomes than target.population {config.target.population}: "
                                f"raise it with --set target.population=N")
