@@ -1,6 +1,8 @@
 """The FB pipeline in-process: config validation, determinism, and interrupt + resume giving
 exactly the uninterrupted result."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -171,3 +173,22 @@ def test_ties_change_the_run_and_a_file_without_ties_means_parents(tmp_path, are
     data = parents.to_dict()
     del data["nsga2"]["ties"]
     assert parse_experiment(data, "old config.yaml").nsga2.ties == "parents"
+
+
+def test_bootstrap_check_random_start_runs_and_resume(tmp_path):
+    from fb_evolution.bootstrap_check import random_start_runs
+
+    first = random_start_runs(tmp_path, None, tasks=["T1", "T2"], runs=2, population=8,
+                              generations=3)
+    assert [(o.task, o.ties) for o in first] == [("T1", "random"), ("T2", "random"),
+                                                 ("T1", "parents"), ("T2", "parents")]
+    for outcome in first:
+        result = tmp_path / outcome.ties / "results" / f"target-{outcome.task}-random.json"
+        solved = json.loads(result.read_text())["solved_fraction_per_run"]
+        assert list(outcome.solved_fraction_per_run) == solved and len(solved) == 2
+        assert outcome.passed == (outcome.runs_with_a_solver == 0 == sum(x > 0 for x in solved))
+    # a second call finds the groups done and reports the same outcomes
+    again = random_start_runs(tmp_path, None, tasks=["T1", "T2"], runs=2, population=8,
+                              generations=3)
+    assert [o.solved_fraction_per_run for o in again] == [
+        o.solved_fraction_per_run for o in first]
