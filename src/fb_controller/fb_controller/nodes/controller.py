@@ -4,6 +4,11 @@ Subscribes `ir_scan` and `light_scan` (sensor_msgs/LaserScan); for every pair of
 same stamp it publishes exactly one `cmd_vel` (geometry_msgs/TwistStamped, stamped like the scans),
 so a simulator in lockstep can wait for the command of the step it published. Serves
 `load_genome` (fb_msgs/LoadGenome): a refused genome leaves the current one driving.
+
+Parameters (all read-only: they are read at start; swap genomes with `load_genome`):
+`genome_file`, `rover_file`, `base_frame` (PARAMETERS below). A value that is not allowed exits
+2, a genome or rover file that cannot be read or is not valid exits 1, each with one line on
+stderr (FB_DEBUG=1: the traceback).
 """
 
 from __future__ import annotations
@@ -18,11 +23,14 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import LaserScan
 
+from fb_controller.config import ConfigError
 from fb_controller.drive import clamp_wheel_speeds, network_output_to_wheel_speed
 from fb_controller.genome import GenomeError
 from fb_controller.genome_file import load_genome_file
 from fb_controller.network import Network
+from fb_controller.nodes import parameters
 from fb_controller.nodes.conversions import scan_activations, time_nanoseconds, wheels_command
+from fb_controller.nodes.parameters import InputFileError, NodeParameters, ParameterSpec
 from fb_controller.rover import load_rover
 from fb_msgs.srv import LoadGenome
 
@@ -31,23 +39,41 @@ SCAN_QOS = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 # Scans of at most this many distinct stamps wait for their partner.
 PENDING_STAMPS = 16
 
+PARAMETERS = (
+    ParameterSpec("genome_file", "",
+                  "the genome to start with: JSON or YAML, a list of 55 genes or a mapping with "
+                  "a 'genes' list (evolve's best/<task>-<ancestry>.json); empty: none, zero "
+                  "commands until load_genome gives one"),
+    ParameterSpec("rover_file", "",
+                  "rover YAML whose wheelbase and max wheel speed shape the Twist; empty: "
+                  "fb_controller's config/rover.yaml"),
+    ParameterSpec("base_frame", "base_link", "frame id of the cmd_vel commands",
+                  check=parameters.non_empty, rule="not empty"),
+)
+
 
 class ControllerNode(Node):
     """Network in the loop: scans in, one wheel command out per scan pair."""
 
     def __init__(self) -> None:
         super().__init__("controller")
-        self.declare_parameter("genome_file", "")
-        self.declare_parameter("rover_file", "")
-        self.declare_parameter("base_frame", "base_link")
-        rover_file = self.get_parameter("rover_file").value or None
-        self.rover = load_rover(rover_file)
-        self.base_frame = self.get_parameter("base_frame").value
-        self.network: Network | None = None
-        genome_file = self.get_parameter("genome_file").value
-        if genome_file:
-            self.network = Network(load_genome_file(Path(genome_file)))
-            self.get_logger().info(f"driving with the genome of {genome_file}")
+        try:
+            self.params = NodeParameters(self).declare_all(PARAMETERS)
+            self.base_frame = self.params["base_frame"]
+            try:
+                self.rover = load_rover(self.params["rover_file"] or None)
+            except ConfigError as error:
+                raise InputFileError("parameter rover_file", error) from error
+            self.network: Network | None = None
+            if genome_file := self.params["genome_file"]:
+                try:
+                    self.network = Network(load_genome_file(Path(genome_file)))
+                except GenomeError as error:
+                    raise InputFileError("parameter genome_file", error) from error
+                self.get_logger().info(f"driving with the genome of {genome_file}")
+        except BaseException:
+            self.destroy_node()
+            raise
         self.pending: dict[int, dict[str, np.ndarray]] = {}
         self.commands_sent = 0
         self.cmd_pub = self.create_publisher(TwistStamped, "cmd_vel", SCAN_QOS)
@@ -100,17 +126,18 @@ class ControllerNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of `ros2 run fb_controller controller`."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = ControllerNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    with parameters.exit_on_user_error("controller"):
+        parameters.init(args)
+        node = None
+        try:
+            node = ControllerNode()
+            rclpy.spin(node)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        finally:
+            if node is not None:
+                node.destroy_node()
+            rclpy.try_shutdown()
 
 
 if __name__ == "__main__":

@@ -7,6 +7,10 @@ and redraws step, sim time, pose, sensor bars, wheel speeds, fitness so far and 
 times a second. The view is fb_controller.monitor_view; this module only adapts messages to it.
 
     ros2 run fb_controller monitor [--once] [--plain] [--duration S] [--ros-args ...]
+
+The monitor has no ROS parameters: its settings are the options above. An option that is not
+allowed exits 2, a rover file that cannot be read or is not valid exits 1, each with one line
+on stderr (FB_DEBUG=1: the traceback).
 """
 
 from __future__ import annotations
@@ -28,6 +32,7 @@ from rclpy.qos import qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 
+from fb_controller.config import ConfigError
 from fb_controller.monitor_view import (
     EpisodeView,
     Pose,
@@ -37,6 +42,7 @@ from fb_controller.monitor_view import (
     TopicStatus,
     render,
 )
+from fb_controller.nodes import parameters
 from fb_controller.nodes.conversions import (
     NANOSECONDS,
     command_wheels,
@@ -201,7 +207,7 @@ def positive_seconds(text: str) -> float:
 
 def parse_arguments(argv: Sequence[str]) -> argparse.Namespace:
     """The monitor's own options (ROS arguments already removed)."""
-    parser = argparse.ArgumentParser(
+    parser = parameters.ArgumentParser(
         prog="monitor",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Show a running fb simulator's topics live in the terminal: step, sim time,\n"
@@ -266,21 +272,25 @@ def run(node: MonitorNode, options: argparse.Namespace, screen: Screen) -> None:
 def main(args: list[str] | None = None) -> None:
     """Entry point of `ros2 run fb_controller monitor`."""
     argv = sys.argv if args is None else args
-    options = parse_arguments(rclpy.utilities.remove_ros_args(args=argv)[1:])
-    rover = load_rover(options.rover_file)
-    screen = Screen(sys.stdout, plain=options.plain or not sys.stdout.isatty())
-    rclpy.init(args=argv)
-    node = None
-    try:
-        node = MonitorNode(rover.wheelbase, options.window)
-        run(node, options, screen)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        screen.close()
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    with parameters.exit_on_user_error("monitor"):
+        options = parse_arguments(parameters.remove_ros_args(argv)[1:])
+        try:
+            rover = load_rover(options.rover_file)
+        except ConfigError as error:
+            raise parameters.InputFileError("--rover-file", error) from error
+        screen = Screen(sys.stdout, plain=options.plain or not sys.stdout.isatty())
+        parameters.init(argv)
+        node = None
+        try:
+            node = MonitorNode(rover.wheelbase, options.window)
+            run(node, options, screen)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        finally:
+            screen.close()
+            if node is not None:
+                node.destroy_node()
+            rclpy.try_shutdown()
 
 
 if __name__ == "__main__":

@@ -5,16 +5,21 @@ paced by the bag's time divided by `--rate` (0: as fast as possible). `/clock` i
 nodes with use_sim_time follow the replayed time. Topics whose message package is not installed
 are skipped (tf2_msgs is not on PyPI: /tf plays only on a full ROS 2 install, where
 `ros2 bag play BAG_DIR` works as well). `--png` draws the bag's path on the arena.
+
+No ROS parameters: the settings are the options. An option that is not allowed exits 2, a bag
+that is missing or cannot be read exits 1, each with one line on stderr (FB_DEBUG=1: the
+traceback).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import math
 import signal
 import sys
 import time
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 
 import rclpy
 from rclpy.duration import Duration
@@ -22,8 +27,10 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
-from rclpy.utilities import remove_ros_args
+from rosbags.highlevel import AnyReaderError
+from rosbags.rosbag2 import ReaderError
 
+from fb_controller.nodes import parameters
 from fb_evolution.recording import (
     BagTopic,
     RecordedMessage,
@@ -39,8 +46,19 @@ ACK_TIMEOUT = 0.5
 is already sent; Fast DDS may only collect the acknowledgements at its next heartbeat)."""
 
 
+def non_negative(text: str) -> float:
+    """An option's number >= 0 (finite)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text!r}") from None
+    if not (math.isfinite(value) and value >= 0.0):
+        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = parameters.ArgumentParser(
         prog="replay",
         description="Play a recorded fb episode (a rosbag2 directory: metadata.yaml + .mcap)\n"
                     "back onto its topics with the recorded QoS, /clock included, paced by\n"
@@ -53,7 +71,7 @@ def build_parser() -> argparse.ArgumentParser:
                "  replay BAG_DIR --topics /odom /clock      play two topics only\n"
                "on a full ROS 2 install, `ros2 bag play BAG_DIR` plays the bag too.")
     parser.add_argument("bag", help="the bag directory (the one holding metadata.yaml)")
-    parser.add_argument("--rate", type=float, default=1.0,
+    parser.add_argument("--rate", type=non_negative, default=1.0,
                         help="speed-up over the recorded time (10: ten times as fast); 0 plays "
                              "as fast as possible (default: 1.0, the recording's own pace)")
     parser.add_argument("--topics", nargs="+", metavar="TOPIC",
@@ -61,7 +79,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--png", metavar="OUT.png", help="draw the recorded path on the arena")
     parser.add_argument("--no-play", action="store_true",
                         help="do not publish (with --png: draw and exit)")
-    parser.add_argument("--wait-for-subscribers", type=float, default=0.0, metavar="SECONDS",
+    parser.add_argument("--wait-for-subscribers", type=non_negative, default=0.0,
+                        metavar="SECONDS",
                         help="before playing, wait up to SECONDS until every played topic has a "
                              "subscriber (default: 0, start at once)")
     return parser
@@ -74,6 +93,15 @@ def message_class(msgtype: str) -> type | None:
         return getattr(importlib.import_module(f"{package}.{kind}"), name)
     except (ImportError, AttributeError):
         return None
+
+
+def bag_records(bag: str, topics: Iterable[str]) -> Iterator[RecordedMessage]:
+    """iter_bag_records, with a bag found broken while reading (a damaged chunk) reported as a
+    RecordingError naming the bag, like one that cannot be opened."""
+    try:
+        yield from iter_bag_records(bag, topics)
+    except (ReaderError, AnyReaderError) as error:
+        raise RecordingError(f"{bag} is not a readable rosbag2 bag: {error}") from error
 
 
 def qos_profile(qos: TopicQos) -> QoSProfile:
@@ -139,24 +167,24 @@ class ReplayNode(Node):
 
 
 def main(args: Sequence[str] | None = None) -> None:
-    """Entry point of `ros2 run fb_evolution replay`; exits 1 for a missing or invalid bag."""
-    argv = list(sys.argv if args is None else args)
-    options = build_parser().parse_args(remove_ros_args(argv)[1:])
-    if options.rate < 0:
-        sys.exit("replay: error: --rate must be >= 0")
-    try:
-        topics = read_bag_topics(options.bag)
-        if options.topics:
-            wanted = [t if t.startswith("/") else "/" + t for t in options.topics]
-            if unknown := [t for t in wanted if t not in topics]:
-                raise RecordingError(f"{', '.join(unknown)} not in the bag; it has: "
-                                     f"{', '.join(topics)}")
-            topics = {t: topics[t] for t in wanted}
-        if options.png:
-            print(f"replay: drew the path to {render_bag_path(options.bag, options.png)}",
-                  flush=True)
-    except (RecordingError, OSError) as error:
-        sys.exit(f"replay: error: {error}")
+    """Entry point of `ros2 run fb_evolution replay`; exits 1 for a missing or invalid bag, 2
+    for an option that is not allowed."""
+    with parameters.exit_on_user_error("replay", (RecordingError, OSError)):
+        replay(list(sys.argv if args is None else args))
+
+
+def replay(argv: list[str]) -> None:
+    options = build_parser().parse_args(parameters.remove_ros_args(argv)[1:])
+    topics = read_bag_topics(options.bag)
+    if options.topics:
+        wanted = [t if t.startswith("/") else "/" + t for t in options.topics]
+        if unknown := [t for t in wanted if t not in topics]:
+            raise RecordingError(f"{', '.join(unknown)} not in the bag; it has: "
+                                 f"{', '.join(topics)}")
+        topics = {t: topics[t] for t in wanted}
+    if options.png:
+        print(f"replay: drew the path to {render_bag_path(options.bag, options.png)}",
+              flush=True)
     if options.no_play:
         return
 
@@ -165,7 +193,7 @@ def main(args: Sequence[str] | None = None) -> None:
     signals: list[int] = []
     for signum in (signal.SIGINT, signal.SIGTERM):
         signal.signal(signum, lambda number, frame: signals.append(number))
-    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    parameters.init(argv, signal_handler_options=SignalHandlerOptions.NO)
     node = None
     try:
         node = ReplayNode(topics)
@@ -175,7 +203,7 @@ def main(args: Sequence[str] | None = None) -> None:
         pace = f"at rate {options.rate:g}" if options.rate > 0 else "as fast as possible"
         node.get_logger().info(f"playing {options.bag}: {len(node.publishers_by_topic)} topics, "
                                f"{pace}")
-        if not node.play(iter_bag_records(options.bag, node.publishers_by_topic), options.rate,
+        if not node.play(bag_records(options.bag, node.publishers_by_topic), options.rate,
                          lambda: bool(signals)):
             raise KeyboardInterrupt
         node.wait_for_acks()

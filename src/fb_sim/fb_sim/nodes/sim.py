@@ -14,6 +14,11 @@ success=false and a message, and the node goes on serving.
 Modes: `lockstep` (default): a step happens inside step_simulation, after the controller's
 cmd_vel for that step's scans arrives (wall-clock timeout). `free`: steps at `rate` Hz with the
 latest command.
+
+Parameters: PARAMETERS below, then `task` (one of the arena's tasks). `step_timeout` and
+`max_batch` may be set at run time (`ros2 param set`), the others are read-only (read at start).
+A value that is not allowed exits 2, an arena file that cannot be read or is not valid exits 1,
+each with one line on stderr (FB_DEBUG=1: the traceback).
 """
 
 from __future__ import annotations
@@ -34,7 +39,9 @@ from sensor_msgs.msg import LaserScan
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
+from fb_controller.config import ConfigError
 from fb_controller.genome import GENOME_LENGTH, GenomeError, validate_genomes
+from fb_controller.nodes import parameters
 from fb_controller.nodes.conversions import (
     command_wheels,
     odometry_message,
@@ -42,10 +49,11 @@ from fb_controller.nodes.conversions import (
     time_message,
     time_nanoseconds,
 )
+from fb_controller.nodes.parameters import InputFileError, NodeParameters, ParameterSpec
 from fb_controller.rover import load_rover
 from fb_msgs.msg import EpisodeResult, EpisodeState
 from fb_msgs.srv import EvaluateBatch, ResetEpisode, StepSimulation
-from fb_sim.arena import UnknownTaskError, load_arena
+from fb_sim.arena import Arena, UnknownTaskError, load_arena
 from fb_sim.engine import BatchEpisode, evaluate_genomes
 from fb_sim.fast import evaluate_genomes_fast, warm_up
 
@@ -55,6 +63,40 @@ RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 ENGINES = {"fast": evaluate_genomes_fast, "numpy": evaluate_genomes}
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+MODES = ("lockstep", "free")
+
+PARAMETERS = (
+    ParameterSpec("arena_file", "",
+                  "the arena and its tasks (YAML, e.g. a family file of `families generate`); "
+                  "empty: fb_sim's config/arena.yaml"),
+    ParameterSpec("mode", "lockstep",
+                  "lockstep: steps happen in step_simulation, each after the controller's "
+                  "cmd_vel for its scans; free: steps at `rate` with the latest cmd_vel",
+                  choices=MODES),
+    ParameterSpec("rate", 10.0, "steps per second in free mode", minimum=0.01, maximum=1000.0,
+                  unit="Hz"),
+    ParameterSpec("step_timeout", 5.0,
+                  "wall-clock time to wait for each step's cmd_vel in lockstep, when the "
+                  "step_simulation request gives none", minimum=0.001, maximum=3600.0, unit="s",
+                  dynamic=True),
+    ParameterSpec("max_batch", 100_000, "most genomes in one evaluate_batch request",
+                  minimum=1, maximum=10_000_000, dynamic=True),
+    ParameterSpec("engine", "fast",
+                  "evaluate_batch's engine: fast (numba, compiled or loaded from its cache at "
+                  "start) or numpy (the reference); the same numbers", choices=tuple(ENGINES)),
+    ParameterSpec("odom_frame", "odom",
+                  "frame id of odom, the arena markers and episode_state",
+                  check=parameters.non_empty, rule="not empty"),
+    ParameterSpec("base_frame", "base_link", "frame id of the rover (odom's child, the scans)",
+                  check=parameters.non_empty, rule="not empty"),
+)
+
+
+def task_parameter(arena: Arena) -> ParameterSpec:
+    """`task`, whose choices are the loaded arena's tasks."""
+    return ParameterSpec("task", "source",
+                         "the task of the first episode (later ones: reset_episode)",
+                         choices=arena.task_names, rule=f"the tasks of {arena.source_file}")
 
 
 class CommandInbox:
@@ -117,31 +159,25 @@ class SimNode(Node):
 
     def __init__(self) -> None:
         super().__init__("sim")
-        self.declare_parameter("arena_file", "")
-        self.declare_parameter("task", "source")
-        self.declare_parameter("mode", "lockstep")
-        self.declare_parameter("rate", 10.0)
-        self.declare_parameter("step_timeout", 5.0)
-        self.declare_parameter("max_batch", 100_000)
-        self.declare_parameter("engine", "fast")
-        self.declare_parameter("odom_frame", "odom")
-        self.declare_parameter("base_frame", "base_link")
-        self.arena = load_arena(self.get_parameter("arena_file").value or None)
-        self.mode = self.get_parameter("mode").value
-        if self.mode not in ("lockstep", "free"):
-            raise ValueError(f"parameter mode must be 'lockstep' or 'free', got {self.mode!r}")
-        self.step_timeout = float(self.get_parameter("step_timeout").value)
-        self.max_batch = int(self.get_parameter("max_batch").value)
-        engine = self.get_parameter("engine").value
-        if engine not in ENGINES:
-            raise ValueError(f"parameter engine must be one of {', '.join(ENGINES)}, "
-                             f"got {engine!r}")
+        try:
+            self.params = NodeParameters(self)
+            self.params.declare_all(PARAMETERS)
+            try:
+                self.arena = load_arena(self.params["arena_file"] or None)
+            except ConfigError as error:
+                raise InputFileError("parameter arena_file", error) from error
+            self.params.declare(task_parameter(self.arena))
+        except BaseException:
+            self.destroy_node()
+            raise
+        self.mode = self.params["mode"]
+        engine = self.params["engine"]
         self.evaluate = ENGINES[engine]
         if engine == "fast":
             seconds = warm_up()
             self.get_logger().info(f"fast engine ready ({seconds:.1f} s to compile or load)")
-        self.odom_frame = self.get_parameter("odom_frame").value
-        self.base_frame = self.get_parameter("base_frame").value
+        self.odom_frame = self.params["odom_frame"]
+        self.base_frame = self.params["base_frame"]
         self.step_ns = round(self.arena.step_duration * 1e9)
         self.clock_ns = 0  # advanced before every publication: never 0 on /clock
 
@@ -159,13 +195,20 @@ class SimNode(Node):
         self.create_service(ResetEpisode, "reset_episode", self.on_reset)
         self.create_service(StepSimulation, "step_simulation", self.on_step)
         self.create_service(EvaluateBatch, "evaluate_batch", self.on_evaluate)
-        self.reset(self.get_parameter("task").value, 0)
+        self.reset(self.params["task"], 0)
         if self.mode == "free":
-            rate = float(self.get_parameter("rate").value)
-            if not rate > 0.0:
-                raise ValueError(f"parameter rate must be > 0 Hz, got {rate}")
-            self.create_timer(1.0 / rate, self.on_free_step)
+            self.create_timer(1.0 / self.params["rate"], self.on_free_step)
             self.publish_scans()
+
+    @property
+    def step_timeout(self) -> float:
+        """Seconds, settable at run time."""
+        return self.params["step_timeout"]
+
+    @property
+    def max_batch(self) -> int:
+        """Settable at run time."""
+        return self.params["max_batch"]
 
     # --- episode ---------------------------------------------------------------------------
 
@@ -356,20 +399,21 @@ class SimNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of `ros2 run fb_sim sim`."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = SimNode()
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.commands.destroy()
-            node.destroy_node()
-        rclpy.try_shutdown()
+    with parameters.exit_on_user_error("sim"):
+        parameters.init(args)
+        node = None
+        try:
+            node = SimNode()
+            executor = SingleThreadedExecutor()
+            executor.add_node(node)
+            executor.spin()
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        finally:
+            if node is not None:
+                node.commands.destroy()
+                node.destroy_node()
+            rclpy.try_shutdown()
 
 
 if __name__ == "__main__":
