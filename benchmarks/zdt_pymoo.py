@@ -34,8 +34,8 @@ ETA_C = 15.0
 ETA_M = 20.0
 
 
-def ours(problem, pop, generations, seed):
-    config = NSGA2Config(pop, problem.xl, problem.xu, 2, eta_c=ETA_C, eta_m=ETA_M)
+def ours(problem, pop, generations, seed, ties="random"):
+    config = NSGA2Config(pop, problem.xl, problem.xu, 2, eta_c=ETA_C, eta_m=ETA_M, ties=ties)
     state = minimize(lambda X: problem.evaluate(X), config, generations, seed)
     return non_dominated(state)[1]
 
@@ -57,10 +57,12 @@ def main(argv=None):
     parser.add_argument("--n-var", type=int, default=30)
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--problems", nargs="+", default=["zdt1", "zdt2", "zdt3"])
+    parser.add_argument("--ties", choices=["random", "parents"], default="random",
+                        help="our survival's tie rule (default random, the paper preset's)")
     args = parser.parse_args(argv)
 
     print(f"pop {args.pop} x {args.generations} generations, n_var {args.n_var}, "
-          f"{args.seeds} seeds, HV ref {tuple(REF.tolist())}")
+          f"{args.seeds} seeds, HV ref {tuple(REF.tolist())}, our ties {args.ties}")
     print(f"{'problem':8} {'ours':>8} {'pymoo':>8} {'ratio':>7}  {'ours s':>7} {'pymoo s':>7}")
     passed = True
     for name in args.problems:
@@ -68,7 +70,7 @@ def main(argv=None):
         hv_ours, hv_theirs, t_ours, t_theirs = [], [], 0.0, 0.0
         for seed in range(1, args.seeds + 1):
             t0 = time.perf_counter()
-            F = ours(problem, args.pop, args.generations, seed)
+            F = ours(problem, args.pop, args.generations, seed, args.ties)
             t1 = time.perf_counter()
             G = theirs(problem, args.pop, args.generations, seed)
             t2 = time.perf_counter()

@@ -1,20 +1,49 @@
 #!/usr/bin/env bash
-# Regenerate docs/results/ from scratch: the acceptance check of the frozen task family, the
-# paper preset with the stated seed, the report, and the published summary.
-# Usage: scripts/reproduce.sh [RUN_DIR]   (default runs/paper-seed2015; resumed if it exists)
+# Regenerate docs/results/ from scratch on the shipped family (fb-family-2, frozen: its SHA-256
+# is docs/results/family.sha256, committed before any comparison ran on it):
+#   1. the acceptance check (fb_sim) and the random-start runs of the bootstrap check;
+#   2. the paper preset (ties: random, ancestors: nondominated, chosen before the runs) with
+#      three evolution seeds, and each other combination of ties x ancestors with the first;
+#   3. the published summary (scripts/publish_results.py).
+# Usage: scripts/reproduce.sh [RUNS_DIR]   (default runs/; finished runs are reused, stopped
+# ones resumed). About 45 minutes on a 2-core machine (docs/results/README.md: cost).
+# The previous family's results: scripts/reproduce_fb_family_1.sh.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-RUN="${1:-runs/paper-seed2015}"
-SEED=2015
-# docs/results was made before nsga2.ties and the paper's ancestor rule existed: index ties
-# (parents) and 86 ancestors by rank then crowding (padded), pinned here so it reproduces.
-PINNED=(--set nsga2.ties=parents --set source.ancestors=86 --set target.population=86)
-mkdir -p docs/results
-./run install/fb_sim/lib/fb_sim/acceptance --json docs/results/acceptance.json \
-  | tee docs/results/acceptance.txt
-if [ -f "$RUN/config.yaml" ]; then
-  ./run evolve --resume "$RUN"
-else
-  ./run evolve --preset paper --seed "$SEED" "${PINNED[@]}" --output "$RUN"
-fi
-./run python scripts/publish_results.py "$RUN" docs/results
+RUNS="${1:-runs}"
+DOCS=docs/results
+FAMILY=src/fb_sim/fb_sim/config/arena.yaml
+SEEDS=(2015 2016 2017)
+sha256sum --check --quiet "$DOCS/family.sha256" || {
+  echo "reproduce: $FAMILY is not the frozen family of $DOCS/family.sha256" >&2; exit 1; }
+mkdir -p "$DOCS" "$RUNS"
+
+start=$(date +%s)
+./run install/fb_sim/lib/fb_sim/acceptance --json "$DOCS/acceptance.json" \
+  | tee "$DOCS/acceptance.txt"
+./run python scripts/bootstrap_runs.py "$FAMILY" "$DOCS/bootstrap_runs.json" \
+  "$RUNS/bootstrap-fb-family-2" --runs 10 | tee "$DOCS/bootstrap_runs.txt"
+checked=$(date +%s)
+
+evolve() {  # evolve LABEL SEED [--set ...]: one run directory per setting (a finished run's
+  # resume only redoes its report)
+  local dir="$RUNS/fb2-$1-seed$2" seed=$2; shift 2
+  if [ -f "$dir/config.yaml" ]; then
+    ./run evolve --resume "$dir"
+  else
+    ./run evolve --preset paper --seed "$seed" "$@" --output "$dir"
+  fi
+}
+for SEED in "${SEEDS[@]}"; do evolve random-nondominated "$SEED"; done
+SEED=${SEEDS[0]}
+evolve random-k86 "$SEED" --set source.ancestors=86 --set target.population=86
+evolve parents-nondominated "$SEED" --set nsga2.ties=parents
+evolve parents-k86 "$SEED" --set nsga2.ties=parents --set source.ancestors=86 \
+  --set target.population=86
+done_at=$(date +%s)
+
+./run python scripts/publish_results.py "$RUNS/fb2-random-nondominated-seed${SEEDS[0]}" "$DOCS" \
+  --also "$RUNS/fb2-random-nondominated-seed${SEEDS[1]}" \
+  "$RUNS/fb2-random-nondominated-seed${SEEDS[2]}" "$RUNS/fb2-random-k86-seed${SEEDS[0]}" \
+  "$RUNS/fb2-parents-nondominated-seed${SEEDS[0]}" "$RUNS/fb2-parents-k86-seed${SEEDS[0]}"
+echo "reproduce: checks $((checked - start)) s, runs $((done_at - checked)) s (reused runs count 0)"
