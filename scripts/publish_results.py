@@ -167,6 +167,9 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run_dir", type=Path)
     parser.add_argument("docs", type=Path, nargs="?", default=Path("docs/results"))
+    parser.add_argument("--command", default="scripts/reproduce.sh",
+                        help="the script that produced the runs (named in the README)")
+    parser.add_argument("--title", default="Reproduction of the paper's experiment (Table 2)")
     parser.add_argument("--also", type=Path, nargs="*", default=[],
                         help="further runs of the same family (seeds, tie and ancestor rules)")
     args = parser.parse_args()
@@ -223,9 +226,11 @@ target population take its size; under `k86` it is padded to 86 by rank, then cr
 
 {set_sizes_table(runs)}
 """)
-    text = f"""# Reproduction of the paper's experiment (Table 2)
+    text = f"""# {args.title}
 
-Produced by `scripts/reproduce.sh` (one command, from scratch). Main run: `{main_label}`
+{read("label.md", "").rstrip()}
+
+Produced by `{args.command}` (one command, from scratch). Main run: `{main_label}`
 (`./run evolve --preset paper --seed {provenance['seed']}`), commit
 `{provenance.get('commit', 'unknown')}`; arena/family file `{arena_name}` with SHA-256
 `{provenance['arena_sha256']}` (frozen before any comparison ran on it; the acceptance output

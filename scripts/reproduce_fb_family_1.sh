@@ -18,4 +18,5 @@ else
   ./run evolve --preset paper --seed 2015 --set arena_file="$FAMILY" --set nsga2.ties=parents \
     --set source.ancestors=86 --set target.population=86 --output "$RUN"
 fi
-./run python scripts/publish_results.py "$RUN" "$DOCS"
+./run python scripts/publish_results.py "$RUN" "$DOCS" --command scripts/reproduce_fb_family_1.sh \
+  --title "Reproduction of the paper's experiment (Table 2) — fb-family-1, ties: parents, 86 padded ancestors"
