@@ -7,13 +7,21 @@
   <maintainer email="fb@example.org">fb developers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- the workspace's own packages -->
+  <depend>fb_msgs</depend>
+
+  <!-- ROS 2 packages -->
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>fb_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+
+  <!-- Python packages (rosdep keys) -->
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

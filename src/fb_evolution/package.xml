@@ -7,22 +7,36 @@
   <maintainer email="fb@example.org">fb developers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- the workspace's own packages -->
+  <depend>fb_msgs</depend>
+  <depend>fb_controller</depend>
+  <depend>fb_sim</depend>
+
+  <!-- ROS 2 packages -->
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>fb_msgs</exec_depend>
-  <exec_depend>fb_controller</exec_depend>
-  <exec_depend>fb_sim</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+
+  <!-- Python packages (rosdep keys; -pip: PyPI only) -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+  <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>python3-dask</exec_depend>
   <exec_depend>python3-distributed</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-pymoo-pip</test_depend>
+  <test_depend>mcap-ros2-support</test_depend>
 
   <export>
     <build_type>ament_python</build_type>
