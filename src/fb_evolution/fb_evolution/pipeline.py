@@ -35,6 +35,7 @@ import yaml
 from fb_controller.files import atomic_write_bytes, atomic_write_text
 from fb_controller.genome import GENE_LOWER, GENE_UPPER
 from fb_evolution.ancestors import emo_ancestors, eso_ancestors, union_fronts
+from fb_evolution.batch import RunStack, ask_stack, tell_stack
 from fb_evolution.experiment import SOURCE_SEEDED, ExperimentConfig
 from fb_evolution.library import (
     AncestorLibrary,
@@ -44,7 +45,7 @@ from fb_evolution.library import (
     no_sets_message,
     probe_sets,
 )
-from fb_evolution.nsga2 import NSGA2Config, NSGA2State, ask, initialize, tell
+from fb_evolution.nsga2 import NSGA2Config, NSGA2State, initialize
 from fb_sim.arena import Arena, default_arena_path, load_arena
 from fb_sim.engine import EpisodeResults
 from fb_sim.fast import evaluate_genomes_fast
@@ -57,6 +58,11 @@ OBJECTIVES = {
 MAXIMISED = {"f1_obstacle_avoidance": True, "f2_light_reaching": True, "target_time": False}
 
 
+CHECKPOINT_SECONDS = 5.0
+"""Checkpoints are written at a generation boundary at most this often (and always on a stop):
+a SIGKILL loses at most these seconds of evolution."""
+
+
 class AncestorSetTooLarge(ValueError):
     """The non-dominated ancestor set turned out larger than the fixed target.population."""
 
@@ -66,9 +72,37 @@ class StopRequested(Exception):
 
 
 class Evaluator(Protocol):
-    """Evaluates a batch of genomes (N, 55) on a task: one full episode each."""
+    """Evaluates a batch of genomes (N, 55) on a task: one full episode each.
+
+    An evaluator may also offer `submit(task, genomes) -> Pending` (an object whose `result()`
+    gives the EpisodeResults), to evaluate one batch while the pipeline evolves another
+    (`submit`, below, falls back to `evaluate`)."""
 
     def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults: ...
+
+
+class Pending(Protocol):
+    """An evaluation under way."""
+
+    def result(self) -> EpisodeResults: ...
+
+
+class Evaluated:
+    """An evaluation already made (the Pending of an evaluator without `submit`)."""
+
+    def __init__(self, results: EpisodeResults) -> None:
+        self.results = results
+
+    def result(self) -> EpisodeResults:
+        return self.results
+
+
+def submit(evaluator: Evaluator, task: str, genomes: np.ndarray) -> Pending:
+    """Start evaluating a batch: the evaluator's own `submit` if it has one, else at once."""
+    start = getattr(evaluator, "submit", None)
+    if start is not None:
+        return start(task, genomes)
+    return Evaluated(evaluator.evaluate(task, genomes))
 
 
 class LocalEvaluator:
@@ -144,6 +178,124 @@ class GenerationReport:
     best: np.ndarray  # (runs, m) best per objective per run, paper's sign
     mean: np.ndarray  # (runs, m)
     solved_fraction: np.ndarray  # (runs,) target stage: share with target_time < 1
+
+
+class GroupEvolution:
+    """One group being evolved (no files): its runs as one RunStack (fb_evolution.batch), its
+    per-generation history, and its state at the last generation boundary (what a checkpoint
+    holds; still right while the next generation is being evaluated).
+
+    `ask` gives the next batch (runs x population genomes, run by run), `tell` takes its
+    episodes and gives the generation's report. Each run draws from its own generator exactly
+    as the per-run `nsga2.ask`/`tell` do, so the results do not depend on what else is evolved
+    or evaluated beside the group."""
+
+    def __init__(self, group: Group, config: NSGA2Config, states: Sequence[NSGA2State],
+                 history: dict[str, np.ndarray]) -> None:
+        self.group = group
+        self.config = config
+        self.stack = RunStack.from_states(states)
+        self.history_done = {k: np.asarray(v) for k, v in history.items()}
+        self.history_new: dict[str, list[np.ndarray]] = {k: [] for k in self.history_done}
+        self.boundary = [rng.bit_generator.state for rng in self.stack.rngs]
+        self.asked: np.ndarray | None = None
+        self.first_generation = self.stack.generation
+        self.started = time.perf_counter()
+
+    @classmethod
+    def new(cls, group: Group, config: NSGA2Config, master_seed: int,
+            seeds: np.ndarray | None) -> GroupEvolution:
+        """Generation 0 of every run: `run_seed`'s generator, the seed genomes first."""
+        states = [initialize(config, run_seed(master_seed, group.name, r), X0=seeds)
+                  for r in range(group.runs)]
+        m = len(group.objectives)
+        return cls(group, config, states, {"best": np.zeros((0, group.runs, m)),
+                                           "mean": np.zeros((0, group.runs, m)),
+                                           "solved": np.zeros((0, group.runs))})
+
+    @property
+    def generation(self) -> int:
+        return self.stack.generation
+
+    @property
+    def finished(self) -> bool:
+        return self.generation >= self.group.generations
+
+    @property
+    def size(self) -> int:
+        """Genomes per batch: runs x population."""
+        return self.group.runs * self.config.pop_size
+
+    def ask(self) -> np.ndarray:
+        """The next generation's genomes, (runs x population, 55), run after run."""
+        self.asked = ask_stack(self.stack, self.config)
+        return self.asked.reshape(-1, self.config.n_var)
+
+    def tell(self, F: np.ndarray) -> GenerationReport:
+        """The minimised objectives (runs x population, m) of the asked genomes -> the report."""
+        group, n = self.group, self.config.pop_size
+        if self.asked is None:
+            raise RuntimeError(f"group {group.name}: tell without ask")
+        self.stack = tell_stack(self.stack, self.config, self.asked,
+                                F.reshape(group.runs, n, -1))
+        self.asked = None
+        self.boundary = [rng.bit_generator.state for rng in self.stack.rngs]
+        population_F = reported_objectives(self.stack.F, group.objectives)  # (runs, n, m)
+        best = np.where([MAXIMISED[o] for o in group.objectives],
+                        population_F.max(axis=1), population_F.min(axis=1))
+        solved = (population_F[..., 0] < 1.0).mean(axis=1) if group.stage == "target" else \
+            np.zeros(group.runs)
+        report = GenerationReport(group, self.generation, best, population_F.mean(axis=1),
+                                  solved)
+        self.history_new["best"].append(best)
+        self.history_new["mean"].append(report.mean)
+        self.history_new["solved"].append(solved)
+        return report
+
+    def states(self) -> list[NSGA2State]:
+        """Every run's state at the last generation boundary."""
+        s = self.stack
+        return [NSGA2State(s.generation, s.X[r], None if s.F is None else s.F[r],
+                           None if s.rank is None else s.rank[r],
+                           None if s.crowding is None else s.crowding[r], self.boundary[r])
+                for r in range(s.runs)]
+
+    def history(self) -> dict[str, np.ndarray]:
+        """best, mean (generations, runs, m) and solved (generations, runs) so far."""
+        return {k: np.concatenate([v, np.stack(self.history_new[k])]) if self.history_new[k]
+                else v for k, v in self.history_done.items()}
+
+    def timing(self) -> dict[str, float]:
+        """Wall time since this object was made, and the generations evolved in it."""
+        return {"seconds": time.perf_counter() - self.started,
+                "generations_timed": self.generation - self.first_generation}
+
+
+def evolve_step(cohort: Sequence[GroupEvolution], results: EpisodeResults
+                ) -> list[GenerationReport]:
+    """Tell every group of a cohort its share of one batch's episodes (the groups' asks laid end
+    to end, in cohort order) -> their reports."""
+    reports, start = [], 0
+    for evolution in cohort:
+        stop = start + evolution.size
+        F = minimised_objectives(results, evolution.group.objectives)[start:stop]
+        reports.append(evolution.tell(F))
+        start = stop
+    return reports
+
+
+def cohort_batch(cohort: Sequence[GroupEvolution]) -> np.ndarray:
+    """Every group's next genomes, end to end: (sum of runs x population, 55)."""
+    return np.concatenate([evolution.ask() for evolution in cohort])
+
+
+def cohorts(groups: Sequence[Group]) -> list[list[Group]]:
+    """Groups sharing a task, in order of first appearance: each list is evaluated as one batch
+    per generation."""
+    by_task: dict[str, list[Group]] = {}
+    for group in groups:
+        by_task.setdefault(group.task, []).append(group)
+    return list(by_task.values())
 
 
 # --- files of a run directory ------------------------------------------------------------------
@@ -247,14 +399,22 @@ class Pipeline:
         on_generation: Callable[[GenerationReport], None] | None = None,
         on_group_start: Callable[[Group, int], None] | None = None,
         should_stop: Callable[[], bool] | None = None,
+        checkpoint_seconds: float = CHECKPOINT_SECONDS,
+        lanes: int = 2,
     ) -> None:
-        """`should_stop` is asked after every checkpoint; True raises StopRequested there."""
+        """`should_stop` is asked after every generation; True writes the checkpoints and raises
+        StopRequested there. Checkpoints are written at generation boundaries at most every
+        `checkpoint_seconds` (0: after every generation), and always when the run stops (a
+        signal, an error). `lanes`: how many cohorts (groups sharing a task) are in flight at
+        once when the evaluator can `submit` (one is evaluated while the next is evolved)."""
         self.config = config
         self.files = RunDirectory(run_dir)
         self.evaluator = evaluator
         self.on_generation = on_generation or (lambda report: None)
         self.on_group_start = on_group_start or (lambda group, done: None)
         self.should_stop = should_stop or (lambda: False)
+        self.checkpoint_seconds = checkpoint_seconds
+        self.lanes = max(1, lanes)
 
     @property
     def groups(self) -> list[Group]:
@@ -287,24 +447,19 @@ class Pipeline:
                            p_mutation=ops.p_mutation, ties=ops.ties)
 
     def run(self) -> None:
-        """Every group not yet finished, in order; ancestors once the source stage is done; the
-        library's choice before each `auto` group."""
+        """Every group not yet finished: the source stage, its ancestors, then the target
+        groups (each task's groups co-advanced; the library's choice before an `auto` group)."""
         self.run_source()
-        for group in self.groups:
-            if group.stage != "target":
-                continue
-            if group.ancestry in SOURCE_SEEDED:
-                self.ensure_ancestors()
-            elif group.ancestry == "auto":
-                self.ensure_auto_ancestors(group)
-            self.run_group(group)
+        target = [g for g in self.groups if g.stage == "target"]
+        if any(g.ancestry in SOURCE_SEEDED for g in target):
+            self.ensure_ancestors()
+        self.run_groups(target)
 
     def run_source(self) -> None:
-        """The source groups not yet finished, then the family ancestors (if there is a source
-        stage; a no-op when it is done)."""
+        """The source groups not yet finished (co-advanced: they share the source task), then
+        the family ancestors (if there is a source stage; a no-op when it is done)."""
         source = [g for g in self.groups if g.stage == "source"]
-        for group in source:
-            self.run_group(group)
+        self.run_groups(source)
         if source:
             self.ensure_ancestors()
 
@@ -313,63 +468,89 @@ class Pipeline:
 
     def run_group(self, group: Group) -> None:
         """Evolve a group to its last generation (from its checkpoint if there is one)."""
-        if self.done(group):
-            return
+        self.run_groups([group])
+
+    def open_group(self, group: Group) -> GroupEvolution:
+        """A group's evolution from its checkpoint, or at generation 0 (seeded from its
+        ancestors: the run's, or for `auto` the library's choice, made here if not yet)."""
         cfg = self.nsga2_config(group)
         checkpoint = self.files.checkpoint(group.name)
         if checkpoint.exists():
             with np.load(checkpoint) as data:
                 states, history = _states_from_npz(data)
+            evolution = GroupEvolution(group, cfg, states, history)
         else:
+            if group.ancestry == "auto":
+                self.ensure_auto_ancestors(group)
             seeds = None
             seeds_file = self.files.seeds(group)
             if seeds_file is not None:
                 with np.load(seeds_file) as data:
                     seeds = np.array(data["X"])
-            states = [initialize(cfg, run_seed(self.config.seed, group.name, r), X0=seeds)
-                      for r in range(group.runs)]
-            m = len(group.objectives)
-            history = {"best": np.zeros((0, group.runs, m)), "mean": np.zeros((0, group.runs, m)),
-                       "solved": np.zeros((0, group.runs))}
-        self.on_group_start(group, states[0].generation)
-        started, first_generation = time.perf_counter(), states[0].generation
-        while states[0].generation < group.generations:
-            states, report = self.generation(group, cfg, states)
-            history = {
-                "best": np.concatenate([history["best"], report.best[np.newaxis]]),
-                "mean": np.concatenate([history["mean"], report.mean[np.newaxis]]),
-                "solved": np.concatenate([history["solved"],
-                                          report.solved_fraction[np.newaxis]]),
-            }
-            atomic_write_npz(checkpoint, **_states_to_npz(states, history))
-            self.on_generation(report)
-            if self.should_stop():
-                raise StopRequested(f"stopped in {group.name} after generation "
-                                    f"{states[0].generation}")
-        timing = {"seconds": time.perf_counter() - started,
-                  "generations_timed": group.generations - first_generation}
-        self.finish_group(group, states, history, timing)
-        checkpoint.unlink(missing_ok=True)
+            evolution = GroupEvolution.new(group, cfg, self.config.seed, seeds)
+        self.on_group_start(group, evolution.generation)
+        return evolution
 
-    def generation(self, group: Group, cfg: NSGA2Config,
-                   states: list[NSGA2State]) -> tuple[list[NSGA2State], GenerationReport]:
-        """One generation of every run of a group: one evaluation batch."""
-        asked = [ask(state, cfg) for state in states]
-        batch = np.vstack([X for X, _ in asked])
-        results = self.evaluator.evaluate(group.task, batch)
-        F = minimised_objectives(results, group.objectives)
-        n = group.population
-        new_states = [tell(s, cfg, X, F[r * n:(r + 1) * n])
-                      for r, (X, s) in enumerate(asked)]
-        population_F = np.stack([reported_objectives(s.F, group.objectives)
-                                 for s in new_states])  # (runs, n, m)
-        best = np.where([MAXIMISED[o] for o in group.objectives],
-                        population_F.max(axis=1), population_F.min(axis=1))
-        solved = (population_F[..., 0] < 1.0).mean(axis=1) if group.stage == "target" else \
-            np.zeros(group.runs)
-        report = GenerationReport(group, new_states[0].generation, best,
-                                  population_F.mean(axis=1), solved)
-        return new_states, report
+    def checkpoint(self, evolutions: Sequence[GroupEvolution]) -> None:
+        """Every group's state at its last generation boundary, each file atomically."""
+        for evolution in evolutions:
+            if evolution.generation > 0:
+                atomic_write_npz(self.files.checkpoint(evolution.group.name),
+                                 **_states_to_npz(evolution.states(), evolution.history()))
+
+    def finish(self, evolution: GroupEvolution) -> None:
+        """A group at its last generation: its results and population files; no checkpoint."""
+        self.finish_group(evolution.group, evolution.states(), evolution.history(),
+                          evolution.timing())
+        self.files.checkpoint(evolution.group.name).unlink(missing_ok=True)
+
+    def run_groups(self, groups: Sequence[Group]) -> None:
+        """Evolve every unfinished group of `groups` to its last generation, each from its
+        checkpoint if there is one. Groups sharing a task advance together, one evaluation batch
+        per generation (`cohorts`); with an evaluator that can `submit`, `lanes` cohorts are in
+        flight at once, so one is evaluated while another is evolved. Results do not depend on
+        either: each run draws from its own generator, and an episode does not depend on its
+        batch. Checkpoints: see __init__; whatever ends the loop early (a stop, an error, a
+        KeyboardInterrupt) first writes every open group's last boundary state."""
+        queue = cohorts([g for g in groups if not self.done(g)])
+        lanes = self.lanes if hasattr(self.evaluator, "submit") else 1
+        running: list[tuple[list[GroupEvolution], Pending]] = []
+        open_groups: list[GroupEvolution] = []
+        written = time.monotonic()
+        try:
+            while queue or running:
+                while queue and len(running) < lanes:
+                    cohort = [self.open_group(g) for g in queue.pop(0)]
+                    for evolution in [e for e in cohort if e.finished]:
+                        self.finish(evolution)  # its last checkpoint was written, not its files
+                    cohort = [e for e in cohort if not e.finished]
+                    open_groups += cohort
+                    if cohort:
+                        running.append((cohort, submit(self.evaluator, cohort[0].group.task,
+                                                       cohort_batch(cohort))))
+                cohort, pending = running.pop(0)
+                for report in evolve_step(cohort, pending.result()):
+                    self.on_generation(report)
+                for evolution in [e for e in cohort if e.finished]:
+                    self.finish(evolution)
+                    open_groups.remove(evolution)
+                cohort = [e for e in cohort if not e.finished]
+                stop = self.should_stop()
+                if stop or time.monotonic() - written >= self.checkpoint_seconds:
+                    self.checkpoint(open_groups)
+                    written = time.monotonic()
+                if stop:
+                    where = ", ".join(f"{e.group.name} after generation {e.generation}"
+                                      for e in open_groups)
+                    raise StopRequested(f"stopped in {where or 'a finished group'}")
+                if cohort:
+                    running.append((cohort, submit(self.evaluator, cohort[0].group.task,
+                                                   cohort_batch(cohort))))
+        except StopRequested:
+            raise
+        except BaseException:
+            self.checkpoint(open_groups)
+            raise
 
     def finish_group(self, group: Group, states: list[NSGA2State],
                      history: dict[str, np.ndarray], timing: dict[str, float]) -> None:

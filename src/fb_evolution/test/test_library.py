@@ -364,10 +364,12 @@ def test_auto_probes_the_library_writes_the_choice_and_seeds_from_it(auto_run, l
             np.testing.assert_array_equal(data["X"], chosen.X)
             np.testing.assert_array_equal(data["F"], chosen.F)
         # The probe is one batch of every set's genomes; then generation 1 of every run of the
-        # auto group starts with the chosen set's genomes.
+        # auto group starts with the chosen set's genomes (the task's groups share one batch,
+        # the auto group's 2 runs x 8 first).
         calls = [X for t, X in recorder.calls if t == task]
         np.testing.assert_array_equal(calls[0], np.vstack([s.X for s in sets]))
-        first_generation = calls[1].reshape(2, 8, 55)
+        assert calls[1].shape == (32, 55)
+        first_generation = calls[1][:16].reshape(2, 8, 55)
         for run in first_generation:
             np.testing.assert_array_equal(run[:len(chosen)], chosen.X)
         result = json.loads((run_dir / "results" / f"target-{task}-auto.json").read_text())
@@ -383,14 +385,16 @@ def test_resume_reuses_the_written_choice(tmp_path, auto_run, library_file, aren
     run_dir = tmp_path / "run"
     config = auto_config(db)
     write_config(config, run_dir, {})
-    # Calls: T1 probe, 3 generations of T1-auto, 3 of T1-random, T5 probe, 1 of T5-auto.
+    # Calls: T1 probe, 3 generations of T1-auto and T1-random (one batch each), T5 probe, 1
+    # generation of T5-auto and T5-random.
     with pytest.raises(KeyboardInterrupt):
-        Pipeline(config, run_dir, Recorder(arena, fail_after=9)).run()
+        Pipeline(config, run_dir, Recorder(arena, fail_after=6)).run()
     assert (run_dir / "ancestors" / "auto-T5.json").exists()
     db.unlink()  # a resume must not need the library again
     recorder = Recorder(arena)
     Pipeline(config, run_dir, recorder).run()
-    assert all(X.shape == (16, 55) for _, X in recorder.calls)  # generations only, no probe
+    # generations 2 and 3 of T5's two groups only, no probe
+    assert [X.shape for _, X in recorder.calls] == [(32, 55)] * 2
     for group in ("target-T1-auto", "target-T5-auto", "target-T5-random"):
         with np.load(whole / "populations" / f"{group}.npz") as a, \
                 np.load(run_dir / "populations" / f"{group}.npz") as b:

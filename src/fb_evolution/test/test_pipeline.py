@@ -115,9 +115,10 @@ def uninterrupted(tmp_path_factory, arena):
     return read_all(run_dir)
 
 
-@pytest.mark.parametrize("calls", [1, 4, 7, 12])
+@pytest.mark.parametrize("calls", [1, 3, 5, 6])
 def test_interrupted_and_resumed_equals_uninterrupted(tmp_path, arena, uninterrupted, calls):
-    """Interrupted in the source stage (1, 4), at the stage boundary (7) and in a target group."""
+    """Interrupted in the source stage (1), at the stage boundary (3), in a target task's groups
+    (5) and between two tasks (6): 3 source batches (ESO and EMO together), then 3 per task."""
     resumed = tmp_path / "resumed"
     with pytest.raises(KeyboardInterrupt):
         run(tiny_config(), resumed, InterruptAfter(LocalEvaluator(arena), calls))
