@@ -13,6 +13,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml", "README.md"]),
         ("share/" + package_name + "/config", glob(package_name + "/config/*.yaml")),
+        ("share/" + package_name + "/foxglove", glob("foxglove/*.json")),
     ],
     install_requires=["setuptools"],
     extras_require={"test": ["pytest"]},
@@ -27,5 +28,6 @@ setup(
         "report = fb_evolution.report:main",
         "library = fb_evolution.library:main",
         "study = fb_evolution.nodes.study:main",
+        "bridge = fb_evolution.nodes.bridge:main",
     ]},
 )

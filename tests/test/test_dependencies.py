@@ -32,6 +32,7 @@ THIRD_PARTY_KEYS = {
     "mcap_ros2": "mcap-ros2-support",  # rosdistro's key (pip mcap-ros2-support, with mcap)
     "dask": "python3-dask",
     "distributed": "python3-distributed",
+    "foxglove": "python3-foxglove-sdk-pip",  # PyPI foxglove-sdk: the pip convention's name
     "pytest": "python3-pytest",
     "hypothesis": "python3-hypothesis",
     "pymoo": "python3-pymoo-pip",  # not in rosdistro yet: the pip convention's name

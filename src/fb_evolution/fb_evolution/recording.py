@@ -155,36 +155,51 @@ def _topic_qos(profiles: Sequence[Qos]) -> TopicQos:
                     depth=int(first.depth), history=name(first.history, HISTORIES))
 
 
+def _header(typestore: Typestore, stamp: object, frame_id: str) -> object:
+    types = typestore.types
+    return types["std_msgs/msg/Header"](
+        stamp=types["builtin_interfaces/msg/Time"](sec=stamp.sec, nanosec=stamp.nanosec),
+        frame_id=frame_id)
+
+
+def odometry_tf_and_pose(typestore: Typestore, odom: object) -> tuple[object, object]:
+    """What one nav_msgs/Odometry (a `typestore` message) gives Foxglove: the tf2_msgs/TFMessage
+    odom -> base_link at its stamp, and its pose as a geometry_msgs/PoseStamped for a Path."""
+    types = typestore.types
+    frame, pose = odom.header.frame_id or "odom", odom.pose.pose
+    transform = types["geometry_msgs/msg/TransformStamped"](
+        header=_header(typestore, odom.header.stamp, frame),
+        child_frame_id=odom.child_frame_id or "base_link",
+        transform=types["geometry_msgs/msg/Transform"](
+            translation=types["geometry_msgs/msg/Vector3"](
+                x=pose.position.x, y=pose.position.y, z=pose.position.z),
+            rotation=pose.orientation))
+    tf = types[TF_MSGTYPE](transforms=[transform])
+    return tf, types["geometry_msgs/msg/PoseStamped"](
+        header=_header(typestore, odom.header.stamp, frame), pose=pose)
+
+
+def odometry_path(typestore: Typestore, poses: Sequence[object], last: object) -> object:
+    """The nav_msgs/Path of `poses` (PoseStamped, from odometry_tf_and_pose), stamped and framed
+    as `last`, a message with a header: the odometry of its last pose, or that pose."""
+    header = _header(typestore, last.header.stamp, last.header.frame_id or "odom")
+    return typestore.types[PATH_MSGTYPE](header=header, poses=list(poses))
+
+
 def _derived_tf_and_path(
     typestore: Typestore, odometry: list[RecordedMessage], end_time_ns: int, tf_topic: str,
     path_topic: str,
 ) -> list[RecordedMessage]:
     """/tf at every odom message (odom -> base_link) and one nav_msgs/Path of them all."""
-    types = typestore.types
-
-    def header(stamp: object, frame_id: str) -> object:
-        return types["std_msgs/msg/Header"](
-            stamp=types["builtin_interfaces/msg/Time"](sec=stamp.sec, nanosec=stamp.nanosec),
-            frame_id=frame_id)
-
     derived, poses = [], []
     for message in odometry:
         odom = typestore.deserialize_cdr(message.data, ODOM_MSGTYPE)
-        frame, pose = odom.header.frame_id or "odom", odom.pose.pose
-        transform = types["geometry_msgs/msg/TransformStamped"](
-            header=header(odom.header.stamp, frame),
-            child_frame_id=odom.child_frame_id or "base_link",
-            transform=types["geometry_msgs/msg/Transform"](
-                translation=types["geometry_msgs/msg/Vector3"](
-                    x=pose.position.x, y=pose.position.y, z=pose.position.z),
-                rotation=pose.orientation))
-        tf = types[TF_MSGTYPE](transforms=[transform])
+        tf, pose = odometry_tf_and_pose(typestore, odom)
         derived.append(RecordedMessage(tf_topic, TF_MSGTYPE,
                                        bytes(typestore.serialize_cdr(tf, TF_MSGTYPE)),
                                        message.log_time_ns))
-        poses.append(types["geometry_msgs/msg/PoseStamped"](
-            header=header(odom.header.stamp, frame), pose=pose))
-    path = types[PATH_MSGTYPE](header=header(odom.header.stamp, frame), poses=poses)
+        poses.append(pose)
+    path = odometry_path(typestore, poses, odom)
     derived.append(RecordedMessage(path_topic, PATH_MSGTYPE,
                                    bytes(typestore.serialize_cdr(path, PATH_MSGTYPE)),
                                    end_time_ns))
