@@ -32,6 +32,7 @@
   <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>python3-dask</exec_depend>
   <exec_depend>python3-distributed</exec_depend>
+  <exec_depend>python-deap-pip</exec_depend>
   <exec_depend>python3-foxglove-sdk-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
