@@ -334,11 +334,11 @@ def _ros_arguments() -> Iterator[None]:
 
 
 def init(args: Sequence[str] | None = None, **kwargs: Any) -> None:
-    """rclpy.init; RosArgumentsError for ROS arguments rcl cannot parse or does not know."""
+    """rclpy.init, once the ROS arguments are known to parse (RosArgumentsError if not; rcl_init
+    would also log a line of its own before raising)."""
     with _ros_arguments():
-        # Parsed first on their own: rcl_init would log a line of its own before the error.
         rclpy.utilities.remove_ros_args(args=None if args is None else list(args))
-        rclpy.init(args=args, **kwargs)
+    rclpy.init(args=args, **kwargs)
 
 
 def remove_ros_args(args: Sequence[str]) -> list[str]:
