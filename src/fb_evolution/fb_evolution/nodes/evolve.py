@@ -26,6 +26,7 @@ import time
 from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import rclpy
@@ -36,6 +37,14 @@ from rclpy.signals import SignalHandlerOptions
 from fb_controller.genome import GENOME_LENGTH
 from fb_controller.genome_file import write_genome_file
 from fb_controller.isolation import DomainClaim, claim_domain_id
+from fb_evolution.distributed import (
+    SEGMENT_SECONDS,
+    ClusterRunner,
+    DaskEvaluator,
+    SchedulerLost,
+    close_client,
+    connect,
+)
 from fb_evolution.experiment import (
     PRESETS,
     ConfigError,
@@ -144,29 +153,61 @@ class ServiceEvaluator:
         return [ns for ns in self.clients if ns not in self.dead]
 
     def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
-        genomes = np.ascontiguousarray(genomes, dtype=np.float64)
-        pending = [(start, stop) for start, stop in self.shares(len(genomes), len(self.live()))]
+        return self.submit(task, genomes).result()
+
+    def submit(self, task: str, genomes: np.ndarray) -> ServiceBatch:
+        """Send a batch's shares now; `result()` waits for them (the pipeline evolves another
+        batch meanwhile)."""
+        return ServiceBatch(self, task, genomes)
+
+    def send(self, task: str, genomes: np.ndarray, shares: list[tuple[int, int]]
+             ) -> dict[tuple[int, int], tuple[str, Any]]:
+        """Each share to a live worker, round robin: share -> (namespace, future)."""
+        workers = self.live()
+        if not workers:
+            raise WorkerError("every simulator worker has failed; see the worker logs")
+        calls = {}
+        for i, (start, stop) in enumerate(shares):
+            ns = workers[i % len(workers)]
+            request = EvaluateBatch.Request(task=task, genome_length=GENOME_LENGTH,
+                                            genomes=genomes[start:stop].reshape(-1))
+            calls[(start, stop)] = (ns, self.clients[ns].call_async(request))
+        return calls
+
+    @staticmethod
+    def shares(n: int, k: int) -> list[tuple[int, int]]:
+        """n genomes in k contiguous shares as equal as possible: [(start, stop), ...]."""
+        k = max(1, min(k, n))
+        bounds = np.linspace(0, n, k + 1).round().astype(int)
+        return [(int(a), int(b)) for a, b in itertools.pairwise(bounds) if b > a]
+
+
+class ServiceBatch:
+    """One batch under way on the simulator workers (ServiceEvaluator.submit)."""
+
+    def __init__(self, evaluator: ServiceEvaluator, task: str, genomes: np.ndarray) -> None:
+        self.evaluator = evaluator
+        self.task = task
+        self.genomes = np.ascontiguousarray(genomes, dtype=np.float64)
+        shares = evaluator.shares(len(self.genomes), len(evaluator.live()))
+        self.calls = evaluator.send(task, self.genomes, shares)
+        self.deadline = time.monotonic() + evaluator.timeout
+
+    def result(self) -> EpisodeResults:
+        """Wait for every share; a share whose worker fails or times out goes to another."""
+        ev = self.evaluator
         parts: dict[int, EvaluateBatch.Response] = {}
-        while pending:
-            workers = self.live()
-            if not workers:
-                raise WorkerError("every simulator worker has failed; see the worker logs")
-            calls = {}
-            for i, (start, stop) in enumerate(pending):
-                ns = workers[i % len(workers)]
-                request = EvaluateBatch.Request(task=task, genome_length=GENOME_LENGTH,
-                                                genomes=genomes[start:stop].reshape(-1))
-                calls[(start, stop)] = (ns, self.clients[ns].call_async(request))
-            deadline = time.monotonic() + self.timeout
+        calls = self.calls
+        while calls:
             while (any(not f.done() for _, f in calls.values())
-                   and time.monotonic() < deadline):
-                rclpy.spin_once(self.node, timeout_sec=0.05)
-                if self.should_stop():
+                   and time.monotonic() < self.deadline):
+                rclpy.spin_once(ev.node, timeout_sec=0.05)
+                if ev.should_stop():
                     raise StopRequested("stopped while a batch was being evaluated")
                 for ns, future in calls.values():  # a worker that vanished will never answer
-                    if not future.done() and not self.clients[ns].service_is_ready():
-                        self.dead.add(ns)
-                if all(f.done() or ns in self.dead for ns, f in calls.values()):
+                    if not future.done() and not ev.clients[ns].service_is_ready():
+                        ev.dead.add(ns)
+                if all(f.done() or ns in ev.dead for ns, f in calls.values()):
                     break
             pending = []
             for share, (ns, future) in calls.items():
@@ -177,10 +218,12 @@ class ServiceEvaluator:
                     parts[share[0]] = response
                 else:
                     future.cancel()
-                    self.dead.add(ns)
-                    self.node.get_logger().warn(f"worker {ns!r} did not answer; its share of "
-                                                f"{share[1] - share[0]} genomes goes elsewhere")
+                    ev.dead.add(ns)
+                    ev.node.get_logger().warn(f"worker {ns!r} did not answer; its share of "
+                                              f"{share[1] - share[0]} genomes goes elsewhere")
                     pending.append(share)
+            calls = ev.send(self.task, self.genomes, pending) if pending else {}
+            self.deadline = time.monotonic() + ev.timeout
         ordered = [parts[start] for start in sorted(parts)]
         return EpisodeResults(
             f1=np.concatenate([r.f1_obstacle_avoidance for r in ordered]),
@@ -191,44 +234,44 @@ class ServiceEvaluator:
             crashed=np.concatenate([np.asarray(r.crashed, bool) for r in ordered]),
         )
 
-    @staticmethod
-    def shares(n: int, k: int) -> list[tuple[int, int]]:
-        """n genomes in k contiguous shares as equal as possible: [(start, stop), ...]."""
-        k = max(1, min(k, n))
-        bounds = np.linspace(0, n, k + 1).round().astype(int)
-        return [(int(a), int(b)) for a, b in itertools.pairwise(bounds) if b > a]
-
 
 class Progress:
-    """A progress bar per group on stderr, and the generation_stats topic."""
+    """A progress bar per open group on stderr (a task's groups advance together), and the
+    generation_stats topic."""
 
-    def __init__(self, node: Node, quiet: bool) -> None:
+    def __init__(self, node: Node | None, quiet: bool) -> None:
         from tqdm import tqdm
 
         self.tqdm = tqdm
         self.quiet = quiet
-        self.bar = None
-        self.publisher = node.create_publisher(GenerationStats, "generation_stats", 100)
+        self.bars: dict[str, Any] = {}
         self.node = node
+        self.publisher = None if node is None else node.create_publisher(
+            GenerationStats, "generation_stats", 100)
 
     def start(self, group: Group, done: int) -> None:
-        if self.bar is not None:
-            self.bar.close()
-        self.bar = self.tqdm(total=group.generations, initial=done, desc=group.name,
-                             unit="gen", file=sys.stderr, disable=self.quiet, leave=True,
-                             dynamic_ncols=True)
+        if group.name in self.bars:
+            self.bars.pop(group.name).close()
+        self.bars[group.name] = self.tqdm(
+            total=group.generations, initial=done, desc=group.name, unit="gen", file=sys.stderr,
+            disable=self.quiet, leave=True, dynamic_ncols=True)
 
     def generation(self, report: GenerationReport) -> None:
         group = report.group
         maximise = [MAXIMISED[o] for o in group.objectives]
         overall = np.where(maximise, report.best.max(axis=0), report.best.min(axis=0))
-        if self.bar is not None:
+        bar = self.bars.get(group.name)
+        if bar is not None:
             postfix = {o.split("_")[0]: f"{v:.3f}" for o, v in zip(group.objectives, overall,
                                                                  strict=True)}
             if group.stage == "target":
                 postfix["solved"] = f"{100 * report.solved_fraction.mean():.0f}%"
-            self.bar.set_postfix(postfix, refresh=False)
-            self.bar.update(1)
+            bar.set_postfix(postfix, refresh=False)
+            bar.update(report.generation - bar.n)
+            if report.generation >= group.generations:
+                self.bars.pop(group.name).close()
+        if self.publisher is None:
+            return
         seconds = time.time()
         for run in range(group.runs):
             self.publisher.publish(GenerationStats(
@@ -242,14 +285,14 @@ class Progress:
         rclpy.spin_once(self.node, timeout_sec=0.0)
 
     def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
-            self.bar = None
+        for bar in self.bars.values():
+            bar.close()
+        self.bars = {}
 
 
 def add_worker_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of the evaluation session (Session): --workers, --external-workers,
-    --worker-timeout."""
+    --worker-timeout; and --scheduler (a Dask cluster instead)."""
     parser.add_argument("--workers", type=int, default=1, metavar="K",
                         help="simulator worker processes to start (default 1)")
     parser.add_argument("--external-workers", metavar="NS[,NS...]",
@@ -259,6 +302,14 @@ def add_worker_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--worker-timeout", type=float, default=120.0, metavar="S",
                         help="seconds a worker may take for one batch before its share is "
                              "sent elsewhere (default 120)")
+    parser.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                        help="hand the groups to the Dask cluster of this scheduler (`dask "
+                             "scheduler` on one host, `dask worker tcp://HOST:PORT` on the "
+                             "others; README: several hosts) instead of the local simulator "
+                             "workers; the results are the same")
+    parser.add_argument("--segment-seconds", type=float, default=SEGMENT_SECONDS, metavar="S",
+                        help="with --scheduler: seconds of evolution per Dask task, so also how "
+                             "often each group is checkpointed (default %(default)g)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -531,19 +582,38 @@ def main(argv: list[str] | None = None) -> int:
     stop.install()
     session = None
     progress = None
+    client = None
+    resume = f"evolve --resume {run_dir}" + (f" --scheduler {args.scheduler}" if args.scheduler
+                                             else "")
     try:
-        session = Session(args, run_dir, config.arena_file, stop)
-        stop.check()
-        progress = Progress(session.node, args.quiet)
-        pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
-                            progress.start, stop.requested)
-        print(f"evolve: run directory {run_dir}", file=sys.stderr)
-        pipeline.run_source()
-        store_source_sets(pipeline, args.quiet)
-        pipeline.run()
-        progress.close()
-        if config.record_best_paths and not args.no_record:
-            record_best_paths(session, pipeline, args.quiet, stop)
+        if args.scheduler:
+            # the groups on a Dask cluster; simulator nodes only to record the best paths
+            client = connect(args.scheduler)
+            progress = Progress(None, args.quiet)
+            pipeline = Pipeline(config, run_dir, DaskEvaluator(client, load_config_arena(config)),
+                                progress.generation, progress.start, stop.requested)
+            print(f"evolve: run directory {run_dir}; groups on the Dask cluster at "
+                  f"{args.scheduler}", file=sys.stderr)
+            ClusterRunner(client, args.scheduler, args.segment_seconds,
+                          should_stop=stop.requested,
+                          after_source=lambda p: store_source_sets(p, args.quiet)).run([pipeline])
+            progress.close()
+            if config.record_best_paths and not args.no_record:
+                session = Session(args, run_dir, config.arena_file, stop)
+                record_best_paths(session, pipeline, args.quiet, stop)
+        else:
+            session = Session(args, run_dir, config.arena_file, stop)
+            stop.check()
+            progress = Progress(session.node, args.quiet)
+            pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
+                                progress.start, stop.requested)
+            print(f"evolve: run directory {run_dir}", file=sys.stderr)
+            pipeline.run_source()
+            store_source_sets(pipeline, args.quiet)
+            pipeline.run()
+            progress.close()
+            if config.record_best_paths and not args.no_record:
+                record_best_paths(session, pipeline, args.quiet, stop)
         stop.check()
         from fb_evolution.report import write_report
 
@@ -554,19 +624,21 @@ def main(argv: list[str] | None = None) -> int:
         if progress is not None:
             progress.close()
         signum = stop.signum or signal.SIGINT
-        print(f"\nevolve: {signal.Signals(signum).name} received; every finished generation "
-              f"is saved.\nevolve: resume with: evolve --resume {run_dir}", file=sys.stderr)
+        print(f"\nevolve: {signal.Signals(signum).name} received; every group's last checkpoint "
+              f"is saved.\nevolve: resume with: {resume}", file=sys.stderr)
         return 128 + signum
-    except (WorkerError, LockstepError, LibraryError) as error:
-        print(f"evolve: error: {error}\nevolve: resume with: evolve --resume {run_dir}",
-              file=sys.stderr)
+    except (WorkerError, LockstepError, LibraryError, SchedulerLost) as error:
+        if progress is not None:
+            progress.close()
+        print(f"evolve: error: {error}\nevolve: resume with: {resume}", file=sys.stderr)
         return 1
     finally:
         if session is not None:
             StopSignals.shielded(session.close)
         else:
             StopSignals.shielded(lambda: None)
-
+        if client is not None:
+            close_client(client)
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import rclpy
 
+from fb_evolution.distributed import ClusterRunner, DaskEvaluator, close_client, connect
 from fb_evolution.experiment import ConfigError, load_run_config
 from fb_evolution.nodes.evolve import (
     Progress,
@@ -142,7 +143,9 @@ def main(argv: list[str] | None = None) -> int:
     files = StudyDirectory(root)
     stop = StopSignals()
     stop.install()
-    session = progress = None
+    session = progress = client = None
+    resume = f"study --resume {root}" + (f" --scheduler {args.scheduler}" if args.scheduler
+                                         else "")
     try:
         if not files.family.exists():
             _say(f"generating {study.family.trails} trails (generator seed "
@@ -165,13 +168,25 @@ def main(argv: list[str] | None = None) -> int:
         main_config = next(iter(configs.values()))
         _say(f"{len(main_config.target.tasks)} trails; {len(configs)} source task(s): "
              + ", ".join(c.source.task for c in configs.values()) + f"; study directory {root}")
-        session = Session(args, files.experiment, main_config.arena_file, stop)
-        stop.check()
-        progress = Progress(session.node, args.quiet)
-        for run_dir, config in configs.items():
-            pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
-                                progress.start, stop.requested)
-            pipeline.run()
+        if args.scheduler:
+            # every experiment's groups at once on the Dask cluster
+            client = connect(args.scheduler)
+            _say(f"groups on the Dask cluster at {args.scheduler}")
+            progress = Progress(None, args.quiet)
+            pipelines = [Pipeline(config, run_dir,
+                                  DaskEvaluator(client, load_config_arena(config)),
+                                  progress.generation, progress.start, stop.requested)
+                         for run_dir, config in configs.items()]
+            ClusterRunner(client, args.scheduler, args.segment_seconds,
+                          should_stop=stop.requested).run(pipelines)
+        else:
+            session = Session(args, files.experiment, main_config.arena_file, stop)
+            stop.check()
+            progress = Progress(session.node, args.quiet)
+            for run_dir, config in configs.items():
+                pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
+                                    progress.start, stop.requested)
+                pipeline.run()
         progress.close()
         from fb_evolution.study_report import analyse_study
 
@@ -182,19 +197,21 @@ def main(argv: list[str] | None = None) -> int:
         if progress is not None:
             progress.close()
         signum = stop.signum or signal.SIGINT
-        _say(f"{signal.Signals(signum).name} received; every finished generation is saved.")
-        _say(f"resume with: study --resume {root}")
+        _say(f"{signal.Signals(signum).name} received; every group's last checkpoint is saved.")
+        _say(f"resume with: {resume}")
         return 128 + signum
     except (ConfigError, ValueError, RuntimeError, WorkerError) as error:
-        print(f"study: error: {error}\nstudy: resume with: study --resume {root}",
-              file=sys.stderr)
+        if progress is not None:
+            progress.close()
+        print(f"study: error: {error}\nstudy: resume with: {resume}", file=sys.stderr)
         return 1
     finally:
         if session is not None:
             StopSignals.shielded(session.close)
         else:
             StopSignals.shielded(lambda: None)
-
+        if client is not None:
+            close_client(client)
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -1,0 +1,372 @@
+"""The groups of one or more runs on a Dask distributed cluster (`evolve`/`study --scheduler`).
+
+Each group is a chain of Dask tasks: a task (`evolve_segment`) takes the group's state at a
+generation boundary (every run's NSGA-II state, the history so far), evolves it for about
+`segment_seconds` of whole generations (or to its last) in the worker's process, evaluating with
+the same fast engine as the simulator node (`fb_evolution.pipeline.LocalEvaluator`), and returns
+the new state and the generations' reports. The client (`ClusterRunner`) writes each returned
+state as the group's checkpoint, submits the next segment, and finishes the group's files as the
+local pipeline does; the target groups of a run are submitted once its source stage is done and
+its ancestors are chosen (the library's probe for `auto` is one task too). Many runs (the
+experiments of a study) share the cluster at once.
+
+What is lost when:
+- a worker: Dask runs its task again on another worker (the scheduler's allowed-failures); the
+  task starts from the state it was given, so the result is the same;
+- the client (evolve/study killed): at most the segments in flight; `--resume` continues from the
+  checkpoints and the finished groups' files;
+- the scheduler: `SchedulerLost`; the files are as for a lost client.
+
+Results are bit-identical to a local run: each run's generator draws as in nsga2.ask/tell and an
+episode does not depend on the batch it is in, nor on the host (the same fb, numpy and numba on
+every worker: start them from the same checkout with `./run dask worker ...`).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import CancelledError
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fb_evolution.nsga2 import NSGA2Config, NSGA2State
+from fb_evolution.pipeline import (
+    GenerationReport,
+    Group,
+    GroupEvolution,
+    LocalEvaluator,
+    Pipeline,
+    StopRequested,
+    cohort_batch,
+    evolve_step,
+    load_config_arena,
+)
+from fb_sim.arena import Arena
+from fb_sim.engine import EpisodeResults
+
+__all__ = ["SEGMENT_SECONDS", "ClusterRunner", "DaskEvaluator", "LocalDaskCluster",
+           "SchedulerLost", "close_client", "connect", "evaluate_task", "evolve_segment",
+           "free_port"]
+
+SEGMENT_SECONDS = 5.0
+"""A task evolves its group for about this long (whole generations): the client checkpoints at
+least this often per group, and a lost worker costs at most this much work."""
+
+
+class SchedulerLost(RuntimeError):
+    """The Dask scheduler cannot be reached (gone, or never there)."""
+
+
+def _engine_threads() -> None:
+    """Run the engine on FB_ENGINE_THREADS threads in this task (default 1: a worker process
+    per core, `dask worker --nworkers N --nthreads 1`, uses the host's cores)."""
+    import numba
+
+    wanted = int(os.environ.get("FB_ENGINE_THREADS", "1"))
+    numba.set_num_threads(max(1, min(wanted, numba.config.NUMBA_NUM_THREADS)))
+
+
+def evolve_segment(
+    group: Group,
+    config: NSGA2Config,
+    states: list[NSGA2State],
+    history: dict[str, np.ndarray],
+    arena: Arena,
+    seconds: float,
+) -> tuple[list[NSGA2State], dict[str, np.ndarray], list[GenerationReport]]:
+    """Worker side: evolve a group from a generation boundary for at least one generation and
+    then until `seconds` have passed or it is finished. -> (every run's state, the history,
+    the reports of the generations evolved)."""
+    _engine_threads()
+    evolution = GroupEvolution(group, config, states, history)
+    evaluator = LocalEvaluator(arena)
+    reports: list[GenerationReport] = []
+    started = time.perf_counter()
+    while not evolution.finished:
+        results = evaluator.evaluate(group.task, cohort_batch([evolution]))
+        reports += evolve_step([evolution], results)
+        if time.perf_counter() - started >= seconds:
+            break
+    return evolution.states(), evolution.history(), reports
+
+
+def evaluate_task(arena: Arena, task: str, genomes: np.ndarray) -> EpisodeResults:
+    """Worker side: one batch with the fast engine (the `auto` probe)."""
+    _engine_threads()
+    return LocalEvaluator(arena).evaluate(task, genomes)
+
+
+def quiet_logging() -> None:
+    """Keep distributed's own log lines (reconnect tracebacks, warnings) off the client's
+    stderr: evolve and study say what went wrong in one line."""
+    for name in [n for n in logging.root.manager.loggerDict if n.startswith("distributed")] + [
+            "distributed"]:
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+
+
+def connect(address: str, timeout: float = 10.0) -> Any:
+    """A distributed.Client of the scheduler at `address` (tcp://HOST:PORT); SchedulerLost if
+    none answers within `timeout` seconds."""
+    from distributed import Client
+
+    quiet_logging()
+    try:
+        return Client(address, timeout=timeout)
+    except (OSError, TimeoutError) as error:
+        raise SchedulerLost(f"no Dask scheduler answers at {address} "
+                            f"({type(error).__name__})") from error
+
+
+def close_client(client: Any) -> None:
+    """Close a client without waiting long for a scheduler that may be gone."""
+    try:
+        client.close(timeout=5)
+    except Exception:
+        pass
+
+
+class DaskEvaluator:
+    """An Evaluator whose batches run as Dask tasks (used for the `auto` probe)."""
+
+    def __init__(self, client: Any, arena: Arena) -> None:
+        self.client = client
+        self.arena = arena
+
+    def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
+        future = self.client.submit(evaluate_task, self.arena, task, np.asarray(genomes),
+                                    pure=False, retries=2)
+        return future.result()
+
+
+@dataclass
+class _Chain:
+    """One group's task chain: where it stands on the client."""
+
+    pipeline: Pipeline
+    group: Group
+    config: NSGA2Config
+    started: float
+    first_generation: int
+
+
+class ClusterRunner:
+    """Runs every unfinished group of some pipelines on a Dask cluster (see the module)."""
+
+    def __init__(self, client: Any, address: str, segment_seconds: float = SEGMENT_SECONDS,
+                 should_stop: Callable[[], bool] | None = None,
+                 after_source: Callable[[Pipeline], None] | None = None,
+                 poll_seconds: float = 0.5) -> None:
+        """`should_stop` is asked at least every `poll_seconds`: True cancels the tasks in flight
+        and raises StopRequested (every returned segment is checkpointed). `after_source(p)`
+        runs once a pipeline's source stage and ancestors are done (evolve stores them in its
+        library there)."""
+        self.client = client
+        self.address = address
+        self.segment_seconds = segment_seconds
+        self.should_stop = should_stop or (lambda: False)
+        self.after_source = after_source or (lambda pipeline: None)
+        self.poll_seconds = poll_seconds
+        self.chains: dict[Any, _Chain] = {}
+        self.source_left: dict[int, set[str]] = {}
+        self.arenas: dict[int, Arena] = {}
+
+    def run(self, pipelines: Sequence[Pipeline]) -> None:
+        """Every pipeline to its end (all at once); SchedulerLost, StopRequested, or the error of
+        a task that failed on every try."""
+        from distributed import wait
+
+        try:
+            for pipeline in pipelines:
+                self.arenas[id(pipeline)] = load_config_arena(pipeline.config)
+                source = [g for g in pipeline.groups if g.stage == "source"]
+                self.source_left[id(pipeline)] = {g.name for g in source
+                                                  if not pipeline.done(g)}
+                for group in source:
+                    self.launch(pipeline, group)
+                if not self.source_left[id(pipeline)]:
+                    self.source_done(pipeline)
+            while self.chains:
+                try:
+                    done = wait(list(self.chains), timeout=self.poll_seconds,
+                                return_when="FIRST_COMPLETED").done
+                except TimeoutError:
+                    done = set()
+                for future in done:
+                    self.completed(future)
+                if self.should_stop():
+                    raise StopRequested("stopped; every returned segment is checkpointed")
+                self.check_scheduler()
+        except (CancelledError, OSError) as error:
+            self.check_scheduler()
+            raise SchedulerLost(f"lost the Dask scheduler at {self.address} "
+                                f"({type(error).__name__})") from error
+        finally:
+            for future in list(self.chains):
+                future.cancel()
+            self.chains.clear()
+
+    def check_scheduler(self) -> None:
+        if self.client.status not in ("running", "newly-created"):
+            raise SchedulerLost(f"lost the Dask scheduler at {self.address} (client "
+                                f"{self.client.status})")
+
+    def source_done(self, pipeline: Pipeline) -> None:
+        """The ancestors (if the run has a source stage), the hook, then the target groups."""
+        groups = pipeline.groups
+        if any(g.stage == "source" for g in groups):
+            pipeline.ensure_ancestors()
+            self.after_source(pipeline)
+        for group in pipeline.groups:
+            if group.stage == "target":
+                self.launch(pipeline, group)
+
+    def launch(self, pipeline: Pipeline, group: Group) -> None:
+        """A group's first task (from its checkpoint, or generation 0)."""
+        if pipeline.done(group):
+            return
+        evolution = pipeline.open_group(group)
+        if evolution.finished:
+            pipeline.finish(evolution)
+            return
+        chain = _Chain(pipeline, group, evolution.config, time.perf_counter(),
+                       evolution.generation)
+        self.submit(chain, evolution.states(), evolution.history())
+
+    def submit(self, chain: _Chain, states: list[NSGA2State],
+               history: dict[str, np.ndarray]) -> None:
+        future = self.client.submit(
+            evolve_segment, chain.group, chain.config, states, history,
+            self.arenas[id(chain.pipeline)], self.segment_seconds, pure=False, retries=2,
+            key=f"{chain.group.name}-{chain.pipeline.files.root.name}-g{states[0].generation}"
+                f"-{time.monotonic_ns()}")
+        self.chains[future] = chain
+
+    def completed(self, future: Any) -> None:
+        chain = self.chains.pop(future)
+        states, history, reports = future.result()
+        pipeline, group = chain.pipeline, chain.group
+        for report in reports:
+            pipeline.on_generation(report)
+        if states[0].generation < group.generations:
+            pipeline.checkpoint([GroupEvolution(group, chain.config, states, history)])
+            self.submit(chain, states, history)
+            return
+        timing = {"seconds": time.perf_counter() - chain.started,
+                  "generations_timed": group.generations - chain.first_generation}
+        pipeline.finish_group(group, states, history, timing)
+        pipeline.files.checkpoint(group.name).unlink(missing_ok=True)
+        left = self.source_left[id(pipeline)]
+        if group.stage == "source":
+            left.discard(group.name)
+            if not left:
+                self.source_done(pipeline)
+
+
+def free_port(host: str = "127.0.0.1") -> int:
+    """A TCP port free on `host` right now."""
+    import socket
+
+    with socket.socket() as s:
+        s.bind((host, 0))
+        return int(s.getsockname()[1])
+
+
+class LocalDaskCluster:
+    """A real Dask cluster on this machine for tests and benchmarks: `dask scheduler` and K
+    `dask worker` processes as a user starts them, every server bound to 127.0.0.1 (the
+    dashboards' HTTP servers too), each in a process group of its own so that `kill_worker`,
+    `kill_scheduler` and `close` end exactly the processes started here.
+
+        with LocalDaskCluster(workers=2) as cluster:
+            run(["study", "--scheduler", cluster.address, ...])
+    """
+
+    HOST = "127.0.0.1"
+
+    def __init__(self, workers: int, log_dir: Path | None = None,
+                 env: dict[str, str] | None = None, timeout: float = 60.0) -> None:
+        self.n_workers = workers
+        self.log_dir = log_dir
+        self.env = {**os.environ, **(env or {})}
+        self.timeout = timeout
+        self.port = free_port(self.HOST)
+        self.address = f"tcp://{self.HOST}:{self.port}"
+        self.scheduler: subprocess.Popen | None = None
+        self.workers: list[subprocess.Popen] = []
+
+    def _start(self, name: str, *args: str) -> subprocess.Popen:
+        log = subprocess.DEVNULL if self.log_dir is None else open(
+            Path(self.log_dir) / f"{name}.log", "ab")
+        try:
+            return subprocess.Popen([sys.executable, "-m", "dask", *args], stdout=log,
+                                    stderr=log, env=self.env, start_new_session=True)
+        finally:
+            if log is not subprocess.DEVNULL:
+                log.close()
+
+    def start_scheduler(self) -> None:
+        self.scheduler = self._start("scheduler", "scheduler", "--host", self.HOST, "--port",
+                                     str(self.port), "--no-dashboard", "--dashboard-address",
+                                     f"{self.HOST}:0")
+
+    def add_worker(self) -> subprocess.Popen:
+        """One more worker process (one thread, no dashboard server)."""
+        worker = self._start(f"worker{len(self.workers)}", "worker", self.address, "--host",
+                             self.HOST, "--no-dashboard", "--dashboard-address",
+                             f"{self.HOST}:0", "--nthreads", "1", "--death-timeout", "30",
+                             "--name", f"fb-test-{len(self.workers)}")
+        self.workers.append(worker)
+        return worker
+
+    def wait_for_workers(self, n: int) -> None:
+        """Until the scheduler has n workers (RuntimeError after the timeout)."""
+        client = connect(self.address, timeout=self.timeout)
+        try:
+            client.wait_for_workers(n, timeout=self.timeout)
+        finally:
+            close_client(client)
+
+    def __enter__(self) -> LocalDaskCluster:
+        self.start_scheduler()
+        for _ in range(self.n_workers):
+            self.add_worker()
+        try:
+            self.wait_for_workers(self.n_workers)
+        except BaseException:
+            self.close()
+            raise
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    @staticmethod
+    def _kill(process: subprocess.Popen | None) -> None:
+        if process is None or process.poll() is not None:
+            return
+        try:
+            os.killpg(process.pid, signal.SIGKILL)  # the process and its children (the nanny's)
+        except ProcessLookupError:
+            pass
+        process.wait(timeout=30)
+
+    def kill_worker(self, index: int) -> None:
+        """SIGKILL worker `index` and the processes it started."""
+        self._kill(self.workers[index])
+
+    def kill_scheduler(self) -> None:
+        self._kill(self.scheduler)
+
+    def close(self) -> None:
+        for worker in self.workers:
+            self._kill(worker)
+        self._kill(self.scheduler)
