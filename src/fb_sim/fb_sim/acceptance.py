@@ -1,15 +1,20 @@
-"""Acceptance test of a task family (DESIGN.md): three verdicts per target trail, in seconds.
+"""Acceptance test of a task family (DESIGN.md): three verdicts per target trail and one per
+source task, in seconds.
 
 (1) bootstrap: of N random genomes (seeded) the fraction reaching at least 3 of the trail's 4
-    lights is at most a threshold (default 1 in 2,000: essentially never);
+    lights is at most a threshold (default 0: none);
 (2) feasibility: every trail light can be reached at all (a flood fill of the positions the body
     fits, from the start), the shortest such route fits in the distance an episode allows, and a
     hand-written controller (wall following with light seeking, best of 16 plans) finishes;
 (3) coverage: every point of the trail's route (the shortest free path start -> light 1 -> ...
     -> light 4) lies within a radius (default 30 cm), measured along free space, of a source light.
+source check, per source task: (a) the shortest route of the body from the start through all its
+    lights, in any order, is at most a share (default 60 %) of the distance full speed covers in
+    an episode; (b) the hand-written wall follower (best plan of hands) steps on at least
+    11 of them.
 
 `acceptance [--genomes 10000] [--seed 1] [--arena FILE] [--tasks T1 T2] [--json OUT]` prints one
-line per trail per check and exits 0 when every trail passes every check, 1 otherwise.
+line per source task and per trail per check and exits 0 when every check passes, 1 otherwise.
 """
 
 from __future__ import annotations
@@ -38,14 +43,22 @@ from fb_sim.geometry import point_segment_distances, segments_cross
 
 DEFAULT_GENOMES = 10_000
 DEFAULT_SEED = 1
-DEFAULT_THRESHOLD = 1 / 2000
-"""Largest fraction of random genomes allowed to reach BOOTSTRAP_LIGHTS lights (check 1)."""
+DEFAULT_THRESHOLD = 0.0
+"""Largest fraction of random genomes allowed to reach BOOTSTRAP_LIGHTS lights (check 1): none.
+(Until fb-family-2 it was 1 in 2,000; the families generator keeps its own, 1 in 5,000.)"""
 BOOTSTRAP_LIGHTS = 3
 """Reaching this many lights at generation 0 is what lets a run from random starts succeed."""
 DEFAULT_COVERAGE_RADIUS = 0.30
 """m along free space: the farthest a point of a trail's route may be from a source light."""
 DEFAULT_GRID_STEP = 0.01
 """m: spacing of the grid of body-centre positions of the free-space flood fill."""
+DEFAULT_SOURCE_ROUTE_SHARE = 0.6
+"""The source check (a): largest share of an episode's reach (`episode_reach`) the shortest
+route from the start through all the source lights may take (the paper: the episode "is more
+than enough time for a robot following a path connecting all lights to step on them all")."""
+DEFAULT_SOURCE_MIN_LIGHTS = 11
+"""The source check (b): source lights the hand-written wall follower must step on (of 13; all
+of them when a source task has fewer)."""
 
 CHECKS = ("bootstrap", "feasibility", "coverage")
 
@@ -138,6 +151,11 @@ def bootstrap_passes(count: int, genomes: int, threshold: float) -> bool:
     return count <= threshold * genomes * (1 + 1e-12)
 
 
+def allowed_text(threshold: float) -> str:
+    """Check (1)'s threshold in words: "none" for 0, else "<= 0.050%"."""
+    return "none" if threshold == 0 else f"<= {threshold:.3%}"
+
+
 def bootstrap_verdict(fractions: ReachFractions, threshold: float = DEFAULT_THRESHOLD) -> Verdict:
     """Check (1): the fraction of random genomes reaching BOOTSTRAP_LIGHTS lights <= threshold."""
     k = BOOTSTRAP_LIGHTS
@@ -150,12 +168,13 @@ def bootstrap_verdict(fractions: ReachFractions, threshold: float = DEFAULT_THRE
     if passed:
         reason = (
             f"{count} of {n} random genomes ({fraction:.3%}) reach >= {k} lights "
-            f"(allowed <= {threshold:.3%}); {context}"
+            f"(allowed {allowed_text(threshold)}); {context}"
         )
     else:
         reason = (
-            f"random genomes reach {k} lights too often ({count} of {n}, {fraction:.3%} > "
-            f"{threshold:.3%}): the trail does not suffer from the bootstrap problem; {context}"
+            f"random genomes reach {k} lights too often ({count} of {n}, {fraction:.3%}; "
+            f"allowed {allowed_text(threshold)}): the trail does not suffer from the bootstrap "
+            f"problem; {context}"
         )
     data = {
         "genomes": n,
@@ -246,13 +265,26 @@ def hand_written(arena: Arena, task: str) -> HandWrittenResult:
     the lights it has stepped on (a button press a real rover feels) to switch hands; otherwise
     it is reactive. Returns the fastest plan (or the one reaching most lights)."""
     plans = list(itertools.product(HANDS, repeat=TRAIL_LENGTH))
+    results = run_plans(arena, task, plans)
+    best = int(np.lexsort((results.target_time, -results.lights_reached))[0])
+    return HandWrittenResult(
+        task, plans[best], _row(results, best), int((results.target_time < 1).sum()), len(plans)
+    )
+
+
+def run_plans(
+    arena: Arena, task: str, plans: Sequence[Sequence[str]], rover: RoverSpec | None = None
+) -> EpisodeResults:
+    """The wall follower under each plan of hands, one batch: plan p (K hands) follows the wall
+    on hand p[min(c, K - 1)] after stepping on c lights. Results with trajectories, (P,) rows."""
     policies = {hand: wall_follower(hand) for hand in HANDS}
-    episode = BatchEpisode(arena, task, len(plans))
-    hands = np.array(plans)
+    episode = BatchEpisode(arena, task, len(plans), rover)
+    hands = np.array([list(plan) for plan in plans])
+    depth = hands.shape[1]
     paths = [episode.pose.copy()]
     while not episode.all_done:
         inputs = episode.observe().inputs
-        current = hands[np.arange(len(plans)), np.minimum(episode.lights_reached, TRAIL_LENGTH - 1)]
+        current = hands[np.arange(len(plans)), np.minimum(episode.lights_reached, depth - 1)]
         outputs = np.zeros((len(plans), 2))
         for hand, policy in policies.items():
             mask = current == hand
@@ -261,17 +293,18 @@ def hand_written(arena: Arena, task: str) -> HandWrittenResult:
         paths.append(episode.pose.copy())
     while len(paths) < arena.max_steps + 1:
         paths.append(paths[-1])
-    results = episode.results(np.stack(paths, axis=1))
-    best = int(np.lexsort((results.target_time, -results.lights_reached))[0])
-    chosen = EpisodeResults(
+    return episode.results(np.stack(paths, axis=1))
+
+
+def _row(results: EpisodeResults, k: int) -> EpisodeResults:
+    """Row k of a batch's results, as a batch of one."""
+    trajectories = None if results.trajectories is None else results.trajectories[k : k + 1]
+    return EpisodeResults(
         **{
-            name: getattr(results, name)[best : best + 1]
+            name: getattr(results, name)[k : k + 1]
             for name in ("f1", "f2", "target_time", "lights_reached", "steps_survived", "crashed")
         },
-        trajectories=results.trajectories[best : best + 1],
-    )
-    return HandWrittenResult(
-        task, plans[best], chosen, int((results.target_time < 1).sum()), len(plans)
+        trajectories=trajectories,
     )
 
 
@@ -591,41 +624,381 @@ def coverage_verdict(
     return Verdict(task, "coverage", False, reason, data)
 
 
+# --------------------------------------------------------------------------- the source check
+
+_EPISODE_STATE = (
+    "pose",
+    "lights_on",
+    "next_light",
+    "steps",
+    "done",
+    "crashed",
+    "finished",
+    "lights_reached",
+    "f1_sum",
+    "f2_sum",
+    "finish_step",
+    "wheel_speeds",
+)
+"""BatchEpisode's per-rover state arrays (its docstring's list): what a fork copies."""
+
+
+def _episode_rows(episode: BatchEpisode, rows: np.ndarray) -> BatchEpisode:
+    """A new batch holding copies of `rows` (M,) of `episode`, at the same step."""
+    fork = BatchEpisode(episode.arena, episode.task, len(rows), episode.rover)
+    for name in _EPISODE_STATE:
+        setattr(fork, name, getattr(episode, name)[rows].copy())
+    fork.step = episode.step
+    return fork
+
+
+@dataclass(frozen=True)
+class SourceWallFollower:
+    """The wall follower on a source task under every plan of hands.
+
+    A plan gives the hand to follow after stepping on c lights, c = 0 .. L - 1 (2^L plans, the
+    source-task version of `hand_written`'s plans for a trail). `plan`: the best plan's hands up to
+    the count it reached (the rest never act); `results`: its episode (one row, with the path);
+    `behaviours`: how many distinct episodes the plans make (plans that differ only in hands they
+    never use drive alike); `one_hand`: lights stepped on with one hand throughout, by hand;
+    `outcomes`: every distinct episode as (the hands it used, lights stepped on, the step of its
+    last light), in the order they ended."""
+
+    task: str
+    plan: tuple[str, ...]
+    results: EpisodeResults
+    last_light_step: int
+    behaviours: int
+    plans: int
+    one_hand: dict[str, int]
+    outcomes: tuple[tuple[tuple[str, ...], int, int], ...] = field(default=(), repr=False)
+
+    @property
+    def lights(self) -> int:
+        return int(self.results.lights_reached[0])
+
+    def line(self) -> str:
+        hands = ", ".join(f"{hand} {count}" for hand, count in self.one_hand.items())
+        return (
+            f"{self.task:>6}  best plan {'-'.join(self.plan)}: {self.lights} lights by step "
+            f"{self.last_light_step}  (one hand throughout: {hands})"
+        )
+
+
+def hand_written_source(
+    arena: Arena, task: str = "source", rover: RoverSpec | None = None
+) -> SourceWallFollower:
+    """Run the wall follower with light seeking on a source task under all 2^L plans of hands
+    (switched by the count of lights stepped on, as `hand_written` does on a trail) and return
+    the plan stepping on the most lights (ties: the earliest last light, then the first plan in
+    the order right before left).
+
+    The plans are explored as a tree: two rovers start (right hand, left hand), and a rover that
+    steps on a light and goes on is replaced by two copies of itself, one per hand for what
+    follows. Since the rovers of a batch do not interact, this drives exactly the episodes of all
+    2^L plans run in one batch, each once however many plans share it (2^L episodes at most)."""
+    rover = load_rover() if rover is None else rover
+    source = arena.task(task)
+    if not source.is_source:
+        raise ValueError(f"{task!r} is a target task; the source check needs a source task")
+    light_count = source.light_count
+    policies = {hand: wall_follower(hand) for hand in HANDS}
+    episode = BatchEpisode(arena, source, len(HANDS), rover)
+    prefixes: list[tuple[str, ...]] = [(hand,) for hand in HANDS]
+    last_step = np.zeros(len(HANDS), dtype=np.intp)
+    ended: list[tuple[tuple[str, ...], int, int]] = []  # (hands, lights, last light's step)
+    while True:
+        rows = episode.active()
+        observation = episode.sense(rows)
+        current = np.array([prefixes[k][int(episode.lights_reached[k])] for k in rows])
+        inputs = observation.inputs
+        outputs = np.zeros((rows.size, 2))
+        for hand, policy in policies.items():
+            mask = current == hand
+            if mask.any():
+                outputs[mask] = policy(inputs[mask])
+        before = episode.lights_reached.copy()
+        episode.advance_rows(
+            rows, network_output_to_wheel_speed(outputs), observation.ir.max(axis=1)
+        )
+        last_step[episode.lights_reached > before] = episode.step
+        for k in np.flatnonzero(episode.done & (episode.steps == episode.step)).tolist():
+            ended.append((prefixes[k], int(episode.lights_reached[k]), int(last_step[k])))
+        if episode.all_done:
+            break
+        rows = episode.active()
+        grown = episode.lights_reached[rows] > before[rows]
+        if grown.any() or rows.size < episode.n:
+            keep: list[int] = []
+            new_prefixes: list[tuple[str, ...]] = []
+            for k, fork in zip(rows.tolist(), grown.tolist(), strict=True):
+                prefix = prefixes[k]
+                if not fork:
+                    keep.append(k)
+                    new_prefixes.append(prefix)
+                    continue
+                # the hands for every count from here to the new one (more than one only when
+                # a step lands on two lights at once: then the copies drive alike)
+                added = int(episode.lights_reached[k]) + 1 - len(prefix)
+                for hands in itertools.product(HANDS, repeat=added):
+                    keep.append(k)
+                    new_prefixes.append(prefix + hands)
+            index = np.asarray(keep, dtype=np.intp)
+            episode = _episode_rows(episode, index)
+            last_step = last_step[index]
+            prefixes = new_prefixes
+    rank = {hand: i for i, hand in enumerate(HANDS)}
+    hands, lights, step = min(ended, key=lambda e: (-e[1], e[2], [rank[h] for h in e[0]]))
+    full_plan = hands + (hands[-1],) * (light_count - len(hands))  # the rest never act
+    plans = [full_plan, *((hand,) * light_count for hand in HANDS)]
+    results = run_plans(arena, task, plans, rover)
+    if int(results.lights_reached[0]) != lights:  # the tree and the batch must agree
+        raise RuntimeError("the wall follower's best source plan drove differently in a batch")
+    one_hand = {hand: int(results.lights_reached[1 + i]) for i, hand in enumerate(HANDS)}
+    return SourceWallFollower(
+        task,
+        hands,
+        _row(results, 0),
+        step,
+        len(ended),
+        len(HANDS) ** light_count,
+        one_hand,
+        tuple(ended),
+    )
+
+
+def open_path_tsp(distances: np.ndarray) -> tuple[float, tuple[int, ...]]:
+    """The shortest open path that starts at point 0 and visits every other point once (ending
+    anywhere): Held-Karp over subsets, vectorised with numpy. distances (n + 1, n + 1), row 0 the
+    start; returns (length, the visiting order of points 1..n as indices 1..n). Exact; 2^n x n
+    states (n = 13: about 100,000)."""
+    d = np.asarray(distances, dtype=np.float64)
+    if d.ndim != 2 or d.shape[0] != d.shape[1] or d.shape[0] < 2:
+        raise ValueError(f"distances must be a square (n + 1, n + 1) matrix, n >= 1: {d.shape}")
+    n = d.shape[0] - 1
+    full = 1 << n
+    cost = np.full((full, n), np.inf)  # cost[S, j]: start -> every point of S, ending at j
+    parent = np.full((full, n), -1, dtype=np.intp)
+    for j in range(n):
+        cost[1 << j, j] = d[0, j + 1]
+    masks = np.arange(full)
+    sizes = np.zeros(full, dtype=np.intp)
+    for j in range(n):
+        sizes += (masks >> j) & 1
+    legs = d[1:, 1:]
+    for size in range(2, n + 1):
+        layer = masks[sizes == size]
+        for j in range(n):
+            subsets = layer[(layer >> j) & 1 == 1]
+            before = cost[subsets ^ (1 << j)] + legs[:, j]  # (M, n): ... ending at i, then j
+            best = np.argmin(before, axis=1)
+            cost[subsets, j] = before[np.arange(subsets.size), best]
+            parent[subsets, j] = best
+    last = int(np.argmin(cost[full - 1]))
+    length = float(cost[full - 1, last])
+    order = []
+    subset = full - 1
+    while last >= 0:
+        order.append(last + 1)
+        previous = int(parent[subset, last])
+        subset ^= 1 << last
+        last = previous if subset else -1
+    return length, tuple(order[::-1])
+
+
+@dataclass(frozen=True)
+class SourceRoute:
+    """The shortest route of the body from the start through every light of a source task, in
+    any order, on a FreeSpace grid (a light is stepped on at a position within the body radius
+    of it, as in the engine).
+
+    unreachable: indices (0-based) of lights the body cannot reach at all; the rest only when
+    every light is reachable. order: light indices (0-based) in visiting order; length: the
+    route driven in that order, m (nodes: its grid nodes, leg_lengths: per light); lower_bound:
+    no route through all the lights is shorter, m (the exact open-path optimum over the lights'
+    free distances to each other, each light's nearest points taken)."""
+
+    task: str
+    unreachable: tuple[int, ...]
+    order: tuple[int, ...] = ()
+    length: float = math.inf
+    lower_bound: float = math.inf
+    nodes: tuple[int, ...] = ()
+    leg_lengths: tuple[float, ...] = ()
+
+
+def source_route(space: FreeSpace, arena: Arena, task: str = "source") -> SourceRoute:
+    """The shortest route from the start through all lights of a source task.
+
+    First the exact open-path optimum (`open_path_tsp`) over the free distances between the
+    lights (from the nearest grid position within the body radius of one light to the nearest of
+    another's: a lower bound, since a real route enters and leaves a light at one position); then
+    the route in that order driven exactly (Dijkstra leg by leg from every position the previous
+    leg can end at), an upper bound. Both are distances along the grid."""
+    source = arena.task(task)
+    if not source.is_source:
+        raise ValueError(f"{task!r} is a target task; the source route needs a source task")
+    lights = source.lights
+    from_start, _ = space.distances([space.start_node])
+    discs = [space.nodes_within(light, space.radius) for light in lights]
+    unreachable = tuple(
+        i for i, d in enumerate(discs) if d.size == 0 or not np.isfinite(from_start[d]).any()
+    )
+    if unreachable:
+        return SourceRoute(task, unreachable)
+    n = len(lights)
+    distances = np.zeros((n + 1, n + 1))
+    for i, disc in enumerate(discs):
+        distances[0, i + 1] = distances[i + 1, 0] = from_start[disc].min()
+        field, _ = space.distances(disc.tolist())
+        for j, other in enumerate(discs):
+            distances[i + 1, j + 1] = 0.0 if i == j else field[other].min()
+    lower, order = open_path_tsp(distances)
+    order = tuple(k - 1 for k in order)
+    # drive the route in that order: each leg a Dijkstra from every position the last one can
+    # end at (at its distance so far), ending at the nearest position within reach of the light
+    ends, reached = np.array([space.start_node]), np.zeros(1)
+    legs_search: list[tuple[np.ndarray, np.ndarray]] = []
+    for k in order:
+        dist, pred = space.distances(ends.tolist(), reached.tolist())
+        legs_search.append((dist, pred))
+        ends, reached = discs[k], dist[discs[k]]
+    node = int(ends[np.argmin(reached)])
+    length = float(reached.min())
+    pieces: list[list[int]] = []
+    legs: list[float] = []
+    for dist, pred in reversed(legs_search):  # walk back through each leg's predecessors
+        piece = space.path(pred, node)
+        pieces.append(piece)
+        legs.append(float(dist[node] - dist[piece[0]]))
+        node = piece[0]
+    nodes = [space.start_node]
+    for piece in reversed(pieces):
+        nodes += piece[1:]
+    return SourceRoute(task, (), order, length, lower, tuple(nodes), tuple(legs[::-1]))
+
+
+def source_verdict(
+    arena: Arena,
+    route: SourceRoute,
+    hand: SourceWallFollower,
+    rover: RoverSpec,
+    route_share: float = DEFAULT_SOURCE_ROUTE_SHARE,
+    min_lights: int = DEFAULT_SOURCE_MIN_LIGHTS,
+) -> Verdict:
+    """The source check: (a) the shortest route through all the source task's lights is at most
+    `route_share` of the episode's reach (`episode_reach`), (b) the hand-written wall follower
+    (best plan) steps on at least `min_lights` of them (all of them when the task has fewer)."""
+    task = route.task
+    lights = arena.task(task).lights
+    reach = episode_reach(arena, rover)
+    needed = min(min_lights, len(lights))
+    data: dict = {
+        "lights": len(lights),
+        "unreachable_lights": [i + 1 for i in route.unreachable],
+        "route_length_m": None if route.unreachable else round(route.length, 4),
+        "route_lower_bound_m": None if route.unreachable else round(route.lower_bound, 4),
+        "route_order": [i + 1 for i in route.order],
+        "episode_reach_m": round(reach, 4),
+        "route_share": None if route.unreachable else round(route.length / reach, 4),
+        "max_route_share": route_share,
+        "controller_lights": hand.lights,
+        "controller_plan": list(hand.plan),
+        "controller_last_light_step": hand.last_light_step,
+        "controller_one_hand": dict(hand.one_hand),
+        "min_controller_lights": needed,
+        "plans": hand.plans,
+        "plan_behaviours": hand.behaviours,
+    }
+    controller = (
+        f"the hand-written wall follower steps on {hand.lights} of {len(lights)} "
+        f"(best plan {'-'.join(hand.plan)}, last light at step {hand.last_light_step} of "
+        f"{arena.max_steps}; one hand throughout: "
+        f"{', '.join(f'{h} {n}' for h, n in hand.one_hand.items())}; needed {needed})"
+    )
+    if route.unreachable:
+        walled = ", ".join(f"light {i + 1} at {_xy(lights[i])}" for i in route.unreachable)
+        reason = (
+            f"{walled} cannot be reached at all: no free path for the body from the start; "
+            f"{controller}"
+        )
+        return Verdict(task, "source", False, reason, data)
+    share = route.length / reach
+    order = " ".join(str(i + 1) for i in route.order)
+    route_text = (
+        f"the shortest route through all {len(lights)} lights is {route.length:.2f} m "
+        f"({share:.0%} of the {reach:.1f} m an episode covers at full speed; allowed "
+        f"{route_share:.0%}; no route is shorter than {route.lower_bound:.2f} m), lights in "
+        f"the order {order}"
+    )
+    problems = []
+    if share > route_share * (1 + 1e-12):
+        problems.append("the route is too long for the episode")
+    if hand.lights < needed:
+        problems.append("the wall follower steps on too few lights")
+    if problems:
+        reason = f"{'; '.join(problems)}: {route_text}; {controller}"
+        return Verdict(task, "source", False, reason, data)
+    return Verdict(task, "source", True, f"{route_text}; {controller}", data)
+
+
 # --------------------------------------------------------------------------- the whole family
 
 
 @dataclass(frozen=True)
 class FamilyReport:
-    """The verdicts of every checked trail and the settings they were made with."""
+    """The verdicts of every checked trail (`verdicts`: task -> check -> Verdict), the source
+    check of every checked source task (`sources`: task -> Verdict), and the settings they were
+    made with. The family passes when every one of them passes."""
 
     arena: Arena
     verdicts: dict[str, dict[str, Verdict]]
     settings: dict
     seconds: float
+    sources: dict[str, Verdict] = field(default_factory=dict)
 
     @property
     def passed(self) -> bool:
-        return all(v.passed for checks in self.verdicts.values() for v in checks.values())
+        trails = all(v.passed for checks in self.verdicts.values() for v in checks.values())
+        return trails and all(v.passed for v in self.sources.values())
 
     def failures(self) -> dict[str, list[str]]:
-        return {
+        """Task -> the names of its failed checks (trails and source tasks alike)."""
+        failed = {
             task: [name for name, v in checks.items() if not v.passed]
             for task, checks in self.verdicts.items()
             if not all(v.passed for v in checks.values())
         }
+        failed |= {task: [v.check] for task, v in self.sources.items() if not v.passed}
+        return failed
 
     def lines(self) -> list[str]:
-        out = []
+        out = [v.line() for v in self.sources.values()]
         for checks in self.verdicts.values():
             out += [v.line() for v in checks.values()]
         return out
 
     def summary(self) -> str:
         n = len(self.verdicts)
+        sources = len(self.sources)
+        checked = f"all {n} trails pass all {len(CHECKS)} checks"
+        if sources:
+            checked += (
+                ", the source task passes the source check"
+                if sources == 1
+                else f", all {sources} source tasks pass the source check"
+            )
         if self.passed:
-            return f"PASS: all {n} trails pass all {len(CHECKS)} checks ({self.seconds:.1f} s)"
-        failed = "; ".join(f"{t} ({', '.join(c)})" for t, c in self.failures().items())
-        return f"FAIL: {len(self.failures())} of {n} trails fail: {failed} ({self.seconds:.1f} s)"
+            return f"PASS: {checked} ({self.seconds:.1f} s)"
+        trails = {t: c for t, c in self.failures().items() if t in self.verdicts}
+        parts = []
+        if trails:
+            failed = "; ".join(f"{t} ({', '.join(c)})" for t, c in trails.items())
+            parts.append(f"{len(trails)} of {n} trails fail: {failed}")
+        bad = [t for t, v in self.sources.items() if not v.passed]
+        if bad:
+            parts.append(f"source check fails: {', '.join(bad)}")
+        return f"FAIL: {'; '.join(parts)} ({self.seconds:.1f} s)"
 
     def to_json(self) -> dict:
         return {
@@ -635,6 +1008,7 @@ class FamilyReport:
             "passed": self.passed,
             "settings": self.settings,
             "seconds": round(self.seconds, 3),
+            "sources": {task: v.to_json() for task, v in self.sources.items()},
             "tasks": {
                 task: {
                     "passed": all(v.passed for v in checks.values()),
@@ -643,6 +1017,24 @@ class FamilyReport:
                 for task, checks in self.verdicts.items()
             },
         }
+
+
+def check_source(
+    arena: Arena,
+    task: str = "source",
+    space: FreeSpace | None = None,
+    rover: RoverSpec | None = None,
+    route_share: float = DEFAULT_SOURCE_ROUTE_SHARE,
+    min_lights: int = DEFAULT_SOURCE_MIN_LIGHTS,
+    grid_step: float = DEFAULT_GRID_STEP,
+) -> Verdict:
+    """The source check of one source task (`source_route`, `hand_written_source`,
+    `source_verdict`); `space` (default: a new FreeSpace of the arena) is reused if given."""
+    rover = load_rover() if rover is None else rover
+    space = FreeSpace(arena, rover.radius, grid_step) if space is None else space
+    route = source_route(space, arena, task)
+    hand = hand_written_source(arena, task, rover)
+    return source_verdict(arena, route, hand, rover, route_share, min_lights)
 
 
 def check_family(
@@ -655,18 +1047,32 @@ def check_family(
     grid_step: float = DEFAULT_GRID_STEP,
     engine: str = "auto",
     rover: RoverSpec | None = None,
+    source_tasks: Sequence[str] | None = None,
+    source_route_share: float = DEFAULT_SOURCE_ROUTE_SHARE,
+    source_min_lights: int = DEFAULT_SOURCE_MIN_LIGHTS,
 ) -> FamilyReport:
-    """Run the three checks on the target tasks `tasks` (default: all of the arena's)."""
+    """Run the three checks on the target tasks `tasks` (default: all of the arena's) and the
+    source check on the source tasks `source_tasks` (default: all of the arena's; () for none)."""
     begin = time.perf_counter()
     rover = load_rover() if rover is None else rover
     tasks = list(arena.target_task_names if tasks is None else tasks)
     for task in tasks:
         if arena.task(task).is_source:  # UnknownTaskError for unknown names
             raise ValueError(f"{task!r} is a source task; only target trails are checked")
+    source_tasks = list(arena.source_task_names if source_tasks is None else source_tasks)
+    for task in source_tasks:
+        if not arena.task(task).is_source:
+            raise ValueError(f"{task!r} is a target task; the source check is for source tasks")
     evaluate, engine_name = pick_engine(engine)
     space = FreeSpace(arena, rover.radius, grid_step)
     sources = [arena.task(name).lights for name in arena.source_task_names]
     source_distance = space.distance_to_points(np.concatenate(sources)) if sources else None
+    source_verdicts = {
+        task: check_source(
+            arena, task, space, rover, source_route_share, source_min_lights, grid_step
+        )
+        for task in source_tasks
+    }
     verdicts: dict[str, dict[str, Verdict]] = {}
     for task in tasks:
         fractions = random_reach_fractions(arena, task, genomes, task_rng(seed, task), evaluate)
@@ -688,8 +1094,11 @@ def check_family(
         "grid_step_m": grid_step,
         "engine": engine_name,
         "tasks": tasks,
+        "source_tasks": source_tasks,
+        "source_route_share": source_route_share,
+        "source_min_lights": source_min_lights,
     }
-    return FamilyReport(arena, verdicts, settings, time.perf_counter() - begin)
+    return FamilyReport(arena, verdicts, settings, time.perf_counter() - begin, source_verdicts)
 
 
 def positive_int(text: str) -> int:
@@ -766,7 +1175,7 @@ def build_parser() -> argparse.ArgumentParser:
         type=_fraction,
         default=DEFAULT_THRESHOLD,
         help=f"check 1: largest fraction of random genomes allowed to reach "
-        f"{BOOTSTRAP_LIGHTS} lights (default 1/2000 = {DEFAULT_THRESHOLD})",
+        f"{BOOTSTRAP_LIGHTS} lights (default {DEFAULT_THRESHOLD:g}: none)",
     )
     parser.add_argument(
         "--coverage-radius",
@@ -784,6 +1193,30 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"grid step (m) of the free-space flood fill (default {DEFAULT_GRID_STEP})",
     )
     parser.add_argument(
+        "--source-tasks",
+        nargs="*",
+        default=None,
+        metavar="TASK",
+        help="source tasks to give the source check (default: every source task of the arena; "
+        "the option with no names: none)",
+    )
+    parser.add_argument(
+        "--source-route-share",
+        type=_fraction,
+        default=DEFAULT_SOURCE_ROUTE_SHARE,
+        metavar="F",
+        help=f"source check (a): largest share of an episode's reach the shortest route through "
+        f"all source lights may take (default {DEFAULT_SOURCE_ROUTE_SHARE})",
+    )
+    parser.add_argument(
+        "--source-min-lights",
+        type=positive_int,
+        default=DEFAULT_SOURCE_MIN_LIGHTS,
+        metavar="N",
+        help=f"source check (b): source lights the hand-written wall follower must step on "
+        f"(default {DEFAULT_SOURCE_MIN_LIGHTS}; all of them when a task has fewer)",
+    )
+    parser.add_argument(
         "--engine",
         choices=("auto", "fast", "numpy"),
         default="auto",
@@ -793,7 +1226,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Command line: the three checks on every target trail; exit 0 if all pass, else 1."""
+    """Command line: the three checks on every target trail and the source check; exit 0 if all
+    pass, else 1."""
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
@@ -811,6 +1245,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             coverage_radius=args.coverage_radius,
             grid_step=args.grid,
             engine=args.engine,
+            source_tasks=args.source_tasks,
+            source_route_share=args.source_route_share,
+            source_min_lights=args.source_min_lights,
         )
     except (KeyError, ValueError, RuntimeError) as error:
         print(f"acceptance: {error}", file=sys.stderr)
@@ -819,10 +1256,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(
         f"arena {arena.name} ({arena.source_file}, sha256 {arena.sha256})\n"
         f"(1) bootstrap: {s['genomes']} random genomes per trail (seed {s['seed']}, "
-        f"{s['engine']} engine), >= {BOOTSTRAP_LIGHTS} lights at most {s['threshold']:.3%}; "
+        f"{s['engine']} engine), >= {BOOTSTRAP_LIGHTS} lights allowed "
+        f"{allowed_text(s['threshold'])}; "
         f"(2) feasibility: lights reachable ({s['grid_step_m'] * 100:g} cm flood fill), "
         f"the wall follower finishes; (3) coverage: route within "
-        f"{s['coverage_radius_m'] * 100:g} cm of a source light"
+        f"{s['coverage_radius_m'] * 100:g} cm of a source light; source check: the shortest "
+        f"route through all source lights at most {s['source_route_share']:.0%} of an "
+        f"episode's reach, the wall follower steps on at least {s['source_min_lights']}"
     )
     for line in report.lines():
         print(line)

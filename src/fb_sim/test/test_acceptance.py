@@ -1,5 +1,7 @@
 """The acceptance command: verdicts with reasons, on a deliberately easy trail, a deliberately
-impossible one, a source task that leaves a room uncovered, and the shipped family."""
+impossible one, a source task that leaves a room uncovered, and the shipped family. (The source
+check has its own tests: test_source_check.py.) The tests that edit a maze edit fb-family-1, whose
+cells their comments name."""
 
 import json
 import math
@@ -39,8 +41,12 @@ def write(tmp_path, data, name="arena.yaml"):
     return str(path)
 
 
-def shipped_data():
-    return yaml.safe_load(default_arena_path().read_text())
+FAMILY_1 = default_arena_path().with_name("fb-family-1.yaml")
+
+
+def family_1_data():
+    """fb-family-1 (the first shipped maze) as plain data, to edit."""
+    return yaml.safe_load(FAMILY_1.read_text())
 
 
 def run(capsys, *args):
@@ -50,7 +56,7 @@ def run(capsys, *args):
     lines = {}
     for line in out.splitlines():
         words = line.split()
-        if len(words) >= 3 and words[1] in ("bootstrap", "feasibility", "coverage"):
+        if len(words) >= 3 and words[1] in ("bootstrap", "feasibility", "coverage", "source"):
             lines[(words[0], words[1])] = line
     return code, lines, out
 
@@ -85,14 +91,15 @@ def test_an_easy_trail_fails_the_bootstrap_check(tmp_path, capsys):
     assert " FAIL " in line
     assert "random genomes reach 3 lights too often" in line
     assert "the trail does not suffer from the bootstrap problem" in line
-    # the failure is for that reason only: the trail is feasible and covered
+    # the failure is for that reason only: the trail is feasible and covered, the source passes
     assert " PASS " in lines[("E", "feasibility")]
     assert " PASS " in lines[("E", "coverage")]
+    assert " PASS " in lines[("source", "source")]
     result = json.loads(out_json.read_text())
     assert result["passed"] is False
     bootstrap = result["tasks"]["E"]["bootstrap"]
     assert bootstrap["passed"] is False
-    assert bootstrap["fraction"] > 10 * DEFAULT_THRESHOLD  # often, not by a hair
+    assert bootstrap["fraction"] > 10 / 2000  # often, not by a hair: 10 x the old 1 in 2,000
     assert bootstrap["at_least_counts"][2] == round(bootstrap["fraction"] * 2000)
 
 
@@ -100,9 +107,10 @@ def test_an_easy_trail_fails_the_bootstrap_check(tmp_path, capsys):
 
 
 def test_a_walled_in_light_fails_the_feasibility_check(tmp_path, capsys):
-    """The shipped maze with the top-left narrow room's lower cell closed off by one wall:
-    T1's last light (cell c0 r4) sits in a closed 15 x 15 cm box, 7.5 cm from every wall."""
-    data = shipped_data()
+    """fb-family-1 with the top-left narrow room's lower cell closed off by one wall: T1's
+    last light (cell c0 r4) sits in a closed 15 x 15 cm box, 7.5 cm from every wall. (That
+    family fails the source check whatever its trails do, so the check is left out here.)"""
+    data = family_1_data()
     data["walls"].append([0.0, 0.75, 0.15, 0.75])
     out_json = tmp_path / "walled.json"
     code, lines, _ = run(
@@ -116,8 +124,10 @@ def test_a_walled_in_light_fails_the_feasibility_check(tmp_path, capsys):
         500,
         "--json",
         out_json,
+        "--source-tasks",  # none: only the trails decide the exit status
     )
     assert code == 1
+    assert ("source", "source") not in lines
     line = lines[("T1", "feasibility")]
     assert " FAIL " in line
     assert "light 4 at (0.075, 0.675) cannot be reached at all" in line
@@ -205,16 +215,17 @@ def test_every_pose_of_the_hand_written_controller_is_in_the_start_s_free_space(
 # --------------------------------------------------------------------------- (3) coverage
 
 
-def test_a_room_without_source_lights_fails_the_coverage_check(tmp_path, shipped_arena, rover):
-    """Take the source lights out of the large room L (and its neighbours in the top-left room
-    and the bottom corridor's west end): T2, which ends in L, is no longer covered."""
-    data = shipped_data()
+def test_a_room_without_source_lights_fails_the_coverage_check(tmp_path, rover):
+    """Take the source lights out of fb-family-1's large room L (and its neighbours in the
+    top-left room and the bottom corridor's west end): T2, which ends in L, is no longer
+    covered."""
+    data = family_1_data()
     removed = {(0.075, 0.375), (0.225, 0.225), (0.075, 0.675), (0.075, 0.075)}
     data["tasks"]["source"]["lights"] = [
         light for light in data["tasks"]["source"]["lights"] if tuple(light) not in removed
     ]
     arena = load_arena(write(tmp_path, data))
-    report = check_family(arena, tasks=["T2", "T5"], genomes=50)
+    report = check_family(arena, tasks=["T2", "T5"], genomes=50, source_tasks=())
     t2 = report.verdicts["T2"]["coverage"]
     assert not t2.passed
     assert "source task does not cover that corridor or room" in t2.reason
@@ -233,8 +244,16 @@ def test_a_room_without_source_lights_fails_the_coverage_check(tmp_path, shipped
 
 
 def test_the_bootstrap_threshold_allows_at_most_the_stated_fraction():
+    # the default: none of the random genomes may reach 3 lights
+    assert DEFAULT_THRESHOLD == 0.0
+    assert bootstrap_passes(0, 10_000, DEFAULT_THRESHOLD)
+    assert not bootstrap_passes(1, 10_000, DEFAULT_THRESHOLD)
+    none = bootstrap_verdict(ReachFractions("T", 2000, (0.5, 0.25, 0, 0), 0.0, (1000, 500, 0, 0)))
+    assert none.passed and "(allowed none)" in none.reason
+    one = bootstrap_verdict(ReachFractions("T", 2000, (0.5, 0.25, 5e-4, 0), 0.0, (1000, 500, 1, 0)))
+    assert not one.passed and "too often (1 of 2000, 0.050%; allowed none)" in one.reason
+    # another threshold (the one before fb-family-2, 1 in 2,000): equality passes
     t = 1 / 2000
-    assert DEFAULT_THRESHOLD == t
     assert bootstrap_passes(0, 2000, t)
     assert bootstrap_passes(1, 2000, t)  # exactly the threshold passes
     assert not bootstrap_passes(2, 2000, t)
@@ -244,11 +263,11 @@ def test_the_bootstrap_threshold_allows_at_most_the_stated_fraction():
     assert bootstrap_passes(0, 10, 0.0) and not bootstrap_passes(1, 10**6, 0.0)
     # the verdict counts genomes reaching >= 3 lights (those finishing included), not >= 2
     many_reach_two = ReachFractions("T", 2000, (0.5, 0.25, 0.0005, 0.0005), 0.0, (1000, 500, 1, 1))
-    assert bootstrap_verdict(many_reach_two).passed
+    assert bootstrap_verdict(many_reach_two, t).passed
     two_reach_three = ReachFractions("T", 2000, (0.5, 0.25, 0.001, 0.0), 0.0, (1000, 500, 2, 0))
-    verdict = bootstrap_verdict(two_reach_three)
+    verdict = bootstrap_verdict(two_reach_three, t)
     assert not verdict.passed
-    assert "too often (2 of 2000, 0.100% > 0.050%)" in verdict.reason
+    assert "too often (2 of 2000, 0.100%; allowed <= 0.050%)" in verdict.reason
 
 
 # --------------------------------------------------------------------------- (c) the family
@@ -259,21 +278,28 @@ def test_the_shipped_family_passes_every_check(tmp_path, capsys, shipped_arena):
     code, lines, out = run(capsys, "--genomes", 2000, "--json", out_json)
     print(out)
     assert code == 0, out
-    assert len(lines) == 6 * 3
+    assert len(lines) == 6 * 3 + 1  # three checks per trail, the source check
     assert all(" PASS " in line for line in lines.values())
-    assert out.splitlines()[-1].startswith("PASS: all 6 trails pass all 3 checks")
+    assert out.splitlines()[-1].startswith(
+        "PASS: all 6 trails pass all 3 checks, the source task passes the source check"
+    )
     result = json.loads(out_json.read_text())
     assert result["passed"] is True
-    assert result["arena"] == "fb-family-1"
+    assert result["arena"] == "fb-family-2"
     assert result["arena_sha256"] == shipped_arena.sha256
     assert len(result["arena_sha256"]) == 64
     assert result["settings"]["genomes"] == 2000
     for task in ("T1", "T2", "T3", "T4", "T5", "T6"):
         checks = result["tasks"][task]
-        assert checks["bootstrap"]["at_least_counts"][2] <= 1  # <= 1 in 2,000
+        assert checks["bootstrap"]["at_least_counts"][2] == 0  # none of 2,000
         assert checks["feasibility"]["controller_lights"] == 4
         assert checks["feasibility"]["route_length_m"] < checks["feasibility"]["episode_reach_m"]
         assert checks["coverage"]["max_distance_m"] <= checks["coverage"]["radius_m"]
+    source = result["sources"]["source"]
+    assert source["passed"] is True
+    assert source["route_share"] <= source["max_route_share"] == 0.6
+    assert source["controller_lights"] >= source["min_controller_lights"] == 11
+    assert result["settings"]["source_tasks"] == ["source"]
 
 
 # --------------------------------------------------------------------------- the command line
@@ -284,7 +310,17 @@ def test_help_lists_the_options(capsys):
         main(["--help"])
     assert exit_info.value.code == 0
     out = capsys.readouterr().out
-    for option in ("--genomes", "--seed", "--arena", "--tasks", "--json", "--threshold"):
+    for option in (
+        "--genomes",
+        "--seed",
+        "--arena",
+        "--tasks",
+        "--json",
+        "--threshold",
+        "--source-tasks",
+        "--source-route-share",
+        "--source-min-lights",
+    ):
         assert option in out
 
 
@@ -309,4 +345,4 @@ def test_random_genomes_depend_on_seed_and_task_only(shipped_arena):
     assert not np.array_equal(a, task_rng(2, "T1").random(3))
     evaluate, name = pick_engine("numpy")
     assert evaluate is evaluate_genomes and name == "numpy"
-    assert math.isclose(DEFAULT_THRESHOLD * 10_000, 5)
+    assert DEFAULT_THRESHOLD * 10_000 == 0

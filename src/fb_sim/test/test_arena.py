@@ -9,7 +9,7 @@ import yaml
 from sim_fixtures import arena_data
 
 from fb_controller.config import ConfigError
-from fb_sim.arena import TRAIL_LENGTH, UnknownTaskError, load_arena
+from fb_sim.arena import TRAIL_LENGTH, UnknownTaskError, default_arena_path, load_arena
 from fb_sim.geometry import point_segment_distances
 
 
@@ -155,33 +155,91 @@ def test_not_yaml_or_missing(tmp_path):
         load_arena(tmp_path / "nothing.yaml")
 
 
-def test_trails_end_where_the_paper_says(shipped_arena):
-    """T1 ends in the top-left narrow room, T2 in the large room below it, T5 inside the
-    right-top narrow room (x, y of the last light, by the cell grid of arena.yaml)."""
-    last = {name: shipped_arena.task(name).lights[-1] for name in shipped_arena.target_task_names}
-    assert last["T1"][0] < 0.15 and 0.6 < last["T1"][1] < 0.9  # room A: x < 15 cm, top rows
-    assert last["T2"][0] < 0.3 and 0.15 < last["T2"][1] < 0.6  # room L: below A
-    assert last["T5"][0] > 1.05 and 0.6 < last["T5"][1] < 0.9  # room B: x > 105 cm, top rows
+ROOMS = {
+    # family: room -> its cells (column, row) on the 15 cm grid drawn in the file's header
+    "fb-family-1": {
+        "A": [(0, 4), (0, 5)],
+        "L": [(0, 1), (0, 2), (0, 3), (1, 1), (1, 2), (1, 3)],
+        "B": [(7, 4), (7, 5)],
+    },
+    "fb-family-2": {
+        "A": [(0, 3), (0, 4)],
+        "L": [(0, 1), (0, 2), (1, 1), (1, 2)],
+        "B": [(5, 3), (5, 4)],
+    },
+}
+FAMILY_FILES = {"fb-family-1": "fb-family-1.yaml", "fb-family-2": "arena.yaml"}
 
 
-def test_consecutive_trail_lights_are_mostly_out_of_sight(shipped_arena):
+def cell_of(point):
+    return (round((point[0] - 0.075) / 0.15), round((point[1] - 0.075) / 0.15))
+
+
+@pytest.fixture(scope="module", params=sorted(FAMILY_FILES))
+def family(request):
+    """Each shipped family: the default arena.yaml (fb-family-2) and fb-family-1.yaml."""
+    arena = load_arena(default_arena_path().with_name(FAMILY_FILES[request.param]))
+    assert arena.name == request.param
+    return arena
+
+
+def test_the_default_arena_is_fb_family_2(shipped_arena):
+    assert shipped_arena.name == "fb-family-2"
+    assert shipped_arena.source_file == str(default_arena_path())
+
+
+def test_trails_end_where_the_paper_says(family):
+    """T1 ends in the top-left narrow room A, T2 in the large room L below it, T5 inside the
+    right-top narrow room B (the cells of each room by the grid drawn in the file's header);
+    A is above L, at the left wall, and B at the right wall, both in the top rows."""
+    rooms = ROOMS[family.name]
+    ends = {"T1": "A", "T2": "L", "T5": "B"}
+    for task, room in ends.items():
+        assert cell_of(family.task(task).lights[-1]) in rooms[room], task
+    xmin, ymin, xmax, ymax = family.bounds
+    top = round((ymax - ymin) / 0.15) - 1
+    columns = round((xmax - xmin) / 0.15)
+    assert {c for c, _ in rooms["A"]} == {0} and max(r for _, r in rooms["A"]) == top
+    assert min(r for _, r in rooms["A"]) == max(r for _, r in rooms["L"]) + 1
+    assert {c for c, _ in rooms["B"]} == {columns - 1} and max(r for _, r in rooms["B"]) == top
+    # the start: bottom-right corner cell, facing left (west)
+    assert cell_of(family.start[:2]) == (columns - 1, 0)
+    assert family.start[2] == pytest.approx(math.pi)
+
+
+def test_source_lights_cover_every_room_and_corridor(family):
+    """13 source lights; each narrow room and the large room has one, and no position the body
+    can reach is more than 30 cm along free space from one of them."""
+    from fb_controller.rover import load_rover
+    from fb_sim.acceptance import DEFAULT_COVERAGE_RADIUS, FreeSpace
+
+    lights = family.task("source").lights
+    assert lights.shape == (13, 2)
+    space = FreeSpace(family, load_rover().radius)
+    reachable = np.isfinite(space.distances([space.start_node])[0])
+    for room, cells in ROOMS[family.name].items():
+        assert any(cell_of(p) in cells for p in lights), room
+    # every position the body can reach is within the coverage check's radius (30 cm)
+    assert space.distance_to_points(lights)[reachable].max() <= DEFAULT_COVERAGE_RADIUS
+
+
+def test_consecutive_trail_lights_are_mostly_out_of_sight(family):
     """Walls hide a trail's next light from the one just reached: on every trail from light 1
-    to light 2, and in 16 of the family's 18 pairs (T2's last two lie in the open large room);
-    the first light is hidden from the start on 4 of 6 trails."""
+    to light 2; in fb-family-1 in 16 of the 18 pairs (T2's last two lie in the open large room),
+    in fb-family-2 in all 18. The first light is hidden from the start on 4 of 6 trails (the
+    others: down the bottom corridor)."""
     from fb_sim.geometry import line_of_sight
 
     visible_pairs = 0
     hidden_first = 0
-    for name in shipped_arena.target_task_names:
-        lights = shipped_arena.task(name).lights
-        visible = line_of_sight(lights[:-1], lights[1:], shipped_arena.walls)
+    for name in family.target_task_names:
+        lights = family.task(name).lights
+        visible = line_of_sight(lights[:-1], lights[1:], family.walls)
         assert not visible[0], name
         visible_pairs += int(visible.sum())
-        hidden_first += not line_of_sight(
-            np.array(shipped_arena.start[:2]), lights[0], shipped_arena.walls
-        )
-    assert visible_pairs <= 2
-    assert hidden_first >= 4
+        hidden_first += not line_of_sight(np.array(family.start[:2]), lights[0], family.walls)
+    assert visible_pairs == (2 if family.name == "fb-family-1" else 0)
+    assert hidden_first == 4
 
 
 def test_trails_are_short_enough(shipped_arena):

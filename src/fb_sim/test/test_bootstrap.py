@@ -15,8 +15,8 @@ def test_random_genomes_rarely_reach_three_lights(shipped_arena, task):
     print("\n" + fractions.line())
     at_least = fractions.at_least
     assert at_least[0] < 0.1  # a few random light-seekers reach the first light ...
-    assert at_least[2] <= 1 / 1000  # ... but essentially none reach the third
-    assert at_least[3] <= 1 / 2000  # ... or finish
+    assert fractions.counts[2] == 0  # ... but none reach the third (the acceptance test's rule)
+    assert fractions.counts[3] == 0  # ... or finish
 
 
 @pytest.mark.parametrize("task", TASKS)

@@ -27,7 +27,7 @@ from fb_sim.acceptance import (
     trail_route,
 )
 from fb_sim.acceptance import main as acceptance_main
-from fb_sim.arena import Task, load_arena, parse_arena
+from fb_sim.arena import Task, default_arena_path, load_arena, parse_arena
 from fb_sim.families import (
     GenerationError,
     GeneratorSettings,
@@ -57,6 +57,17 @@ def small():
 @pytest.fixture(scope="module")
 def space(shipped_arena, rover):
     return FreeSpace(shipped_arena, rover.radius, GeneratorSettings().grid_step)
+
+
+@pytest.fixture(scope="module")
+def family_1(rover):
+    """fb-family-1, the first shipped maze: the tests of its cells and trails use it."""
+    return load_arena(default_arena_path().with_name("fb-family-1.yaml"), rover)
+
+
+@pytest.fixture(scope="module")
+def space_1(family_1, rover):
+    return FreeSpace(family_1, rover.radius, GeneratorSettings().grid_step)
 
 
 @pytest.fixture(scope="module")
@@ -186,7 +197,7 @@ def test_the_written_file_is_an_arena_file_holding_the_family(
     path = write_family(tmp_path / "family.yaml", family_seed5)
     assert not [p for p in tmp_path.iterdir() if p.name != "family.yaml"]  # no temporary left
     loaded = load_arena(path, rover)
-    assert loaded.name == "fb-family-1-generated-seed5"
+    assert loaded.name == f"{shipped_arena.name}-generated-seed5"
     assert loaded.task_names == ("source", "G01", "G02", "G03")
     assert np.array_equal(loaded.walls, shipped_arena.walls)
     assert loaded.start == shipped_arena.start
@@ -241,18 +252,36 @@ def test_gives_up_after_max_attempts_with_the_counts(shipped_arena, rover, small
 # --------------------------------------------------------------------------- candidates, layout
 
 
-def test_light_candidates_are_the_reachable_cell_centres(shipped_arena, space):
+def test_light_candidates_are_the_reachable_cell_centres(family_1, space_1):
+    """On fb-family-1 (8 x 6 cells)."""
     s = GeneratorSettings()
-    candidates = light_candidates(shipped_arena, space, s)
+    candidates = light_candidates(family_1, space_1, s)
     assert candidates.shape == (31, 2)  # 48 cells, 17 of them solid
     cells = {(round((x - 0.075) / 0.15), round((y - 0.075) / 0.15)) for x, y in candidates}
     assert (3, 1) not in cells and (2, 4) not in cells  # solid blocks
-    assert point_segment_distances(candidates, shipped_arena.walls).min() >= s.min_wall_clearance
-    every_light = np.concatenate([t.lights for t in shipped_arena.tasks.values()])
+    assert point_segment_distances(candidates, family_1.walls).min() >= s.min_wall_clearance
+    every_light = np.concatenate([t.lights for t in family_1.tasks.values()])
     assert {tuple(p) for p in every_light.tolist()} <= {tuple(p) for p in candidates.tolist()}
     # no cell centre is 10 cm from every wall
-    wide = light_candidates(shipped_arena, space, dataclasses.replace(s, min_wall_clearance=0.1))
+    wide = light_candidates(family_1, space_1, dataclasses.replace(s, min_wall_clearance=0.1))
     assert wide.tolist() == []
+
+
+def test_light_candidates_of_the_shipped_maze_are_its_free_cells(shipped_arena, space):
+    """Every cell centre of the shipped maze that is not solid is a candidate, and every light
+    of its tasks is one."""
+    s = GeneratorSettings()
+    candidates = light_candidates(shipped_arena, space, s)
+    xmin, ymin, xmax, ymax = shipped_arena.bounds
+    columns, rows = round((xmax - xmin) / 0.15), round((ymax - ymin) / 0.15)
+    centres = np.array(
+        [[0.075 + 0.15 * c, 0.075 + 0.15 * r] for r in range(rows) for c in range(columns)]
+    )
+    free = np.isfinite(space.distances([space.start_node])[0])
+    open_cells = [p for p in centres if free[space.nodes_within(p, space.radius)].any()]
+    assert len(candidates) == len(open_cells) < len(centres)
+    every_light = np.concatenate([t.lights for t in shipped_arena.tasks.values()])
+    assert {tuple(p) for p in every_light.tolist()} <= {tuple(p) for p in candidates.tolist()}
 
 
 @pytest.mark.parametrize("seed", [1, 2])
@@ -284,29 +313,31 @@ def test_source_layouts_differ_between_some_seeds(shipped_arena, rover):
 # --------------------------------------------------------------------------- violations
 
 
-def test_a_shipped_trail_meets_the_constraints(shipped_arena, rover, space):
+def test_a_shipped_trail_meets_the_constraints(family_1, rover, space_1):
+    """fb-family-1's T1 meets them; its T4 only breaks the start's line of sight."""
     s = GeneratorSettings()
-    assert trail_violations(shipped_arena, space, shipped_arena.task("T1").lights, s, rover) == []
+    assert trail_violations(family_1, space_1, family_1.task("T1").lights, s, rover) == []
     # T4's first light is in sight of the start down the bottom corridor
-    t4 = shipped_arena.task("T4").lights
-    assert [v for v in trail_violations(shipped_arena, space, t4, s, rover)] == [
+    t4 = family_1.task("T4").lights
+    assert [v for v in trail_violations(family_1, space_1, t4, s, rover)] == [
         "light 1 at (0.525, 0.075) is in line of sight of the start (1.125, 0.075)"
     ]
     no_start_rule = dataclasses.replace(s, hidden_from_start=False)
-    assert trail_violations(shipped_arena, space, t4, no_start_rule, rover) == []
+    assert trail_violations(family_1, space_1, t4, no_start_rule, rover) == []
 
 
-def test_each_kind_of_violation_is_named(shipped_arena, rover, space):
+def test_each_kind_of_violation_is_named(family_1, rover, space_1):
+    """On fb-family-1's trails and cells."""
     s = GeneratorSettings()
-    t1 = shipped_arena.task("T1").lights.copy()
+    t1 = family_1.task("T1").lights.copy()
 
     def violations(lights, **changes):
         return trail_violations(
-            shipped_arena, space, np.asarray(lights), dataclasses.replace(s, **changes), rover
+            family_1, space_1, np.asarray(lights), dataclasses.replace(s, **changes), rover
         )
 
     # T2's last two lights are each in sight of the one before (middle corridor, large room)
-    t2 = violations(shipped_arena.task("T2").lights)
+    t2 = violations(family_1.task("T2").lights)
     assert len(t2) == 2
     assert t2[0].startswith("light 3 at (0.225, 0.525) is in line of sight of light 2 at (0.675")
     assert t2[1].startswith("light 4 at (0.075, 0.225) is in line of sight of light 3 at (0.225")
