@@ -36,7 +36,7 @@ def library_command(*args):
 def hand_set(arena):
     """12 random genomes, one of which reaches two T5 lights (found among random genomes)."""
     lower, upper = np.asarray(GENE_LOWER), np.asarray(GENE_UPPER)
-    X = lower + np.random.default_rng(2).random((4000, 55)) * (upper - lower)
+    X = lower + np.random.default_rng(2).random((8000, 55)) * (upper - lower)  # 1 in 6,813
     reached = evaluate_genomes_fast(arena, "T5", X).lights_reached
     X = np.vstack([X[reached == 2][:1], X[reached == 0][:11]])
     return AncestorSet(
@@ -73,8 +73,8 @@ def test_evolve_stored_its_ancestors_with_provenance(library):
     db, root = library
     done = library_command("list", str(db))
     assert done.returncode == 0, done.stderr
-    for name in ("fb-family-1/source/EMO/seed11", "fb-family-1/source/ESO/seed11",
-                 "fb-family-1/source/EMO/seed12", "fb-family-1/source/ESO/seed12", "hand/T5"):
+    for name in ("fb-family-2/source/EMO/seed11", "fb-family-2/source/ESO/seed11",
+                 "fb-family-2/source/EMO/seed12", "fb-family-2/source/ESO/seed12", "hand/T5"):
         assert name in done.stdout
     provenance = json.loads((root / "fill" / "provenance.json").read_text())
     with AncestorLibrary(db) as lib:
@@ -155,7 +155,7 @@ def test_library_errors_exit_2_before_any_node_starts(library, tmp_path):
     assert not (tmp_path / "d").exists()
     done = library_command("show", str(db), "nothing")
     assert done.returncode == 2 and done.stderr.startswith("library: error: ")
-    assert "no ancestor set named 'nothing'; known sets: fb-family-1/" in done.stderr
+    assert "no ancestor set named 'nothing'; known sets: fb-family-2/" in done.stderr
 
 
 def test_a_library_path_given_by_set_is_made_absolute(tmp_path, monkeypatch):

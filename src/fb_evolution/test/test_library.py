@@ -200,8 +200,8 @@ def source_run(tmp_path_factory, arena):
 
 def test_sets_from_run_have_the_runs_ancestors_and_provenance(source_run, arena, tmp_path):
     sets = sets_from_run(source_run)
-    assert [s.name for s in sets] == ["fb-family-1/source/EMO/seed5",
-                                      "fb-family-1/source/ESO/seed5"]
+    assert [s.name for s in sets] == ["fb-family-2/source/EMO/seed5",
+                                      "fb-family-2/source/ESO/seed5"]
     config = yaml.safe_load((source_run / "config.yaml").read_text())
     for s in sets:
         with np.load(source_run / "ancestors" / f"{s.ancestry}.npz") as data:
@@ -228,7 +228,7 @@ def test_sets_from_run_have_the_runs_ancestors_and_provenance(source_run, arena,
 @pytest.fixture(scope="module")
 def hand_genomes(arena):
     """Random genomes sorted by how many T5 lights they reach: (none, one light, two lights)."""
-    X = random_genomes(np.random.default_rng(2), 4000)
+    X = random_genomes(np.random.default_rng(2), 8000)  # fb-family-2: 1 reaches two in 6,813
     reached = evaluate_genomes_fast(arena, "T5", X).lights_reached
     assert reached.max() == 2  # a random genome never gets further on a target trail
     return X[reached == 0], X[reached == 1], X[reached == 2]
@@ -443,23 +443,23 @@ def test_the_report_of_an_auto_and_random_run(auto_run):
 def test_the_library_command(tmp_path, source_run, capsys):
     db = tmp_path / "cli.sqlite"
     assert main(["add", str(db), str(source_run)]) == 0
-    assert "added fb-family-1/source/EMO/seed5 (6 genomes, EMO)" in capsys.readouterr().out
+    assert "added fb-family-2/source/EMO/seed5 (6 genomes, EMO)" in capsys.readouterr().out
     assert main(["add", str(db), str(source_run), "--prefix", "again"]) == 0
     capsys.readouterr()
     assert main(["list", str(db)]) == 0
     out = capsys.readouterr().out
-    assert "fb-family-1/source/ESO/seed5" in out and "again/EMO/seed5" in out
+    assert "fb-family-2/source/ESO/seed5" in out and "again/EMO/seed5" in out
     assert main(["show", str(db), "again/ESO/seed5"]) == 0
     out = capsys.readouterr().out
     assert "commit:        feedbeef" in out and "f2_light_reaching: min" in out
     assert main(["probe", str(db), "--task", "T5"]) == 0
     out = capsys.readouterr().out
-    assert "choice: fb-family-1/source/" in out and ">=4" in out
+    assert "choice: fb-family-2/source/" in out and ">=4" in out
     assert main(["remove", str(db), "again/ESO/seed5"]) == 0
     capsys.readouterr()
     for argv, message in (
             (["add", str(db), str(source_run)], "already stored"),
-            (["show", str(db), "nope"], "known sets: fb-family-1/source/EMO/seed5"),
+            (["show", str(db), "nope"], "known sets: fb-family-2/source/EMO/seed5"),
             (["probe", str(db), "--task", "T9"], "unknown task 'T9'"),
             (["list", str(tmp_path / "none.sqlite")], "no such ancestor library"),
             (["add", str(db), str(tmp_path)], "not a run directory")):

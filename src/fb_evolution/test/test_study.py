@@ -36,7 +36,7 @@ from fb_evolution.study import (
     trail_outcome,
 )
 from fb_sim.acceptance import FreeSpace, trail_route
-from fb_sim.arena import load_arena
+from fb_sim.arena import default_arena_path, load_arena
 
 
 def outcome(trail, start, success, p, best, first=10.0):
@@ -184,7 +184,8 @@ def test_covered_share_and_path_overlaps_by_hand():
 
 @pytest.fixture(scope="module")
 def shipped():
-    arena = load_arena()
+    """fb-family-1 (the cells and the route below are its own), shipped beside the default."""
+    arena = load_arena(default_arena_path().with_name("fb-family-1.yaml"))
     return arena, FreeSpace(arena, load_rover().radius)
 
 
