@@ -2,7 +2,9 @@
 
 `python -m fb_sim.draw OUTPUT.png [ARENA.yaml]` draws one panel per task (the source task, then
 T1..T6), like the paper's figures 2 and 3: walls, the start pose, the lights (numbered in trail
-order for target tasks).
+order for target tasks), and on each source panel the shortest route of the body through all its
+lights (fb_sim.acceptance.source_route, dotted, lights numbered in its order; `--no-route` leaves
+it out).
 """
 
 from __future__ import annotations
@@ -22,12 +24,14 @@ import numpy as np
 from matplotlib.patches import Circle, FancyArrow
 
 from fb_controller.rover import RoverSpec, load_rover
+from fb_sim.acceptance import FreeSpace, episode_reach, source_route
 from fb_sim.arena import Arena, Task, load_arena
 
 WALL_COLOUR = "#222222"
 LIGHT_COLOUR = "#f2b705"
 START_COLOUR = "#1f77b4"
 PATH_COLOURS = ("#d62728", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf")
+ROUTE_COLOUR = "#1f77b4"
 
 
 def draw_arena(
@@ -99,10 +103,36 @@ def draw_paths(
         ax.legend(fontsize=7, loc="upper right")
 
 
+def draw_source_route(
+    ax: Any, arena: Arena, task: Task | str = "source", rover: RoverSpec | None = None
+) -> float:
+    """Overlay the shortest route of the body through all lights of a source task (dotted) on an
+    Axes drawn by draw_arena, each light numbered in the route's order; returns its length, m
+    (inf, nothing drawn, when a light cannot be reached)."""
+    rover = load_rover() if rover is None else rover
+    name = task if isinstance(task, str) else task.name
+    space = FreeSpace(arena, rover.radius)
+    route = source_route(space, arena, name)
+    if route.unreachable:
+        return math.inf
+    points = space.points[list(route.nodes)]  # (K, 2)
+    ax.plot(points[:, 0], points[:, 1], ":", color=ROUTE_COLOUR, linewidth=1.4)
+    lights = arena.task(name).lights
+    for rank, k in enumerate(route.order, start=1):
+        ax.text(*lights[k], str(rank), ha="center", va="center", fontsize=7, color="#333333")
+    return route.length
+
+
 def draw_family(
-    arena: Arena, output: str | Path, rover: RoverSpec | None = None, columns: int = 4
+    arena: Arena,
+    output: str | Path,
+    rover: RoverSpec | None = None,
+    columns: int = 4,
+    source_routes: bool = True,
 ) -> Path:
-    """One panel per task of the arena (source first), saved as a PNG at `output`."""
+    """One panel per task of the arena (source first), saved as a PNG at `output`; with
+    `source_routes`, each source panel shows its shortest route through all lights."""
+    rover = load_rover() if rover is None else rover
     names = list(arena.source_task_names) + list(arena.target_task_names)
     rows = math.ceil(len(names) / columns)
     xmin, ymin, xmax, ymax = arena.bounds
@@ -119,6 +149,11 @@ def draw_family(
             else f"{name}: trail 1-4"
         )
         draw_arena(ax, arena, task, rover, title=title)
+        if task.is_source and source_routes:
+            length = draw_source_route(ax, arena, task, rover)
+            if math.isfinite(length):
+                share = length / episode_reach(arena, rover)
+                ax.set_title(f"{title}\nroute {length:.2f} m ({share:.0%} of reach)", fontsize=10)
     for ax in axes[len(names) :]:
         ax.axis("off")
     fig.suptitle(f"arena {arena.name}: start bottom right, facing left", fontsize=11)
@@ -135,8 +170,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description="Draw the arena and its tasks to a PNG.")
     parser.add_argument("output", help="PNG file to write")
     parser.add_argument("arena", nargs="?", default=None, help="arena YAML (default: shipped)")
+    parser.add_argument(
+        "--no-route",
+        action="store_true",
+        help="leave out the shortest route through the source lights",
+    )
     args = parser.parse_args(argv)
-    path = draw_family(load_arena(args.arena), args.output)
+    path = draw_family(load_arena(args.arena), args.output, source_routes=not args.no_route)
     print(f"wrote {path}")
     return 0
 
