@@ -116,5 +116,24 @@ if [ ${#changed[@]} -gt 0 ]; then
   fi
   for pkg in "${changed[@]}"; do echo "${pkg_hash[$pkg]}" > "$STAMPS/$pkg"; done
 fi
+
+# --- npm packages of the Foxglove client test (tests/foxglove_client, pinned) -----------------
+# Only the live-view system test uses them; without npm (or when npm ci fails) it is skipped.
+CLIENT="$ROOT/tests/foxglove_client"
+client_sha="$(sha256sum "$CLIENT/package-lock.json" | cut -d' ' -f1)"
+if [ "$(cat "$CLIENT/node_modules/.fb-lock-sha256" 2>/dev/null)" != "$client_sha" ]; then
+  if ! command -v npm >/dev/null 2>&1; then
+    if [ ! -f "$ROOT/build/.fb-npm-missing" ]; then
+      say "npm not found: the Foxglove client test will be skipped (install Node.js 20 and npm, then ./run setup)"
+      touch "$ROOT/build/.fb-npm-missing"
+    fi
+  elif mkdir -p "$ROOT/log" && (cd "$CLIENT" && npm ci --no-audit --no-fund --loglevel=error >"$ROOT/log/fb-npm-ci.txt" 2>&1); then
+    echo "$client_sha" > "$CLIENT/node_modules/.fb-lock-sha256"
+    rm -f "$ROOT/build/.fb-npm-missing"
+    say "installed the npm packages of tests/foxglove_client"
+  else
+    say "npm ci failed in tests/foxglove_client (log/fb-npm-ci.txt): the Foxglove client test will be skipped"
+  fi
+fi
 flock -u "$build_lock"
 exec {build_lock}>&-

@@ -16,6 +16,7 @@ line on stderr (FB_DEBUG=1: the traceback).
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import shutil
 import sys
@@ -196,21 +197,30 @@ def bridge_topics() -> set[str]:
     return {topic if topic.startswith("/") else "/" + topic for topic in RECORDED_TOPICS}
 
 
-def start_beside(publishers: Mapping[str, Publisher], port: int = DEFAULT_PORT,
+def start_beside(node: Node, publishers: Mapping[str, Publisher], port: int = DEFAULT_PORT,
                  stopped: Callable[[], bool] = lambda: False,
                  announce: Callable[[str], None] = print) -> BridgeProcess | None:
-    """A bridge beside a process that publishes `publishers` (topic -> publisher; `replay
+    """A bridge beside `node`, which publishes `publishers` (topic -> publisher; `replay
     --live`): started (its log in a temporary directory), serving on `port`, subscribed to
     those of its topics over DDS, and a Foxglove client subscribed to it; None if `stopped()`
     first. `announce` gets the lines telling the user where to connect."""
     temporary = Path(tempfile.mkdtemp(prefix="fb-bridge-"))
-    bridge = BridgeProcess(temporary / "bridge.log", port=port)
+    # A name of its own: other subscribers of the topics (a controller, another bridge) must
+    # not pass for it.
+    name = f"bridge_{os.getpid()}"
+    bridge = BridgeProcess(temporary / "bridge.log", port=port, ros_args=["-r", f"__node:={name}"])
     bridge.temporary = temporary
+
+    def matched(topic: str, publisher: Publisher) -> bool:
+        subscriptions = node.get_subscriptions_info_by_topic(topic)
+        return (any(info.node_name == name for info in subscriptions)
+                and publisher.get_subscription_count() >= len(subscriptions))
+
     try:
         url = bridge.wait_until_serving()
-        served = [p for topic, p in publishers.items() if topic in bridge_topics()]
+        served = {t: p for t, p in publishers.items() if t in bridge_topics()}
         deadline = time.monotonic() + 60.0
-        while any(p.get_subscription_count() == 0 for p in served):
+        while not all(matched(topic, publisher) for topic, publisher in served.items()):
             if not bridge.process.alive() or time.monotonic() > deadline:
                 raise bridge._failure("did not subscribe to the topics within 60 s")
             if stopped():

@@ -4,7 +4,8 @@ Publishes every recorded topic with its recorded QoS, the recorded CDR bytes in 
 paced by the bag's time divided by `--rate` (0: as fast as possible). `/clock` is in the bag, so
 nodes with use_sim_time follow the replayed time. Topics whose message package is not installed
 are skipped (tf2_msgs is not on PyPI: /tf plays only on a full ROS 2 install, where
-`ros2 bag play BAG_DIR` works as well). `--png` draws the bag's path on the arena.
+`ros2 bag play BAG_DIR` works as well). `--png` draws the bag's path on the arena. `--live`
+starts the Foxglove bridge beside it (fb_evolution.nodes.bridge) and plays once a client looks.
 
 No ROS parameters: the settings are the options. An option that is not allowed exits 2, a bag
 that is missing or cannot be read exits 1, each with one line on stderr (FB_DEBUG=1: the
@@ -31,6 +32,8 @@ from rosbags.highlevel import AnyReaderError
 from rosbags.rosbag2 import ReaderError
 
 from fb_controller.nodes import parameters
+from fb_evolution.live import DEFAULT_PORT
+from fb_evolution.nodes.bridge import start_beside
 from fb_evolution.recording import (
     BagTopic,
     RecordedMessage,
@@ -83,7 +86,21 @@ def build_parser() -> argparse.ArgumentParser:
                         metavar="SECONDS",
                         help="before playing, wait up to SECONDS until every played topic has a "
                              "subscriber (default: 0, start at once)")
+    parser.add_argument("--live", action="store_true",
+                        help="start the Foxglove bridge beside the replay: play once a "
+                             "Foxglove client subscribes, keep serving after the end until "
+                             "Ctrl-C")
+    parser.add_argument("--live-port", type=port_number, default=DEFAULT_PORT, metavar="PORT",
+                        help=f"the bridge's port with --live (default: {DEFAULT_PORT}; 0: any "
+                             "free port)")
     return parser
+
+
+def port_number(text: str) -> int:
+    """An option's TCP port, 0 to 65535."""
+    if not text.isdigit() or int(text) > 65535:
+        raise argparse.ArgumentTypeError(f"expected a port from 0 to 65535, got {text!r}")
+    return int(text)
 
 
 def message_class(msgtype: str) -> type | None:
@@ -194,9 +211,15 @@ def replay(argv: list[str]) -> None:
     for signum in (signal.SIGINT, signal.SIGTERM):
         signal.signal(signum, lambda number, frame: signals.append(number))
     parameters.init(argv, signal_handler_options=SignalHandlerOptions.NO)
-    node = None
+    node = live = None
     try:
         node = ReplayNode(topics)
+        if options.live:
+            live = start_beside(node, node.publishers_by_topic, options.live_port,
+                                lambda: bool(signals), lambda line: print(f"replay: {line}",
+                                                                           flush=True))
+            if live is None:
+                raise KeyboardInterrupt
         if options.wait_for_subscribers > 0 and not node.wait_for_subscribers(
                 options.wait_for_subscribers):
             node.get_logger().warning("not every topic has a subscriber; playing anyway")
@@ -208,10 +231,16 @@ def replay(argv: list[str]) -> None:
             raise KeyboardInterrupt
         node.wait_for_acks()
         print(f"replay: played {node.played} messages", flush=True)
+        if live is not None:
+            print("replay: the live view stays up until Ctrl-C", flush=True)
+            while not signals:
+                time.sleep(0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         played, total = (node.played, node.total) if node is not None else (0, 0)
         print(f"replay: interrupted, played {played} of {total} messages", flush=True)
     finally:
+        if live is not None:
+            live.stop()
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
