@@ -16,6 +16,7 @@ from rclpy.parameter_client import AsyncParameterClient
 
 from fb_controller.nodes.parameters import DEBUG_VARIABLE
 from fb_msgs.msg import EpisodeState
+from fb_msgs.srv import StepSimulation
 from fb_system_tests.processes import REPO_ROOT, ChildProcess
 from fb_system_tests.ros_client import RosTestClient
 
@@ -192,4 +193,23 @@ def test_parameters_set_at_run_time_are_converted_validated_or_refused(tmp_path)
             assert not refused.successful and "read-only" in refused.reason
     finally:
         assert controller.stop() == 0, controller.output()
+        assert sim.stop() == 0, sim.output()
+
+
+def test_a_step_timeout_set_at_run_time_is_the_one_a_step_waits(tmp_path):
+    """No controller runs: a lockstep step gives up after step_timeout, the value set at run time
+    (an integer, taken as seconds) and no longer the start's."""
+    sim = start(tmp_path, "fb_sim", "sim", "/timeout_test", "step_timeout:=30")
+    try:
+        with RosTestClient("timeout_test_client") as ros:
+            client = AsyncParameterClient(ros.node, "/timeout_test/sim")
+            assert client.wait_for_services(60.0), sim.output()
+            [result] = parameter_call(ros, client.set_parameters(
+                [Parameter("step_timeout", value=1)])).results
+            assert result.successful, result.reason
+            step = ros.call(StepSimulation, "/timeout_test/step_simulation",
+                            StepSimulation.Request(steps=1), timeout=60.0)
+            assert not step.success and step.steps_done == 0
+            assert "arrived within 1.0 s" in step.message, step.message
+    finally:
         assert sim.stop() == 0, sim.output()
