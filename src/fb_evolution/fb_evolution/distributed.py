@@ -243,11 +243,12 @@ class ClusterRunner:
 
     def submit(self, chain: _Chain, states: list[NSGA2State],
                history: dict[str, np.ndarray]) -> None:
+        """The group's next segment; its key: group|run directory|g<generation>|<unique>."""
         future = self.client.submit(
             evolve_segment, chain.group, chain.config, states, history,
             self.arenas[id(chain.pipeline)], self.segment_seconds, pure=False, retries=2,
-            key=f"{chain.group.name}-{chain.pipeline.files.root.name}-g{states[0].generation}"
-                f"-{time.monotonic_ns()}")
+            key=f"{chain.group.name}|{chain.pipeline.files.root.name}|g{states[0].generation}"
+                f"|{time.monotonic_ns()}")
         self.chains[future] = chain
 
     def completed(self, future: Any) -> None:
