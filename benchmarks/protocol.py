@@ -1,13 +1,18 @@
-"""Projected wall time of the paper's full protocol on this machine.
+"""Wall time of the paper's full protocol on this machine, and the engine's own share of it.
 
-Runs `evolve --preset paper` for real (simulator node, services, checkpoints) on a stated
-fraction of the protocol: the whole source stage (2 x 10 runs of 56 x 300) and the target stage
-of ONE task (3 ancestries x 10 runs of 86 x 500); the projection counts the measured target
-task six times (the six tasks differ in how long their evolved rovers survive, so the figure is
-an estimate; `--tasks T1 T2 ...` measures more of them). Recording and the report are excluded
-(a few seconds).
+1. Runs `evolve --preset paper` for real (simulator node, evaluate_batch, checkpoints, the best
+   paths recorded to MCAP, the report) and times it.
+2. Runs the same protocol in-process (the pipeline with the fast engine called directly, one
+   cohort at a time) with every engine call timed: the batches are the same genomes (the
+   results are bit-identical), so that sum is the engine's own time in (1); the rest of (1) is
+   the loop around the engine, the transport and the start-up.
 
-Usage: ./run python benchmarks/protocol.py [--tasks T1] [--workers 1]
+`--tasks T1 T4` measures the source stage and those target tasks only and projects the six
+(the target part scaled by 6 / number of tasks; tasks differ in how long their rovers live, so
+that figure is an estimate). Figures are printed, never asserted.
+
+Usage: ./run python benchmarks/protocol.py [--tasks T1 ...] [--seed 2015] [--no-record]
+Last line: `protocol: X min` (the real run, or its projection), the engine's share beside it.
 """
 
 from __future__ import annotations
@@ -20,35 +25,95 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
+from fb_evolution.experiment import load_experiment
+from fb_evolution.pipeline import LocalEvaluator, Pipeline, load_config_arena, write_config
+from fb_sim.engine import EpisodeResults
+from fb_sim.fast import warm_up
+
+ALL_TASKS = ["T1", "T2", "T3", "T4", "T5", "T6"]
+
+
+class TimedEngine:
+    """LocalEvaluator with every call timed, per task."""
+
+    def __init__(self, inner: LocalEvaluator) -> None:
+        self.inner = inner
+        self.seconds: dict[str, float] = {}
+        self.genomes = 0
+
+    def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
+        started = time.perf_counter()
+        results = self.inner.evaluate(task, genomes)
+        self.seconds[task] = self.seconds.get(task, 0.0) + time.perf_counter() - started
+        self.genomes += len(genomes)
+        return results
+
+
+def stage_seconds(run_dir: Path) -> tuple[float, float]:
+    """(source stage, target stage) wall seconds of a run: the source groups advance together
+    (the longer one's time); the target stage from the last source group's results file to the
+    last target group's."""
+    results = run_dir / "results"
+    source = max(json.loads(p.read_text())["seconds"] for p in results.glob("source-*.json"))
+    end_source = max(p.stat().st_mtime for p in results.glob("source-*.json"))
+    end_target = max(p.stat().st_mtime for p in results.glob("target-*.json"))
+    return source, end_target - end_source
+
+
+def same_populations(a: Path, b: Path) -> bool:
+    for path in sorted((a / "populations").glob("*.npz")):
+        with np.load(path) as x, np.load(b / "populations" / path.name) as y:
+            if x.files != y.files or not all(np.array_equal(x[k], y[k]) for k in x.files):
+                return False
+    return True
+
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--tasks", nargs="+", default=["T1"])
-    parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--tasks", nargs="+", default=ALL_TASKS)
     parser.add_argument("--seed", type=int, default=2015)
+    parser.add_argument("--no-record", action="store_true")
     args = parser.parse_args()
-    run_dir = Path(tempfile.mkdtemp(prefix="fb-protocol-")) / "run"
-    started = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "fb_evolution.nodes.evolve", "--preset", "paper",
-                    "--seed", str(args.seed), "--output", str(run_dir), "--no-record",
-                    "--quiet", "--workers", str(args.workers),
-                    "--set", f"target.tasks=[{', '.join(args.tasks)}]"], check=True)
-    total = time.perf_counter() - started
-    groups = {p.stem: json.loads(p.read_text()) for p in (run_dir / "results").glob("*.json")}
-    source = sum(g["seconds"] for name, g in groups.items() if name.startswith("source-"))
-    per_task = {t: sum(g["seconds"] for g in groups.values() if g["task"] == t)
-                for t in args.tasks}
-    for name in sorted(groups):
-        print(f"{name:20s} {groups[name]['seconds']:7.1f} s")
-    overhead = total - source - sum(per_task.values())
-    mean_task = sum(per_task.values()) / len(per_task)
-    projected = source + 6 * mean_task + overhead
-    print(f"measured: {total:.1f} s wall ({source:.1f} s source stage, "
-          f"{sum(per_task.values()):.1f} s for {len(per_task)} target task(s), "
-          f"{overhead:.1f} s start-up and report)")
-    print(f"protocol: {projected:.0f} s projected for the full paper preset "
-          f"({projected / 60:.1f} min)")
+    root = Path(tempfile.mkdtemp(prefix="fb-protocol-"))
+    tasks = f"target.tasks=[{', '.join(args.tasks)}]"
+    scale = len(ALL_TASKS) / len(args.tasks)
 
+    run_dir = root / "evolve"
+    command = [sys.executable, "-m", "fb_evolution.nodes.evolve", "--preset", "paper", "--seed",
+               str(args.seed), "--output", str(run_dir), "--quiet", "--set", tasks]
+    if args.no_record:
+        command.append("--no-record")
+    started = time.perf_counter()
+    subprocess.run(command, check=True)
+    wall = time.perf_counter() - started
+    source, target = stage_seconds(run_dir)
+    rest = wall - source - target
+    real = source + scale * target + rest
+    print(f"evolve: {wall:.1f} s wall ({source:.1f} s source stage, {target:.1f} s target "
+          f"stage of {len(args.tasks)} task(s), {rest:.1f} s start-up, recording and report)",
+          flush=True)
+
+    config = load_experiment("paper", assignments=[tasks, "record.best_paths=false"],
+                             seed=args.seed)
+    local = root / "in-process"
+    write_config(config, local, {})
+    warm_up()
+    engine = TimedEngine(LocalEvaluator(load_config_arena(config)))
+    started = time.perf_counter()
+    Pipeline(config, local, engine).run()
+    in_process = time.perf_counter() - started
+    # the same genomes: the two runs' final populations are bit-identical
+    same = same_populations(run_dir, local)
+    print(f"in-process: {in_process:.1f} s wall, engine {sum(engine.seconds.values()):.1f} s "
+          f"for {engine.genomes} episodes (the same populations as evolve's: {same})",
+          flush=True)
+    engine_total = engine.seconds.get("source", 0.0) + scale * sum(
+        s for task, s in engine.seconds.items() if task != "source")
+    label = "projected from " + " ".join(args.tasks) if scale != 1 else "measured"
+    print(f"protocol: {real / 60:.1f} min ({label}; the engine's own time "
+          f"{engine_total / 60:.1f} min, {100 * engine_total / real:.0f} %)")
 
 if __name__ == "__main__":
     main()

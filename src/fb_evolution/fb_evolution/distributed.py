@@ -54,8 +54,8 @@ from fb_sim.arena import Arena
 from fb_sim.engine import EpisodeResults
 
 __all__ = ["SEGMENT_SECONDS", "ClusterRunner", "DaskEvaluator", "LocalDaskCluster",
-           "SchedulerLost", "close_client", "connect", "evaluate_task", "evolve_segment",
-           "free_port"]
+           "SchedulerLost", "TaskFailed", "close_client", "connect", "evaluate_task",
+           "evolve_segment", "free_port"]
 
 SEGMENT_SECONDS = 5.0
 """A task evolves its group for about this long (whole generations): the client checkpoints at
@@ -64,6 +64,10 @@ least this often per group, and a lost worker costs at most this much work."""
 
 class SchedulerLost(RuntimeError):
     """The Dask scheduler cannot be reached (gone, or never there)."""
+
+
+class TaskFailed(RuntimeError):
+    """A group's task failed on every try (an error in it, or its workers lost too often)."""
 
 
 def _engine_threads() -> None:
@@ -253,8 +257,15 @@ class ClusterRunner:
 
     def completed(self, future: Any) -> None:
         chain = self.chains.pop(future)
-        states, history, reports = future.result()
         pipeline, group = chain.pipeline, chain.group
+        try:
+            states, history, reports = future.result()
+        except (CancelledError, OSError):
+            raise
+        except Exception as error:
+            first = str(error).strip().splitlines()[0] if str(error).strip() else ""
+            raise TaskFailed(f"the task of group {group.name} ({pipeline.files.root}) failed: "
+                             f"{type(error).__name__}: {first}") from error
         for report in reports:
             pipeline.on_generation(report)
         if states[0].generation < group.generations:

@@ -403,10 +403,11 @@ class Pipeline:
         lanes: int = 2,
     ) -> None:
         """`should_stop` is asked after every generation; True writes the checkpoints and raises
-        StopRequested there. Checkpoints are written at generation boundaries at most every
-        `checkpoint_seconds` (0: after every generation), and always when the run stops (a
-        signal, an error). `lanes`: how many cohorts (groups sharing a task) are in flight at
-        once when the evaluator can `submit` (one is evaluated while the next is evolved)."""
+        StopRequested there. Checkpoints are written at generation boundaries: after the first
+        generation, then at most every `checkpoint_seconds` (0: after every generation), and
+        always when the run stops (a signal, an error). `lanes`: how many cohorts (groups
+        sharing a task) are in flight at once when the evaluator can `submit` (one is evaluated
+        while the next is evolved)."""
         self.config = config
         self.files = RunDirectory(run_dir)
         self.evaluator = evaluator
@@ -516,7 +517,7 @@ class Pipeline:
         lanes = self.lanes if hasattr(self.evaluator, "submit") else 1
         running: list[tuple[list[GroupEvolution], Pending]] = []
         open_groups: list[GroupEvolution] = []
-        written = time.monotonic()
+        written = -float("inf")  # the first generation is checkpointed at once
         try:
             while queue or running:
                 while queue and len(running) < lanes:

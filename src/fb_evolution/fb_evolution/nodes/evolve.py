@@ -42,6 +42,7 @@ from fb_evolution.distributed import (
     ClusterRunner,
     DaskEvaluator,
     SchedulerLost,
+    TaskFailed,
     close_client,
     connect,
 )
@@ -627,7 +628,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"\nevolve: {signal.Signals(signum).name} received; every group's last checkpoint "
               f"is saved.\nevolve: resume with: {resume}", file=sys.stderr)
         return 128 + signum
-    except (WorkerError, LockstepError, LibraryError, SchedulerLost) as error:
+    except (WorkerError, LockstepError, LibraryError, SchedulerLost, TaskFailed) as error:
         if progress is not None:
             progress.close()
         print(f"evolve: error: {error}\nevolve: resume with: {resume}", file=sys.stderr)
