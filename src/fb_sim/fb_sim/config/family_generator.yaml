@@ -20,9 +20,10 @@ min_route_m: 0.6           # ... and at least this long
 
 # The acceptance test (fb_sim.acceptance) every kept trail passes:
 genomes: 10000             # check 1: random genomes per trail
-threshold: 0.0002          # check 1: at most 1 in 5,000 of them reach 3 lights (the acceptance
-                           # command's default is 1 in 2,000; generated trails are held stricter,
-                           # since sampling many candidates favours ones that pass by luck)
+threshold: 0.0002          # check 1: at most 1 in 5,000 of them reach 3 lights (stricter than the
+                           # acceptance command's 1 in 2,000 of fb-family-1's time, since sampling
+                           # many candidates favours ones that pass by luck; the command's default
+                           # is now 0, none: `acceptance --threshold 0.0002` applies this rule)
 coverage_radius: 0.30      # check 3: every route point this close (along free space) to a source light
 grid_step: 0.01            # the free-space grid (flood fill, shortest routes, coverage)
 
