@@ -77,6 +77,10 @@ def random_start_runs(
         directory = Path(run_dir) / rule
         if not (directory / "config.yaml").exists():
             write_config(config, directory, {"purpose": "bootstrap check: random starts"})
+        recorded = json.loads((directory / "provenance.json").read_text())["arena_sha256"]
+        if recorded != arena.sha256:
+            raise ValueError(f"{directory} holds runs of another arena (sha256 {recorded[:12]}, "
+                             f"this one {arena.sha256[:12]}): choose another directory")
         pipeline = Pipeline(config, directory, LocalEvaluator(arena))
         for task in names:
             group = Group(f"target-{task}-random", "target", task, "random", runs, population,

@@ -9,7 +9,7 @@ import pytest
 from fb_controller.config import ConfigError
 from fb_evolution.experiment import load_experiment, parse_assignment, parse_experiment
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, plan, write_config
-from fb_sim.arena import load_arena
+from fb_sim.arena import default_arena_path, load_arena
 
 TINY = ["source.runs=2", "source.population=8", "source.generations=3", "source.ancestors=6",
         "target.runs=2", "target.population=8", "target.generations=3",
@@ -193,3 +193,7 @@ def test_bootstrap_check_random_start_runs_and_resume(tmp_path):
                               generations=3)
     assert [o.solved_fraction_per_run for o in again] == [
         o.solved_fraction_per_run for o in first]
+    # runs of one arena are never reused for another
+    other = str(default_arena_path().with_name("fb-family-1.yaml"))
+    with pytest.raises(ValueError, match="another arena"):
+        random_start_runs(tmp_path, other, tasks=["T1"], runs=2, population=8, generations=3)

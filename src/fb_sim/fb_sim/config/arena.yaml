@@ -67,11 +67,11 @@ tasks:  # source: lights all on, any order; target: a hidden trail, lit one at a
       - [0.825, 0.675]  # cell c5 r4
   T1:
     kind: target
-    description: "into the niche, west along the bottom corridor to its end, into the large room, up into the top-left narrow room"
+    description: "to the end of the niche, west along the bottom corridor, through the large room's bottom door to its top right, up into the top-left narrow room"
     trail:
-      - [0.675, 0.225]  # cell c4 r1
-      - [0.075, 0.075]  # cell c0 r0
-      - [0.225, 0.225]  # cell c1 r1
+      - [0.675, 0.375]  # cell c4 r2
+      - [0.225, 0.075]  # cell c1 r0
+      - [0.225, 0.375]  # cell c1 r2
       - [0.075, 0.675]  # cell c0 r4
   T2:
     kind: target
