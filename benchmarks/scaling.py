@@ -35,12 +35,19 @@ def study(*args: str) -> float:
     return time.perf_counter() - started
 
 
-def task_stream(address: str, since: float) -> list[dict]:
+def task_stream(address: str, since: float | None = None) -> list[dict]:
+    """The scheduler's record of every group task (its first call installs the recorder)."""
     client = connect(address)
     try:
         return [t for t in client.get_task_stream(start=since) if str(t["key"]).count("|") == 3]
     finally:
         close_client(client)
+
+
+def busy_span(tasks: list[dict]) -> float:
+    """Seconds from the first group task's start to the last one's end (the evolution)."""
+    spans = [s for t in tasks for s in t["startstops"] if s["action"] == "compute"]
+    return max(s["stop"] for s in spans) - min(s["start"] for s in spans)
 
 
 def round_trip(address: str, n: int = 200) -> float:
@@ -117,17 +124,22 @@ def main() -> None:
               "--set", "experiment.overrides.source.generations=1")
     family = root / "family" / "family.yaml"
     seconds: dict[int, float] = {}
+    evolution: dict[int, float] = {}
     stream: list[dict] = []
     overhead = 0.0
     for k in args.workers:
         with LocalDaskCluster(workers=k) as cluster:
+            task_stream(cluster.address)
             since = time.time()
             seconds[k] = study("--family", str(family), "--output", str(root / f"w{k}"),
                                "--scheduler", cluster.address)
+            tasks = task_stream(cluster.address, since)
+            evolution[k] = busy_span(tasks)
             if k == args.workers[1]:
-                stream = task_stream(cluster.address, since)
+                stream = tasks
                 overhead = round_trip(cluster.address)
-        print(f"{k} worker(s): {seconds[k]:.1f} s wall", flush=True)
+        print(f"{k} worker(s): {seconds[k]:.1f} s wall, of which {evolution[k]:.1f} s from the "
+              f"first group task's start to the last one's end", flush=True)
     times = chains(stream)
     every = [d for v in times.values() for d in v]
     k1, k2 = args.workers
@@ -141,6 +153,9 @@ def main() -> None:
         projected = serial + simulate(times, k, overhead)
         print(f"projected with {k} workers: {projected:.1f} s "
               f"(speedup {seconds[k1] / projected:.2f} over {k1} worker(s))")
+    inner = evolution[k1] / evolution[k2]
+    print(f"evolution on the cluster: speedup {inner:.2f} with {k2} workers (efficiency "
+          f"{inner / (k2 / k1):.2f})")
     speedup = seconds[k1] / seconds[k2]
     print(f"scaling: speedup {speedup:.2f} with {k2} workers "
           f"(efficiency {speedup / (k2 / k1):.2f})")
