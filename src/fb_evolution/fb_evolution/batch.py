@@ -80,6 +80,16 @@ class RunStack:
                            rng.bit_generator.state) for r, rng in enumerate(self.rngs)]
 
 
+def _take(a: NDArray, index: NDArray) -> NDArray:
+    """a[r, index[r, i]] for every row r: (r, N, ...) by (r, k) -> (r, k, ...)."""
+    return a[np.arange(a.shape[0])[:, None], index]
+
+
+def _put(out: NDArray, index: NDArray, values: NDArray) -> None:
+    """out[r, index[r, i]] = values[r, i] for every row r."""
+    out[np.arange(out.shape[0])[:, None], index] = values
+
+
 def ask_stack(stack: RunStack, config: NSGA2Config) -> NDArray[np.float64]:
     """The genomes every run evaluates next: (r, pop_size, n_var); advances the generators.
 
@@ -118,14 +128,14 @@ def ask_stack(stack: RunStack, config: NSGA2Config) -> NDArray[np.float64]:
         u_pm[k] = rng.random((n_children, n_var))
     # binary tournaments (survival.tournament_winners, run by run as rows)
     a, b = order[:, 0::2], order[:, 1::2]
-    ra, rb = np.take_along_axis(stack.rank, a, 1), np.take_along_axis(stack.rank, b, 1)
-    ca = np.take_along_axis(stack.crowding, a, 1)
-    cb = np.take_along_axis(stack.crowding, b, 1)
+    ra, rb = _take(stack.rank, a), _take(stack.rank, b)
+    ca = _take(stack.crowding, a)
+    cb = _take(stack.crowding, b)
     a_wins = (ra < rb) | ((ra == rb) & (ca > cb))
     a_wins = a_wins | ((ra == rb) & (ca == cb) & (coin < 0.5))
     winners = np.where(a_wins, a, b)  # (r, 2P)
-    parents_a = np.take_along_axis(stack.X, winners[:, 0::2, None], 1).reshape(-1, n_var)
-    parents_b = np.take_along_axis(stack.X, winners[:, 1::2, None], 1).reshape(-1, n_var)
+    parents_a = _take(stack.X, winners[:, 0::2]).reshape(-1, n_var)
+    parents_b = _take(stack.X, winners[:, 1::2]).reshape(-1, n_var)
     cross = (pair[:, :, None] & var).reshape(-1, n_var)
     child_a, child_b = _sbx(parents_a, parents_b, config.lower, config.upper, config.eta_c,
                             cross, u_sbx.reshape(-1, n_var), swap.reshape(-1, n_var))
@@ -207,12 +217,12 @@ def _fronts_stack(F: NDArray[np.float64]) -> NDArray[np.intp]:
         # one objective: the fronts are the groups of equal values, in increasing order
         values = F[..., 0]
         order = np.argsort(values, axis=1, kind="stable")
-        ordered = np.take_along_axis(values, order, 1)
+        ordered = _take(values, order)
         new = np.ones((r, N), dtype=np.intp)
         new[:, 0] = 0
         new[:, 1:] = ordered[:, 1:] != ordered[:, :-1]
         rank = np.empty((r, N), dtype=np.intp)
-        np.put_along_axis(rank, order, np.cumsum(new, axis=1), 1)
+        _put(rank, order, np.cumsum(new, axis=1))
         return rank
     a, b = F[:, :, None, :], F[:, None, :, :]
     dom = np.all(a <= b, axis=3) & np.any(a < b, axis=3)  # (r, N, N): i dominates j
@@ -243,25 +253,25 @@ def rank_and_crowding_stack(
     boundary = np.zeros((r, N), dtype=bool)
     for j in range(m):
         order = np.lexsort((position, F[..., j], rank), axis=-1)
-        ranks = np.take_along_axis(rank, order, 1)
-        values = np.take_along_axis(F[..., j], order, 1)
+        ranks = _take(rank, order)
+        values = _take(F[..., j], order)
         first = np.ones((r, N), dtype=bool)
         first[:, 1:] = ranks[:, 1:] != ranks[:, :-1]
         last = np.ones((r, N), dtype=bool)
         last[:, :-1] = ranks[:, :-1] != ranks[:, 1:]
         start = np.maximum.accumulate(np.where(first, position, 0), axis=1)
         stop = np.minimum.accumulate(np.where(last, position, N)[:, ::-1], axis=1)[:, ::-1]
-        span = np.take_along_axis(values, stop, 1) - np.take_along_axis(values, start, 1)
+        span = _take(values, stop) - _take(values, start)
         interior = ~first & ~last & (span > 0)
         step = np.zeros((r, N))
         step[:, 1:-1] = values[:, 2:] - values[:, :-2]
         with np.errstate(divide="ignore", invalid="ignore"):
             term = np.where(interior, step / np.where(interior, span, 1.0), 0.0)
         contribution = np.empty((r, N))
-        np.put_along_axis(contribution, order, term, 1)
+        _put(contribution, order, term)
         distance = distance + contribution
         ends = np.empty((r, N), dtype=bool)
-        np.put_along_axis(ends, order, first | last, 1)
+        _put(ends, order, first | last)
         boundary |= ends
     distance[boundary] = np.inf
     return rank, distance
@@ -278,14 +288,14 @@ def ranked_order_stack(
         perm = np.stack([rng.permutation(N) for rng in rngs])
     else:
         perm = np.broadcast_to(np.arange(N), (r, N))
-    rank_p, crowding_p = rank_and_crowding_stack(np.take_along_axis(F, perm[..., None], 1))
+    rank_p, crowding_p = rank_and_crowding_stack(_take(F, perm))
     index = np.broadcast_to(np.arange(N), (r, N))
     best = np.lexsort((index, -crowding_p, rank_p), axis=-1)
-    order = np.take_along_axis(perm, best, 1)
+    order = _take(perm, best)
     rank = np.empty((r, N), dtype=np.intp)
     crowding = np.empty((r, N))
-    np.put_along_axis(rank, perm, rank_p, 1)
-    np.put_along_axis(crowding, perm, crowding_p, 1)
+    _put(rank, perm, rank_p)
+    _put(crowding, perm, crowding_p)
     return order, rank, crowding
 
 
@@ -316,7 +326,7 @@ def tell_stack(stack: RunStack, config: NSGA2Config, X: NDArray[np.float64],
     merged_F = np.concatenate([stack.F, F], axis=1)
     order, rank, crowding = ranked_order_stack(merged_F, config.ties, stack.rngs)
     keep = order[:, :config.pop_size]
-    return RunStack(stack.generation + 1, np.take_along_axis(merged_X, keep[..., None], 1),
-                    np.take_along_axis(merged_F, keep[..., None], 1),
-                    np.take_along_axis(rank, keep, 1), np.take_along_axis(crowding, keep, 1),
+    return RunStack(stack.generation + 1, _take(merged_X, keep),
+                    _take(merged_F, keep),
+                    _take(rank, keep), _take(crowding, keep),
                     stack.rngs)
