@@ -169,14 +169,17 @@ def live_episode(graph, genome):
         wait_for(lambda: subscriptions_logged(bridge, topics), DEADLINE,
                  f"the client's subscriptions in the bridge's log ({bridge.log_path})")
         episode = driver.drive(genome[0], TASK, seed=3, steps=STEPS)
-        odometry = [m for m in episode.messages if m.topic == "/odom"]
-        last_odom = odometry[-1].log_time_ns
+        last = {topic: max(m.log_time_ns for m in episode.messages if m.topic == topic)
+                for topic in ("/odom", "/clock")}
 
-        def everything_arrived():
-            paths = client.messages("/path")
-            return (len(client.messages("/ir_scan")) >= STEPS and paths
-                    and stamp_ns(paths[-1]["message"]["header"]["stamp"]) == last_odom)
-        client.wait(everything_arrived, "the episode's scans and its whole path")
+        def everything_arrived():  # the topics' messages may interleave on their way
+            paths, states = client.messages("/path"), client.messages("/episode_state")
+            times = [int(e["timestamp"]) for e in list(client.events) if e["event"] == "time"]
+            return (len(client.messages("/ir_scan")) >= STEPS and paths and states and times
+                    and stamp_ns(paths[-1]["message"]["header"]["stamp"]) == last["/odom"]
+                    and states[-1]["message"]["step"] == STEPS and times[-1] == last["/clock"])
+        client.wait(everything_arrived, "the episode's scans, its whole path, its last state "
+                                        "and time")
         assert client.close() == 0, client.popen.stderr.read()
         return client.events, episode
     finally:
