@@ -141,3 +141,26 @@ def test_no_scheduler_there(local, tmp_path):
     lines = err.strip().splitlines()
     assert lines[-2].startswith(f"study: error: no Dask scheduler answers at {address}")
     assert lines[-1] == f"study: resume with: study --resume {out} --scheduler {address}"
+
+
+def evolve(*args):
+    return subprocess.Popen([sys.executable, "-m", "fb_evolution.nodes.evolve", "--preset",
+                             "smoke", "--quiet", "--set", "target.tasks=[T2]", *args],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def test_evolve_on_the_cluster_equals_evolve_through_the_nodes(tmp_path):
+    """evolve --scheduler: the same populations; the best paths still recorded through the
+    simulator and controller nodes (started for that only)."""
+    code, err = finish(evolve("--output", str(tmp_path / "local")))
+    assert code == 0, err
+    with LocalDaskCluster(workers=2, log_dir=tmp_path) as cluster:
+        code, err = finish(evolve("--output", str(tmp_path / "cluster"), "--scheduler",
+                                  cluster.address))
+    assert code == 0, err
+    assert_same_populations(populations(tmp_path / "local"), populations(tmp_path / "cluster"))
+    bags = sorted(p.name for p in (tmp_path / "local" / "bags").iterdir())
+    assert bags == sorted(p.name for p in (tmp_path / "cluster" / "bags").iterdir())
+    assert len(bags) == 3
+    assert (tmp_path / "cluster" / "table2.csv").read_text() == (
+        tmp_path / "local" / "table2.csv").read_text()
