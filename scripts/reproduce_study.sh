@@ -11,7 +11,10 @@ if [ -f "$STUDY/study.yaml" ]; then
 else
   # made before nsga2.ties and the paper's ancestor rule existed: index ties (parents), 86
   # ancestors by rank then crowding, pinned here so it reproduces
-  ./run study --preset study --set experiment.overrides.nsga2.ties=parents \
+  # and on the first shipped maze (fb-family-1; the family file then names that base file, so
+  # its bytes differ from the published family.yaml, its trails do not)
+  ./run study --preset study --set arena_file=src/fb_sim/fb_sim/config/fb-family-1.yaml \
+    --set experiment.overrides.nsga2.ties=parents \
     --set experiment.overrides.source.ancestors=86 \
     --set experiment.overrides.target.population=86 --output "$STUDY"
 fi
