@@ -163,6 +163,26 @@ def pooled_tests(runs: list[tuple[str, Path]], tasks: list[str]) -> tuple[str, d
     return "\n".join(lines), data
 
 
+def ancestor_objectives(runs: list[tuple[str, Path]]) -> dict:
+    """Per run, the source objectives (F1, F2, the paper's sign) of its ancestor sets: size,
+    F2 quartiles, and how many EMO ancestors reach almost no light (F2 < 0.5)."""
+    out = {}
+    for label, run_dir in runs:
+        entry = {}
+        for ancestry in ("EMO", "ESO"):
+            path = run_dir / "ancestors" / f"{ancestry}.npz"
+            if not path.exists():
+                continue
+            with np.load(path) as data:
+                F = np.array(data["F"])
+            f2 = F[:, -1]
+            entry[ancestry] = {"size": len(F),
+                               "F2_quartiles": np.quantile(f2, [0, 0.25, 0.5, 0.75, 1]).tolist(),
+                               "F2_below_0.5": int((f2 < 0.5).sum())}
+        out[label] = entry
+    return out
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run_dir", type=Path)
@@ -189,6 +209,8 @@ def main() -> int:
     runs = [(main_label, run_dir)] + [(run_label(r)[0], r) for r in args.also]
     for label, other in runs[1:]:
         copy_small_files(other, docs / "runs" / label)
+    (docs / "ancestor_objectives.json").write_text(
+        json.dumps(ancestor_objectives(runs), indent=1) + "\n")
 
     def read(name: str, default: str) -> str:
         path = docs / name
@@ -226,10 +248,9 @@ target population take its size; under `k86` it is padded to 86 by rank, then cr
 
 {set_sizes_table(runs)}
 """)
+    label = read("label.md", "").rstrip()
     text = f"""# {args.title}
-
-{read("label.md", "").rstrip()}
-
+{chr(10) + label + chr(10) if label else ""}
 Produced by `{args.command}` (one command, from scratch). Main run: `{main_label}`
 (`./run evolve --preset paper --seed {provenance['seed']}`), commit
 `{provenance.get('commit', 'unknown')}`; arena/family file `{arena_name}` with SHA-256
