@@ -137,7 +137,8 @@ class LockstepDriver:
         return count - before
 
     def wait_for_publishers(self) -> None:
-        """Until every recorded topic is matched (messages before that would be lost)."""
+        """Until every recorded topic is matched (messages before that would be lost) and the
+        controller is on the graph."""
         if self.matched:
             return
         deadline = time.monotonic() + self.discovery_timeout
@@ -147,6 +148,15 @@ class LockstepDriver:
                 missing = [n for n in needed if self.recorder.count_publishers(n) == 0]
                 raise LockstepError(f"no publisher on {', '.join(missing)} (is the simulator "
                                     f"running?)")
+            self.executor.spin_once(timeout_sec=0.05)
+        # The controller too: its scan subscriptions and its cmd_vel publisher on the graph (a
+        # step whose scans reach no controller waits for a command that never comes).
+        scans = [self.names["ir_scan"], self.names["light_scan"]]
+        while (any(self.recorder.count_subscribers(name) < 2 for name in scans)
+               or self.recorder.count_publishers(self.names["cmd_vel"]) == 0):
+            if time.monotonic() > deadline:
+                raise LockstepError(f"no controller subscribed to {', '.join(scans)} and "
+                                    f"publishing {self.names['cmd_vel']} (is it running?)")
             self.executor.spin_once(timeout_sec=0.05)
         end = time.monotonic() + 0.3  # let the publishers' side match the new subscriptions
         while time.monotonic() < end:
