@@ -112,28 +112,30 @@ def sbx_from_draws(
     cross_mask = np.broadcast_to(np.asarray(cross, dtype=bool), pa.shape)
     u_arr = np.broadcast_to(np.asarray(u, dtype=np.float64), pa.shape)
     swap_mask = np.broadcast_to(np.asarray(swap, dtype=bool), pa.shape)
+    lo_full, hi_full = np.broadcast_to(lo, pa.shape), np.broadcast_to(hi, pa.shape)
 
-    y1 = np.minimum(pa, pb)
-    y2 = np.maximum(pa, pb)
+    # Computed only where a variable crosses (the rest is copied): the same operations on
+    # those elements as over the whole array, a fraction of the work (batch.py's stacks).
+    y1_full, y2_full = np.minimum(pa, pb), np.maximum(pa, pb)
+    at = np.flatnonzero(cross_mask & ((y2_full - y1_full) > _EPS) & (lo_full < hi_full))
+    y1, y2 = y1_full.ravel().take(at), y2_full.ravel().take(at)
+    low, high = lo_full.ravel().take(at), hi_full.ravel().take(at)
     delta = y2 - y1
-    active = cross_mask & (delta > _EPS) & (lo < hi)
-    safe_delta = np.where(active, delta, 1.0)
+    beta_low = 1.0 + 2.0 * (y1 - low) / delta
+    beta_high = 1.0 + 2.0 * (high - y2) / delta
+    spread = u_arr.ravel().take(at)
+    c_low = 0.5 * ((y1 + y2) - _sbx_betaq(beta_low, spread, eta) * delta)
+    c_high = 0.5 * ((y1 + y2) + _sbx_betaq(beta_high, spread, eta) * delta)
 
-    beta_low = 1.0 + 2.0 * (y1 - lo) / safe_delta
-    beta_high = 1.0 + 2.0 * (hi - y2) / safe_delta
-    c_low = 0.5 * ((y1 + y2) - _sbx_betaq(beta_low, u_arr, eta) * delta)
-    c_high = 0.5 * ((y1 + y2) + _sbx_betaq(beta_high, u_arr, eta) * delta)
-
-    a_is_low = pa <= pb
+    a_is_low = pa.ravel().take(at) <= pb.ravel().take(at)
     child_a = np.where(a_is_low, c_low, c_high)
     child_b = np.where(a_is_low, c_high, c_low)
-    child_a, child_b = (
-        np.where(swap_mask, child_b, child_a),
-        np.where(swap_mask, child_a, child_b),
-    )
-    child_a = np.clip(np.where(active, child_a, pa), lo, hi)
-    child_b = np.clip(np.where(active, child_b, pb), lo, hi)
-    return child_a, child_b
+    exchange = swap_mask.ravel().take(at)
+    child_a, child_b = np.where(exchange, child_b, child_a), np.where(exchange, child_a, child_b)
+    out_a, out_b = np.array(pa), np.array(pb)
+    out_a.ravel()[at] = child_a
+    out_b.ravel()[at] = child_b
+    return np.clip(out_a, lo, hi), np.clip(out_b, lo, hi)
 
 
 def sbx(
@@ -185,21 +187,24 @@ def polynomial_mutation_from_draws(
     _check_inside(arr, lo, hi, "X")
     mask = np.broadcast_to(np.asarray(mutate, dtype=bool), arr.shape) & (lo < hi)
     u_arr = np.broadcast_to(np.asarray(u, dtype=np.float64), arr.shape)
+    lo_full, hi_full = np.broadcast_to(lo, arr.shape), np.broadcast_to(hi, arr.shape)
 
-    span = np.where(lo < hi, hi - lo, 1.0)
-    d1 = (arr - lo) / span
-    d2 = (hi - arr) / span
+    # Computed only for the genes that mutate (about 1 in 55): the same operations on them.
+    at = np.flatnonzero(mask)
+    x, uu = arr.ravel().take(at), u_arr.ravel().take(at)
+    low, high = lo_full.ravel().take(at), hi_full.ravel().take(at)
+    span = high - low
+    d1 = (x - low) / span
+    d2 = (high - x) / span
     power = 1.0 / (eta + 1.0)
-    low_val = 2.0 * u_arr + (1.0 - 2.0 * u_arr) * np.power(1.0 - d1, eta + 1.0)
-    high_val = 2.0 * (1.0 - u_arr) + 2.0 * (u_arr - 0.5) * np.power(1.0 - d2, eta + 1.0)
+    low_val = 2.0 * uu + (1.0 - 2.0 * uu) * np.power(1.0 - d1, eta + 1.0)
+    high_val = 2.0 * (1.0 - uu) + 2.0 * (uu - 0.5) * np.power(1.0 - d2, eta + 1.0)
     with np.errstate(invalid="ignore"):
-        deltaq = np.where(
-            u_arr <= 0.5,
-            np.power(low_val, power) - 1.0,
-            1.0 - np.power(high_val, power),
-        )
-    mutated = np.clip(arr + deltaq * span, lo, hi)
-    return np.where(mask, mutated, arr)
+        deltaq = np.where(uu <= 0.5, np.power(low_val, power) - 1.0,
+                          1.0 - np.power(high_val, power))
+    out = np.array(arr)
+    out.ravel()[at] = np.clip(x + deltaq * span, low, high)
+    return out
 
 
 def polynomial_mutation(
