@@ -34,7 +34,7 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import CancelledError
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -42,16 +42,19 @@ from fb_evolution.nsga2 import NSGA2Config, NSGA2State
 from fb_evolution.pipeline import (
     GenerationReport,
     Group,
-    GroupEvolution,
     LocalEvaluator,
     Pipeline,
     StopRequested,
     cohort_batch,
+    evolution_for,
     evolve_step,
     load_config_arena,
 )
 from fb_sim.arena import Arena
 from fb_sim.engine import EpisodeResults
+
+if TYPE_CHECKING:
+    from fb_evolution.mocma import MOCMAConfig, MOCMAState
 
 __all__ = ["SEGMENT_SECONDS", "ClusterRunner", "DaskEvaluator", "LocalDaskCluster",
            "SchedulerLost", "TaskFailed", "close_client", "connect", "evaluate_task",
@@ -81,17 +84,18 @@ def _engine_threads() -> None:
 
 def evolve_segment(
     group: Group,
-    config: NSGA2Config,
-    states: list[NSGA2State],
+    config: NSGA2Config | MOCMAConfig,
+    states: list[NSGA2State] | list[MOCMAState],
     history: dict[str, np.ndarray],
     arena: Arena,
     seconds: float,
-) -> tuple[list[NSGA2State], dict[str, np.ndarray], list[GenerationReport]]:
+) -> tuple[list[Any], dict[str, np.ndarray], list[GenerationReport]]:
     """Worker side: evolve a group from a generation boundary for at least one generation and
     then until `seconds` have passed or it is finished. -> (every run's state, the history,
-    the reports of the generations evolved)."""
+    the reports of the generations evolved). NSGA-II states, or MO-CMA-ES ones for the
+    source-EMO-CMA group (`pipeline.evolution_for`)."""
     _engine_threads()
-    evolution = GroupEvolution(group, config, states, history)
+    evolution = evolution_for(group, config, states, history)
     evaluator = LocalEvaluator(arena)
     reports: list[GenerationReport] = []
     started = time.perf_counter()
@@ -269,7 +273,7 @@ class ClusterRunner:
         for report in reports:
             pipeline.on_generation(report)
         if states[0].generation < group.generations:
-            pipeline.checkpoint([GroupEvolution(group, chain.config, states, history)])
+            pipeline.checkpoint([evolution_for(group, chain.config, states, history)])
             self.submit(chain, states, history)
             return
         timing = {"seconds": time.perf_counter() - chain.started,

@@ -16,11 +16,18 @@ from fb_controller.config import ConfigError, ConfigReader, load_yaml
 from fb_evolution.survival import TIE_RULES
 
 PRESETS = ("paper", "smoke")
-ANCESTRIES = ("EMO", "ESO", "random", "auto")
-"""Target-stage starts: the run's own EMO or ESO ancestors, random genomes (the baseline), or
-`auto`: per task the most related ancestor set of the library `ancestors.library`
-(fb_evolution.library, probed at generation 0 on the task)."""
-SOURCE_SEEDED = ("EMO", "ESO")
+ANCESTRIES = ("EMO", "ESO", "random", "auto", "EMO-CMA")
+"""Target-stage starts: the run's own EMO or ESO ancestors, random genomes (the baseline),
+`EMO-CMA` (the EMO ancestors of the MO-CMA-ES source runs: only with `mo-cma-es` in
+source.algorithms), or `auto`: per task the most related ancestor set of the library
+`ancestors.library` (fb_evolution.library, probed at generation 0 on the task)."""
+SOURCE_SEEDED = ("EMO", "ESO", "EMO-CMA")
+ALGORITHMS = ("nsga2", "mo-cma-es")
+"""source.algorithms: the source stage's algorithms. `nsga2` (always: the paper's ESO and EMO
+groups) and optionally `mo-cma-es`: a further EMO group `source-EMO-CMA` evolved with
+MO-CMA-ES (fb_evolution.mocma) on the same objectives and budget, whose ancestors seed target
+groups of ancestry `EMO-CMA`."""
+CMA_ANCESTRY = "EMO-CMA"
 NONDOMINATED = "nondominated"
 """source.ancestors: the paper's rule, the whole non-dominated set of the union of the EMO runs'
 final fronts (its size also sizes the ESO set and, unless target.population is set, the target
@@ -42,6 +49,13 @@ class SourceStage:
     population: int
     generations: int
     ancestors: int | str
+    algorithms: tuple[str, ...] = ("nsga2",)
+    """ALGORITHMS; a config file without the key (every run made before it) means [nsga2]."""
+
+    @property
+    def mocma(self) -> bool:
+        """Whether the source stage also evolves the MO-CMA-ES EMO group (`source-EMO-CMA`)."""
+        return "mo-cma-es" in self.algorithms
 
     @property
     def fixed_ancestors(self) -> int | None:
@@ -100,6 +114,7 @@ class ExperimentConfig:
         data = asdict(self)
         data["target"]["tasks"] = list(self.target.tasks)
         data["target"]["ancestries"] = list(self.target.ancestries)
+        data["source"]["algorithms"] = list(self.source.algorithms)
         data["record"] = {"best_paths": data.pop("record_best_paths")}
         data["ancestors"] = {"library": data.pop("ancestor_library")}
         return data
@@ -185,13 +200,27 @@ def _ancestors_rule(check: ConfigReader, value: Any) -> int | str:
     return check.integer(value, "source.ancestors", 1, 100_000)
 
 
+def _algorithms(check: ConfigReader, value: Any) -> tuple[str, ...]:
+    names = tuple(check.string(a, f"source.algorithms[{i}]", ALGORITHMS)
+                  for i, a in enumerate(check.sequence(value, "source.algorithms",
+                                                       min_length=1)))
+    if len(set(names)) != len(names):
+        raise check.error("source.algorithms", "must not name an algorithm twice")
+    if "nsga2" not in names:
+        raise check.error("source.algorithms",
+                          "must hold nsga2 (the paper's ESO and EMO source groups, whose EMO set "
+                          "sizes the target population); mo-cma-es adds a further EMO group")
+    return names
+
+
 def parse_experiment(data: Any, source: str) -> ExperimentConfig:
     """Validate plain data into an ExperimentConfig; ConfigError names `source` and the field."""
     check = ConfigReader(source)
     top = check.mapping(data, "", required=("seed", "source", "target", "nsga2", "record"),
                         optional=("arena_file", "ancestors"))
     src = check.mapping(top["source"], "source",
-                        required=("task", "runs", "population", "generations", "ancestors"))
+                        required=("task", "runs", "population", "generations", "ancestors"),
+                        optional=("algorithms",))
     tgt = check.mapping(top["target"], "target",
                         required=("tasks", "ancestries", "runs", "population", "generations"))
     ops = check.mapping(top["nsga2"], "nsga2",
@@ -211,6 +240,7 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
         population=check.integer(src["population"], "source.population", 4, 100_000),
         generations=check.integer(src["generations"], "source.generations", 1, 1_000_000),
         ancestors=_ancestors_rule(check, src["ancestors"]),
+        algorithms=_algorithms(check, src.get("algorithms", ["nsga2"])),
     )
     tasks = tuple(check.string(t, f"target.tasks[{i}]")
                   for i, t in enumerate(check.sequence(tgt["tasks"], "target.tasks", min_length=1)))
@@ -218,6 +248,14 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
         check.string(a, f"target.ancestries[{i}]", ANCESTRIES)
         for i, a in enumerate(check.sequence(tgt["ancestries"], "target.ancestries",
                                              min_length=1)))
+    if CMA_ANCESTRY in ancestries and not source_stage.mocma:
+        raise check.error(f"target.ancestries[{ancestries.index(CMA_ANCESTRY)}]",
+                          f"{CMA_ANCESTRY} needs the MO-CMA-ES source group: add mo-cma-es to "
+                          f"source.algorithms (e.g. --set source.algorithms=[nsga2,mo-cma-es])")
+    if source_stage.mocma and CMA_ANCESTRY not in ancestries:
+        # mo-cma-es on: its ancestors seed every task, listed after the run's other seeded starts
+        after = max((i + 1 for i, a in enumerate(ancestries) if a in ("EMO", "ESO")), default=0)
+        ancestries = (*ancestries[:after], CMA_ANCESTRY, *ancestries[after:])
     target_stage = TargetStage(
         tasks=tasks, ancestries=ancestries,
         runs=check.integer(tgt["runs"], "target.runs", 1, 1000),
@@ -269,6 +307,7 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
                             ancestor_library=library)
 
 
-__all__ = ["ANCESTRIES", "LEGACY_TIES", "NONDOMINATED", "PRESETS", "SOURCE_SEEDED", "ConfigError",
+__all__ = ["ALGORITHMS", "ANCESTRIES", "CMA_ANCESTRY", "LEGACY_TIES", "NONDOMINATED", "PRESETS",
+           "SOURCE_SEEDED", "ConfigError",
            "ExperimentConfig", "load_experiment", "load_run_config", "parse_experiment",
            "preset_path"]

@@ -39,7 +39,9 @@ from fb_sim.engine import EpisodeResults
 
 SCHEMA_VERSION = 1
 APPLICATION = "fb ancestor library"
-ANCESTRIES = ("EMO", "ESO")
+ANCESTRIES = ("EMO", "ESO", "EMO-CMA")
+"""The ancestor sets a run may have (ancestors/<ancestry>.npz; EMO-CMA: source.algorithms
+with mo-cma-es), each stored by `sets_from_run`."""
 _FLOAT = np.dtype("<f8")
 
 _SCHEMA = """

@@ -27,7 +27,7 @@ import zlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 import yaml
@@ -36,7 +36,7 @@ from fb_controller.files import atomic_write_bytes, atomic_write_text
 from fb_controller.genome import GENE_LOWER, GENE_UPPER
 from fb_evolution.ancestors import emo_ancestors, eso_ancestors, union_fronts
 from fb_evolution.batch import RunStack, ask_stack, tell_stack
-from fb_evolution.experiment import SOURCE_SEEDED, ExperimentConfig
+from fb_evolution.experiment import CMA_ANCESTRY, SOURCE_SEEDED, ExperimentConfig
 from fb_evolution.library import (
     AncestorLibrary,
     LibraryError,
@@ -50,9 +50,13 @@ from fb_sim.arena import Arena, default_arena_path, load_arena
 from fb_sim.engine import EpisodeResults
 from fb_sim.fast import evaluate_genomes_fast
 
+if TYPE_CHECKING:  # fb_evolution.mocma (DEAP) is imported only by a run with mo-cma-es
+    from fb_evolution.mocma import MOCMAConfig, MOCMAState
+
 OBJECTIVES = {
     "EMO": ("f1_obstacle_avoidance", "f2_light_reaching"),
     "ESO": ("f2_light_reaching",),
+    CMA_ANCESTRY: ("f1_obstacle_avoidance", "f2_light_reaching"),
     "target": ("target_time",),
 }
 MAXIMISED = {"f1_obstacle_avoidance": True, "f2_light_reaching": True, "target_time": False}
@@ -132,18 +136,26 @@ class Group:
     def objectives(self) -> tuple[str, ...]:
         return OBJECTIVES[self.ancestry] if self.stage == "source" else OBJECTIVES["target"]
 
+    @property
+    def algorithm(self) -> str:
+        """"mo-cma-es" for the MO-CMA-ES source group (source-EMO-CMA), else "nsga2" (every
+        target group too: EMO-CMA target groups are NSGA-II seeded with its ancestors)."""
+        return "mo-cma-es" if self.stage == "source" and self.ancestry == CMA_ANCESTRY \
+            else "nsga2"
+
 
 def plan(config: ExperimentConfig, target_population: int | None = None) -> list[Group]:
     """The groups in the order they run: source ESO, source EMO (unless the config needs no
-    source stage: `ExperimentConfig.needs_source_stage`), then every task x ancestry.
+    source stage: `ExperimentConfig.needs_source_stage`), source EMO-CMA (with mo-cma-es in
+    source.algorithms), then every task x ancestry.
 
     The target groups' population is `target.population`, or when that is null (the size of the
     ancestor set) `target_population`; None while neither is known (before the source stage)."""
     src, tgt = config.source, config.target
     population = tgt.population if tgt.population is not None else target_population
     groups = [Group(f"source-{a}", "source", src.task, a, src.runs, src.population,
-                    src.generations) for a in ("ESO", "EMO")] if config.needs_source_stage \
-        else []
+                    src.generations) for a in ("ESO", "EMO", CMA_ANCESTRY)
+              if a != CMA_ANCESTRY or src.mocma] if config.needs_source_stage else []
     groups += [Group(f"target-{task}-{a}", "target", task, a, tgt.runs, population,
                      tgt.generations) for task in tgt.tasks for a in tgt.ancestries]
     return groups
@@ -240,17 +252,11 @@ class GroupEvolution:
                                 F.reshape(group.runs, n, -1))
         self.asked = None
         self.boundary = [rng.bit_generator.state for rng in self.stack.rngs]
-        population_F = reported_objectives(self.stack.F, group.objectives)  # (runs, n, m)
-        best = np.where([MAXIMISED[o] for o in group.objectives],
-                        population_F.max(axis=1), population_F.min(axis=1))
-        solved = (population_F[..., 0] < 1.0).mean(axis=1) if group.stage == "target" else \
-            np.zeros(group.runs)
-        report = GenerationReport(group, self.generation, best, population_F.mean(axis=1),
-                                  solved)
-        self.history_new["best"].append(best)
-        self.history_new["mean"].append(report.mean)
-        self.history_new["solved"].append(solved)
-        return report
+        return _record_generation(self, self.stack.F)
+
+    def checkpoint_arrays(self) -> dict[str, np.ndarray]:
+        """The arrays of the group's checkpoint file (states at the last boundary, history)."""
+        return _states_to_npz(self.states(), self.history())
 
     def states(self) -> list[NSGA2State]:
         """Every run's state at the last generation boundary."""
@@ -269,6 +275,107 @@ class GroupEvolution:
         """Wall time since this object was made, and the generations evolved in it."""
         return {"seconds": time.perf_counter() - self.started,
                 "generations_timed": self.generation - self.first_generation}
+
+
+def _record_generation(evolution: GroupEvolution | CMAGroupEvolution,
+                       minimised: np.ndarray) -> GenerationReport:
+    """The report of the generation just told (the populations' minimised objectives (runs, n,
+    m)), appended to the evolution's history."""
+    group = evolution.group
+    population_F = reported_objectives(minimised, group.objectives)  # (runs, n, m)
+    best = np.where([MAXIMISED[o] for o in group.objectives],
+                    population_F.max(axis=1), population_F.min(axis=1))
+    solved = (population_F[..., 0] < 1.0).mean(axis=1) if group.stage == "target" else \
+        np.zeros(group.runs)
+    report = GenerationReport(group, evolution.generation, best, population_F.mean(axis=1),
+                              solved)
+    evolution.history_new["best"].append(best)
+    evolution.history_new["mean"].append(report.mean)
+    evolution.history_new["solved"].append(solved)
+    return report
+
+
+class CMAGroupEvolution:
+    """The MO-CMA-ES source group (source-EMO-CMA) being evolved: the interface of
+    GroupEvolution (ask, tell, states, history, checkpoint_arrays, ...), each run a
+    :class:`~fb_evolution.mocma.MOCMAState` moved on by ``mocma.ask``/``tell`` (DEAP's strategy
+    seeded from the run's own generator), so the results do not depend on what else is in the
+    batch. `states()` are the states at the last generation boundary (after a tell; an ask from
+    them repeats the same genomes, so a resume is bit-identical)."""
+
+    def __init__(self, group: Group, config: MOCMAConfig, states: Sequence[MOCMAState],
+                 history: dict[str, np.ndarray]) -> None:
+        self.group = group
+        self.config = config
+        self.boundary = list(states)
+        self.pending: list[MOCMAState] | None = None
+        self.asked: np.ndarray | None = None
+        self.history_done = {k: np.asarray(v) for k, v in history.items()}
+        self.history_new: dict[str, list[np.ndarray]] = {k: [] for k in self.history_done}
+        self.first_generation = self.generation
+        self.started = time.perf_counter()
+
+    @classmethod
+    def new(cls, group: Group, config: MOCMAConfig, master_seed: int) -> CMAGroupEvolution:
+        """Generation 0 of every run from `run_seed`'s generator (uniform in the bounds)."""
+        from fb_evolution import mocma
+
+        states = [mocma.initialize(config, run_seed(master_seed, group.name, r))
+                  for r in range(group.runs)]
+        m = len(group.objectives)
+        return cls(group, config, states, {"best": np.zeros((0, group.runs, m)),
+                                           "mean": np.zeros((0, group.runs, m)),
+                                           "solved": np.zeros((0, group.runs))})
+
+    @property
+    def generation(self) -> int:
+        return self.boundary[0].generation
+
+    @property
+    def finished(self) -> bool:
+        return self.generation >= self.group.generations
+
+    @property
+    def size(self) -> int:
+        return self.group.runs * self.config.pop_size
+
+    def ask(self) -> np.ndarray:
+        """The next generation's genomes, (runs x population, 55), run after run."""
+        from fb_evolution import mocma
+
+        asked = [mocma.ask(state, self.config) for state in self.boundary]
+        self.pending = [state for _, state in asked]
+        self.asked = np.stack([X for X, _ in asked])
+        return self.asked.reshape(-1, len(self.config.xl))
+
+    def tell(self, F: np.ndarray) -> GenerationReport:
+        """The minimised objectives (runs x population, 2) of the asked genomes -> the report."""
+        from fb_evolution import mocma
+
+        if self.asked is None or self.pending is None:
+            raise RuntimeError(f"group {self.group.name}: tell without ask")
+        F = F.reshape(self.group.runs, self.config.pop_size, -1)
+        self.boundary = [mocma.tell(state, self.config, X, f)
+                         for state, X, f in zip(self.pending, self.asked, F, strict=True)]
+        self.asked = self.pending = None
+        return _record_generation(self, np.stack([s.F for s in self.boundary]))
+
+    def states(self) -> list[MOCMAState]:
+        return list(self.boundary)
+
+    def checkpoint_arrays(self) -> dict[str, np.ndarray]:
+        return _cma_states_to_npz(self.states(), self.history())
+
+    history = GroupEvolution.history
+    timing = GroupEvolution.timing
+
+
+def evolution_for(group: Group, config: NSGA2Config | MOCMAConfig, states: Sequence[Any],
+                  history: dict[str, np.ndarray]) -> GroupEvolution | CMAGroupEvolution:
+    """A group's evolution from its runs' states at a generation boundary (its algorithm's)."""
+    if group.algorithm == "mo-cma-es":
+        return CMAGroupEvolution(group, config, states, history)  # type: ignore[arg-type]
+    return GroupEvolution(group, config, states, history)  # type: ignore[arg-type]
 
 
 def evolve_step(cohort: Sequence[GroupEvolution], results: EpisodeResults
@@ -386,6 +493,46 @@ def _states_from_npz(data: Any) -> tuple[list[NSGA2State], dict[str, np.ndarray]
     return states, history
 
 
+def _bytes_array(data: bytes) -> np.ndarray:
+    return np.frombuffer(data, dtype=np.uint8)
+
+
+def _cma_states_to_npz(states: Sequence[MOCMAState], history: dict[str, np.ndarray]) -> dict:
+    """An MO-CMA-ES group's checkpoint: per run generation, X, F, rng_state (as NSGA-II's) and
+    DEAP's pickled strategy (`strategy_<run>`, bytes as uint8) and the last ask's offspring if
+    any (`asked_<run>`; none at a generation boundary)."""
+    arrays: dict[str, np.ndarray] = {
+        "algorithm": np.array("mo-cma-es"),
+        "generation": np.array([s.generation for s in states]),
+        "X": np.stack([s.X for s in states]),
+        "F": np.stack([s.F for s in states]),
+        "rng_states": np.array(json.dumps([s.rng_state for s in states])),
+    }
+    for r, state in enumerate(states):
+        if state.strategy is not None:
+            arrays[f"strategy_{r}"] = _bytes_array(state.strategy)
+        if state.asked is not None:
+            arrays[f"asked_{r}"] = _bytes_array(state.asked)
+    arrays.update({f"history_{k}": v for k, v in history.items()})
+    return arrays
+
+
+def _cma_states_from_npz(data: Any) -> tuple[list[MOCMAState], dict[str, np.ndarray]]:
+    from fb_evolution.mocma import MOCMAState
+
+    rng_states = json.loads(str(data["rng_states"]))
+
+    def blob(key: str) -> bytes | None:
+        return bytes(np.asarray(data[key], dtype=np.uint8)) if key in data.files else None
+
+    states = [MOCMAState(int(data["generation"][i]), np.array(data["X"][i]),
+                         np.array(data["F"][i]), blob(f"strategy_{i}"), blob(f"asked_{i}"),
+                         rng_states[i]) for i in range(len(rng_states))]
+    history = {k.removeprefix("history_"): np.array(data[k]) for k in data.files
+               if k.startswith("history_")}
+    return states, history
+
+
 # --- the pipeline ------------------------------------------------------------------------------
 
 class Pipeline:
@@ -447,6 +594,14 @@ class Pipeline:
                            eta_m=ops.eta_m, p_crossover=ops.p_crossover,
                            p_mutation=ops.p_mutation, ties=ops.ties)
 
+    def mocma_config(self, group: Group) -> MOCMAConfig:
+        """The MO-CMA-ES of the source-EMO-CMA group: mu = lambda = source.population, the gene
+        bounds, fb_evolution.mocma's defaults (sigma 0.3 of the gene range, penalty 1)."""
+        from fb_evolution.mocma import MOCMAConfig
+
+        return MOCMAConfig(pop_size=group.population or 0, xl=tuple(GENE_LOWER),
+                           xu=tuple(GENE_UPPER), n_obj=len(group.objectives))
+
     def run(self) -> None:
         """Every group not yet finished: the source stage, its ancestors, then the target
         groups (each task's groups co-advanced; the library's choice before an `auto` group)."""
@@ -474,8 +629,18 @@ class Pipeline:
     def open_group(self, group: Group) -> GroupEvolution:
         """A group's evolution from its checkpoint, or at generation 0 (seeded from its
         ancestors: the run's, or for `auto` the library's choice, made here if not yet)."""
-        cfg = self.nsga2_config(group)
         checkpoint = self.files.checkpoint(group.name)
+        if group.algorithm == "mo-cma-es":
+            config = self.mocma_config(group)
+            if checkpoint.exists():
+                with np.load(checkpoint) as data:
+                    evolution: GroupEvolution | CMAGroupEvolution = CMAGroupEvolution(
+                        group, config, *_cma_states_from_npz(data))
+            else:
+                evolution = CMAGroupEvolution.new(group, config, self.config.seed)
+            self.on_group_start(group, evolution.generation)
+            return evolution  # type: ignore[return-value]
+        cfg = self.nsga2_config(group)
         if checkpoint.exists():
             with np.load(checkpoint) as data:
                 states, history = _states_from_npz(data)
@@ -497,7 +662,7 @@ class Pipeline:
         for evolution in evolutions:
             if evolution.generation > 0:
                 atomic_write_npz(self.files.checkpoint(evolution.group.name),
-                                 **_states_to_npz(evolution.states(), evolution.history()))
+                                 **evolution.checkpoint_arrays())
 
     def finish(self, evolution: GroupEvolution) -> None:
         """A group at its last generation: its results and population files; no checkpoint."""
@@ -614,6 +779,33 @@ class Pipeline:
             atomic_write_npz(path, X=chosen_X,
                              F=reported_objectives(chosen_F, OBJECTIVES[ancestry]),
                              objectives=np.array(OBJECTIVES[ancestry]), **extra)
+        if self.config.source.mocma:
+            self.ensure_cma_ancestors()
+
+    def ensure_cma_ancestors(self) -> None:
+        """The EMO-CMA ancestors (ancestors/EMO-CMA.npz) from the MO-CMA-ES source runs, by the
+        EMO rule (`emo_ancestors`, source.ancestors). They seed target groups of the run's target
+        population (target.population, or the NSGA-II EMO set's size): a non-dominated set
+        larger than that is cut to its best by crowding (`cut_to` in the file records the size
+        it was cut to, 0 when it was not), a smaller one is filled with random genomes as the
+        other seeded starts are."""
+        path = self.files.ancestors(CMA_ANCESTRY)
+        if path.exists():
+            return
+        objectives = OBJECTIVES[CMA_ANCESTRY]
+        with np.load(self.files.population(f"source-{CMA_ANCESTRY}")) as data:
+            X, F = np.array(data["X"]), np.array(data["F"])
+        minimised = [reported_objectives(f, objectives) for f in F]
+        sizes = union_fronts(list(X), minimised)
+        k = self.config.source.fixed_ancestors
+        population = self.target_population()
+        cut = 0
+        if k is None and population is not None and sizes.nondominated > population:
+            k = cut = population
+        chosen_X, chosen_F = emo_ancestors(list(X), minimised, k=k)
+        atomic_write_npz(path, X=chosen_X, F=reported_objectives(chosen_F, objectives),
+                         objectives=np.array(objectives), union_fronts=np.array(sizes.union),
+                         nondominated=np.array(sizes.nondominated), cut_to=np.array(cut))
 
     def ensure_auto_ancestors(self, group: Group) -> dict[str, Any]:
         """The library set seeding an `auto` group: the one written before (a resume: not

@@ -36,10 +36,13 @@ from fb_sim.draw import PATH_COLOURS, draw_arena, draw_paths
 from fb_sim.engine import evaluate_genomes
 
 ANCESTRY_COLOURS = {"EMO": PATH_COLOURS[0], "ESO": PATH_COLOURS[1], "random": PATH_COLOURS[2],
-                    "auto": PATH_COLOURS[3]}
-ANCESTRY_ORDER = ("EMO", "ESO", "auto", "random")
+                    "auto": PATH_COLOURS[3], "EMO-CMA": PATH_COLOURS[4]}
+ANCESTRY_ORDER = ("EMO", "ESO", "EMO-CMA", "auto", "random")
 RANK_TEST_PAIRS = (("EMO", "ESO"), ("EMO", "random"), ("ESO", "random"), ("auto", "random"),
-                   ("auto", "EMO"), ("auto", "ESO"))
+                   ("auto", "EMO"), ("auto", "ESO"), ("EMO-CMA", "EMO"), ("EMO-CMA", "ESO"),
+                   ("EMO-CMA", "random"))
+SEEDED = ("EMO", "ESO", "EMO-CMA")
+"""The run's own ancestor sets (ancestors/<ancestry>.npz), EMO-CMA only with mo-cma-es."""
 
 
 class _NoEvaluation:
@@ -59,7 +62,7 @@ def ancestor_light_shares(arena: Arena, pipeline: Pipeline) -> dict[str, dict[st
         shares.setdefault(ancestry, {})[task] = [float(np.mean(reached >= k))
                                                  for k in (1, 2, 3, 4)]
 
-    for ancestry in ("EMO", "ESO"):
+    for ancestry in SEEDED:
         path = pipeline.files.ancestors(ancestry)
         if path.exists():
             for task in pipeline.config.target.tasks:
@@ -176,6 +179,18 @@ def figure_source_fronts(pipeline: Pipeline, output: Path) -> Path | None:
                 a = np.array(data["F"])
             ax.scatter(a[:, 0], a[:, 1], s=22, marker=marker, color="black",
                        label=f"{ancestry} ancestors")
+    cma = pipeline.files.population("source-EMO-CMA")
+    if cma.exists():
+        with np.load(cma) as data:
+            f = np.array(data["F"]).reshape(-1, 2)
+        ax.scatter(f[:, 0], f[:, 1], s=9, alpha=0.6, label="EMO-CMA final populations",
+                   color=ANCESTRY_COLOURS["EMO-CMA"])
+        path = pipeline.files.ancestors("EMO-CMA")
+        if path.exists():
+            with np.load(path) as data:
+                a = np.array(data["F"])
+            ax.scatter(a[:, 0], a[:, 1], s=22, marker="1", color="black",
+                       label="EMO-CMA ancestors")
     eso = pipeline.files.population("source-ESO")
     if eso.exists():
         with np.load(eso) as data:
@@ -263,6 +278,13 @@ def ancestor_set_sizes(pipeline: Pipeline) -> dict[str, Any]:
     if eso.exists():
         with np.load(eso) as data:
             out["ESO"] = int(data["X"].shape[0])
+    cma = pipeline.files.ancestors("EMO-CMA")
+    if cma.exists():  # the MO-CMA-ES set: its size, its fronts' union, non-dominated set, cut
+        with np.load(cma) as data:
+            out["EMO-CMA"] = int(data["X"].shape[0])
+            out["EMO-CMA_union_fronts"] = int(data["union_fronts"])
+            out["EMO-CMA_nondominated"] = int(data["nondominated"])
+            out["EMO-CMA_cut_to"] = int(data["cut_to"])
     return out
 
 

@@ -11,6 +11,10 @@ source:                    # stage 1: the common source task, all lights on
                            # runs' final fronts ("contained 86 individuals" in the paper), and
                            # as many ESO genomes (best by F2); a number k instead keeps the k
                            # best by rank then crowding, padding with dominated genomes
+  algorithms: [nsga2]      # the source stage's algorithms: nsga2 (the paper's ESO and EMO groups,
+                           # always); adding mo-cma-es (DEAP's MO-CMA-ES, the paper's ref. [17])
+                           # adds group source-EMO-CMA (EMO objectives, same runs x population x
+                           # generations) and target groups of ancestry EMO-CMA on every task
 target:                    # stage 2: the family of target tasks, seeded with the ancestors
   tasks: [T1, T2, T3, T4, T5, T6]
   ancestries: [EMO, ESO, random]   # random: the bootstrap-problem baseline, no ancestors;

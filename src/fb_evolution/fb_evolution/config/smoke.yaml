@@ -7,6 +7,7 @@ source:
   population: 12
   generations: 4
   ancestors: 12            # fixed: two tiny runs' non-dominated set may exceed the population
+  algorithms: [nsga2]      # add mo-cma-es for the MO-CMA-ES EMO source group (paper.yaml)
 target:
   tasks: [T1, T2, T3, T4, T5, T6]
   ancestries: [EMO, ESO, random]
