@@ -24,9 +24,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fb_evolution.nsga2 import NSGA2Config, NSGA2Error, NSGA2State, _generator
+from fb_evolution.operators import polynomial_mutation_from_draws, sbx_from_draws
 from fb_evolution.survival import check_ties
-
-_EPS = 1.0e-14  # operators._EPS: parents closer than this in a variable are copied
 
 __all__ = ["RunStack", "ask_stack", "rank_and_crowding_stack", "ranked_order_stack",
            "tell_stack"]
@@ -137,76 +136,16 @@ def ask_stack(stack: RunStack, config: NSGA2Config) -> NDArray[np.float64]:
     parents_a = _take(stack.X, winners[:, 0::2]).reshape(-1, n_var)
     parents_b = _take(stack.X, winners[:, 1::2]).reshape(-1, n_var)
     cross = (pair[:, :, None] & var).reshape(-1, n_var)
-    child_a, child_b = _sbx(parents_a, parents_b, config.lower, config.upper, config.eta_c,
-                            cross, u_sbx.reshape(-1, n_var), swap.reshape(-1, n_var))
+    child_a, child_b = sbx_from_draws(parents_a, parents_b, config.lower, config.upper,
+                                      config.eta_c, cross, u_sbx.reshape(-1, n_var),
+                                      swap.reshape(-1, n_var))
     children = np.empty((r, n_winners, n_var))
     children[:, 0::2] = child_a.reshape(r, n_pairs, n_var)
     children[:, 1::2] = child_b.reshape(r, n_pairs, n_var)
-    mutated = _mutation(children[:, :n_children].reshape(-1, n_var), config.lower,
-                        config.upper, config.eta_m, mutate.reshape(-1, n_var),
-                        u_pm.reshape(-1, n_var))
+    mutated = polynomial_mutation_from_draws(children[:, :n_children].reshape(-1, n_var),
+                                             config.lower, config.upper, config.eta_m,
+                                             mutate.reshape(-1, n_var), u_pm.reshape(-1, n_var))
     return mutated.reshape(r, n_children, n_var)
-
-
-def _betaq(beta: NDArray, u: NDArray, eta: float) -> NDArray:
-    """operators._sbx_betaq, the same operations."""
-    alpha = 2.0 - np.power(beta, -(eta + 1.0))
-    inner = u <= 1.0 / alpha
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        low = np.power(u * alpha, 1.0 / (eta + 1.0))
-        high = np.power(1.0 / (2.0 - u * alpha), 1.0 / (eta + 1.0))
-    return np.where(inner, low, high)
-
-
-def _sbx(pa: NDArray, pb: NDArray, lo: NDArray, hi: NDArray, eta: float, cross: NDArray,
-         u: NDArray, swap: NDArray) -> tuple[NDArray, NDArray]:
-    """operators.sbx_from_draws on rows (k, n_var) of parents inside the bounds, computed only
-    where a variable crosses (the same operations on those elements; the others are copied,
-    and both children clipped as there)."""
-    k, n_var = pa.shape
-    lo_full, hi_full = np.broadcast_to(lo, (k, n_var)), np.broadcast_to(hi, (k, n_var))
-    y1_full, y2_full = np.minimum(pa, pb), np.maximum(pa, pb)
-    at = np.flatnonzero(cross & ((y2_full - y1_full) > _EPS) & (lo_full < hi_full))
-    y1, y2 = y1_full.ravel().take(at), y2_full.ravel().take(at)
-    low, high = lo_full.ravel().take(at), hi_full.ravel().take(at)
-    delta = y2 - y1
-    beta_low = 1.0 + 2.0 * (y1 - low) / delta
-    beta_high = 1.0 + 2.0 * (high - y2) / delta
-    spread = u.ravel().take(at)
-    c_low = 0.5 * ((y1 + y2) - _betaq(beta_low, spread, eta) * delta)
-    c_high = 0.5 * ((y1 + y2) + _betaq(beta_high, spread, eta) * delta)
-    a_is_low = pa.ravel().take(at) <= pb.ravel().take(at)
-    child_a = np.where(a_is_low, c_low, c_high)
-    child_b = np.where(a_is_low, c_high, c_low)
-    exchange = swap.ravel().take(at)
-    child_a, child_b = np.where(exchange, child_b, child_a), np.where(exchange, child_a, child_b)
-    out_a, out_b = np.array(pa), np.array(pb)
-    out_a.ravel()[at] = child_a
-    out_b.ravel()[at] = child_b
-    return np.clip(out_a, lo, hi), np.clip(out_b, lo, hi)
-
-
-def _mutation(X: NDArray, lo: NDArray, hi: NDArray, eta: float, mutate: NDArray,
-              u: NDArray) -> NDArray:
-    """operators.polynomial_mutation_from_draws on rows (k, n_var) inside the bounds, computed
-    only for the genes that mutate (the same operations on those elements)."""
-    k, n_var = X.shape
-    lo_full, hi_full = np.broadcast_to(lo, (k, n_var)), np.broadcast_to(hi, (k, n_var))
-    at = np.flatnonzero(mutate & (lo_full < hi_full))
-    x, uu = X.ravel().take(at), u.ravel().take(at)
-    low, high = lo_full.ravel().take(at), hi_full.ravel().take(at)
-    span = high - low
-    d1 = (x - low) / span
-    d2 = (high - x) / span
-    power = 1.0 / (eta + 1.0)
-    low_val = 2.0 * uu + (1.0 - 2.0 * uu) * np.power(1.0 - d1, eta + 1.0)
-    high_val = 2.0 * (1.0 - uu) + 2.0 * (uu - 0.5) * np.power(1.0 - d2, eta + 1.0)
-    with np.errstate(invalid="ignore"):
-        deltaq = np.where(uu <= 0.5, np.power(low_val, power) - 1.0,
-                          1.0 - np.power(high_val, power))
-    out = np.array(X)
-    out.ravel()[at] = np.clip(x + deltaq * span, low, high)
-    return out
 
 
 def _fronts_stack(F: NDArray[np.float64]) -> NDArray[np.intp]:
