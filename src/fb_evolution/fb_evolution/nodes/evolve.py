@@ -9,6 +9,12 @@ service and checkpointed; `--resume RUN_DIR` continues an interrupted run to the
 With `--library FILE` the run's EMO and ESO ancestors are stored in that ancestor library after
 the source stage; `--ancestors auto --library FILE` skips the source stage and seeds every target
 task from the library's most related set instead (fb_evolution.library).
+
+`--live [--live-port P]` starts the Foxglove bridge (fb_evolution.nodes.bridge) beside the run's
+simulator and controller, on evolve's ROS domain and under the lockstep namespace, prints its
+ws:// URL, and stops it with the other nodes: Foxglove shows every best path as it is driven
+through the nodes to be recorded (the batches of evolution go through evaluate_batch and publish
+no topics).
 """
 
 from __future__ import annotations
@@ -61,7 +67,10 @@ from fb_evolution.library import (
     set_name,
     sets_from_run,
 )
+from fb_evolution.live import DEFAULT_PORT, LiveViewError, layout_path
+from fb_evolution.nodes.bridge import BridgeProcess
 from fb_evolution.nodes.lockstep import LockstepDriver, LockstepError
+from fb_evolution.nodes.replay import port_number
 from fb_evolution.pipeline import (
     MAXIMISED,
     GenerationReport,
@@ -363,6 +372,13 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--no-record", action="store_true",
                         help="skip recording the best paths to MCAP")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
+    parser.add_argument("--live", action="store_true",
+                        help="start the Foxglove bridge beside the run's nodes (its URL is "
+                             "printed; README: Live view in Foxglove): Foxglove shows each best "
+                             "path as it is driven through the nodes to be recorded")
+    parser.add_argument("--live-port", type=port_number, default=DEFAULT_PORT, metavar="PORT",
+                        help=f"the bridge's port with --live (default: {DEFAULT_PORT}; 0: any "
+                             "free port)")
     return parser
 
 
@@ -382,6 +398,15 @@ class Session:
                  stop: StopSignals) -> None:
         self.children: list[ChildProcess] = []
         self.claim: DomainClaim | None = None
+        self.node: Node | None = None
+        try:
+            self._start(args, run_dir, arena_file, stop)
+        except BaseException:
+            self.close()
+            raise
+
+    def _start(self, args: argparse.Namespace, run_dir: Path, arena_file: str | None,
+               stop: StopSignals) -> None:
         logs = run_dir / "logs"
         inherit: tuple[int, ...] = ()
         if args.external_workers:
@@ -405,17 +430,30 @@ class Session:
             python_module("fb_controller.nodes.controller", "--ros-args", "-r",
                           f"__ns:={self.lockstep_namespace}"), logs / "controller.log",
             pass_fds=inherit))
+        bridge = None
+        if args.live:
+            # on evolve's domain (os.environ), watching the namespace the best paths are driven in
+            bridge = BridgeProcess(logs / "bridge.log", port=args.live_port,
+                                   ros_args=["-r", f"__ns:={self.lockstep_namespace}"],
+                                   pass_fds=inherit)
+            self.children.append(bridge.process)
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node("evolve")
         self.evaluator = ServiceEvaluator(self.node, namespaces, args.worker_timeout,
                                           stop.requested)
         self.evaluator.wait_for_workers(60.0)
+        if bridge is not None:
+            url = bridge.wait_until_serving()
+            print(f"evolve: live view on {url}: in Foxglove, Open connection -> Foxglove "
+                  f"WebSocket -> {url}, with the layout {layout_path()}; the best paths show "
+                  f"as they are recorded", file=sys.stderr, flush=True)
 
     def close(self) -> None:
         for child in reversed(self.children):
             child.stop()
         if rclpy.ok():
-            self.node.destroy_node()
+            if self.node is not None:
+                self.node.destroy_node()
             rclpy.shutdown()
         if self.claim is not None:
             self.claim.release()
@@ -628,7 +666,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"\nevolve: {signal.Signals(signum).name} received; every group's last checkpoint "
               f"is saved.\nevolve: resume with: {resume}", file=sys.stderr)
         return 128 + signum
-    except (WorkerError, LockstepError, LibraryError, SchedulerLost, TaskFailed) as error:
+    except (WorkerError, LockstepError, LibraryError, SchedulerLost, TaskFailed,
+            LiveViewError) as error:
         if progress is not None:
             progress.close()
         print(f"evolve: error: {error}\nevolve: resume with: {resume}", file=sys.stderr)
