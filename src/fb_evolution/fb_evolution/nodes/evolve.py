@@ -431,7 +431,7 @@ class Session:
                           f"__ns:={self.lockstep_namespace}"), logs / "controller.log",
             pass_fds=inherit))
         bridge = None
-        if args.live:
+        if getattr(args, "live", False):  # evolve's option; study's sessions have no live view
             # on evolve's domain (os.environ), watching the namespace the best paths are driven in
             bridge = BridgeProcess(logs / "bridge.log", port=args.live_port,
                                    ros_args=["-r", f"__ns:={self.lockstep_namespace}"],
