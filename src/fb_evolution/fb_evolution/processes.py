@@ -6,6 +6,7 @@ parent dies without stopping them."""
 from __future__ import annotations
 
 import ctypes
+import functools
 import os
 import signal
 import subprocess
@@ -14,12 +15,15 @@ from collections.abc import Sequence
 from pathlib import Path
 
 
-def _die_with_parent() -> None:
+def _die_with_parent(parent: int) -> None:
     """In the child, before exec: SIGTERM when the parent dies, even by SIGKILL (Linux), so a
-    killed evolve leaves no simulator or controller behind."""
+    killed evolve leaves no simulator or controller behind. A parent that died between the fork
+    and the prctl would never send it: then the child ends itself at once."""
     if sys.platform.startswith("linux"):
         libc = ctypes.CDLL(None, use_errno=True)
         libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+        if os.getppid() != parent:
+            os.kill(os.getpid(), signal.SIGTERM)
 
 
 PR_SET_PDEATHSIG = 1
@@ -39,7 +43,8 @@ class ChildProcess:
         self.popen = subprocess.Popen(
             self.argv, stdout=self._log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
             env={**os.environ, **(env or {})}, start_new_session=True,
-            preexec_fn=_die_with_parent, pass_fds=tuple(pass_fds),
+            preexec_fn=functools.partial(_die_with_parent, os.getpid()),
+            pass_fds=tuple(pass_fds),
         )
 
     @property
