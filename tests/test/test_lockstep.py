@@ -85,6 +85,9 @@ def test_a_bad_genome_is_refused_and_the_previous_one_keeps_driving(graph):
             assert refused.success is False and reason in refused.message
         assert ros.call(ResetEpisode, "reset_episode",
                         ResetEpisode.Request(task="source")).success
+        # the reset's own odometry (the start pose) may arrive after the service's answer:
+        # wait for it, so that it is not taken for the first step's
+        ros.spin_until(lambda: len(odom) >= 1, 10.0, "the reset's odometry")
         odom.clear()
         step = ros.call(StepSimulation, "step_simulation", StepSimulation.Request(steps=20))
         assert step.success, step.message
