@@ -192,7 +192,53 @@ class GenerationReport:
     solved_fraction: np.ndarray  # (runs,) target stage: share with target_time < 1
 
 
-class GroupEvolution:
+def empty_history(group: Group) -> dict[str, np.ndarray]:
+    """A group's history before its first generation: best, mean (0, runs, m), solved (0, runs)."""
+    m = len(group.objectives)
+    return {"best": np.zeros((0, group.runs, m)), "mean": np.zeros((0, group.runs, m)),
+            "solved": np.zeros((0, group.runs))}
+
+
+class _Evolution:
+    """What every group's evolution has, whatever its algorithm: the group, its per-generation
+    history (done before this object, and new in it), its batch size and its timing.
+    Subclasses set `config` (with `pop_size`) and define `generation`, `ask`, `tell`,
+    `states` and `checkpoint_arrays`."""
+
+    group: Group
+    config: Any
+
+    def __init__(self, group: Group, history: dict[str, np.ndarray]) -> None:
+        self.group = group
+        self.history_done = {k: np.asarray(v) for k, v in history.items()}
+        self.history_new: dict[str, list[np.ndarray]] = {k: [] for k in self.history_done}
+        self.started = time.perf_counter()
+
+    @property
+    def generation(self) -> int:
+        raise NotImplementedError
+
+    @property
+    def finished(self) -> bool:
+        return self.generation >= self.group.generations
+
+    @property
+    def size(self) -> int:
+        """Genomes per batch: runs x population."""
+        return self.group.runs * self.config.pop_size
+
+    def history(self) -> dict[str, np.ndarray]:
+        """best, mean (generations, runs, m) and solved (generations, runs) so far."""
+        return {k: np.concatenate([v, np.stack(self.history_new[k])]) if self.history_new[k]
+                else v for k, v in self.history_done.items()}
+
+    def timing(self) -> dict[str, float]:
+        """Wall time since this object was made, and the generations evolved in it."""
+        return {"seconds": time.perf_counter() - self.started,
+                "generations_timed": self.generation - self.first_generation}
+
+
+class GroupEvolution(_Evolution):
     """One group being evolved (no files): its runs as one RunStack (fb_evolution.batch), its
     per-generation history, and its state at the last generation boundary (what a checkpoint
     holds; still right while the next generation is being evaluated).
@@ -204,15 +250,12 @@ class GroupEvolution:
 
     def __init__(self, group: Group, config: NSGA2Config, states: Sequence[NSGA2State],
                  history: dict[str, np.ndarray]) -> None:
-        self.group = group
+        super().__init__(group, history)
         self.config = config
         self.stack = RunStack.from_states(states)
-        self.history_done = {k: np.asarray(v) for k, v in history.items()}
-        self.history_new: dict[str, list[np.ndarray]] = {k: [] for k in self.history_done}
         self.boundary = [rng.bit_generator.state for rng in self.stack.rngs]
         self.asked: np.ndarray | None = None
         self.first_generation = self.stack.generation
-        self.started = time.perf_counter()
 
     @classmethod
     def new(cls, group: Group, config: NSGA2Config, master_seed: int,
@@ -220,23 +263,11 @@ class GroupEvolution:
         """Generation 0 of every run: `run_seed`'s generator, the seed genomes first."""
         states = [initialize(config, run_seed(master_seed, group.name, r), X0=seeds)
                   for r in range(group.runs)]
-        m = len(group.objectives)
-        return cls(group, config, states, {"best": np.zeros((0, group.runs, m)),
-                                           "mean": np.zeros((0, group.runs, m)),
-                                           "solved": np.zeros((0, group.runs))})
+        return cls(group, config, states, empty_history(group))
 
     @property
     def generation(self) -> int:
         return self.stack.generation
-
-    @property
-    def finished(self) -> bool:
-        return self.generation >= self.group.generations
-
-    @property
-    def size(self) -> int:
-        """Genomes per batch: runs x population."""
-        return self.group.runs * self.config.pop_size
 
     def ask(self) -> np.ndarray:
         """The next generation's genomes, (runs x population, 55), run after run."""
@@ -266,18 +297,8 @@ class GroupEvolution:
                            None if s.crowding is None else s.crowding[r], self.boundary[r])
                 for r in range(s.runs)]
 
-    def history(self) -> dict[str, np.ndarray]:
-        """best, mean (generations, runs, m) and solved (generations, runs) so far."""
-        return {k: np.concatenate([v, np.stack(self.history_new[k])]) if self.history_new[k]
-                else v for k, v in self.history_done.items()}
 
-    def timing(self) -> dict[str, float]:
-        """Wall time since this object was made, and the generations evolved in it."""
-        return {"seconds": time.perf_counter() - self.started,
-                "generations_timed": self.generation - self.first_generation}
-
-
-def _record_generation(evolution: GroupEvolution | CMAGroupEvolution,
+def _record_generation(evolution: _Evolution,
                        minimised: np.ndarray) -> GenerationReport:
     """The report of the generation just told (the populations' minimised objectives (runs, n,
     m)), appended to the evolution's history."""
@@ -295,7 +316,7 @@ def _record_generation(evolution: GroupEvolution | CMAGroupEvolution,
     return report
 
 
-class CMAGroupEvolution:
+class CMAGroupEvolution(_Evolution):
     """The MO-CMA-ES source group (source-EMO-CMA) being evolved: the interface of
     GroupEvolution (ask, tell, states, history, checkpoint_arrays, ...), each run a
     :class:`~fb_evolution.mocma.MOCMAState` moved on by ``mocma.ask``/``tell`` (DEAP's strategy
@@ -305,15 +326,12 @@ class CMAGroupEvolution:
 
     def __init__(self, group: Group, config: MOCMAConfig, states: Sequence[MOCMAState],
                  history: dict[str, np.ndarray]) -> None:
-        self.group = group
+        super().__init__(group, history)
         self.config = config
         self.boundary = list(states)
         self.pending: list[MOCMAState] | None = None
         self.asked: np.ndarray | None = None
-        self.history_done = {k: np.asarray(v) for k, v in history.items()}
-        self.history_new: dict[str, list[np.ndarray]] = {k: [] for k in self.history_done}
         self.first_generation = self.generation
-        self.started = time.perf_counter()
 
     @classmethod
     def new(cls, group: Group, config: MOCMAConfig, master_seed: int) -> CMAGroupEvolution:
@@ -322,22 +340,11 @@ class CMAGroupEvolution:
 
         states = [mocma.initialize(config, run_seed(master_seed, group.name, r))
                   for r in range(group.runs)]
-        m = len(group.objectives)
-        return cls(group, config, states, {"best": np.zeros((0, group.runs, m)),
-                                           "mean": np.zeros((0, group.runs, m)),
-                                           "solved": np.zeros((0, group.runs))})
+        return cls(group, config, states, empty_history(group))
 
     @property
     def generation(self) -> int:
         return self.boundary[0].generation
-
-    @property
-    def finished(self) -> bool:
-        return self.generation >= self.group.generations
-
-    @property
-    def size(self) -> int:
-        return self.group.runs * self.config.pop_size
 
     def ask(self) -> np.ndarray:
         """The next generation's genomes, (runs x population, 55), run after run."""
@@ -365,9 +372,6 @@ class CMAGroupEvolution:
 
     def checkpoint_arrays(self) -> dict[str, np.ndarray]:
         return _cma_states_to_npz(self.states(), self.history())
-
-    history = GroupEvolution.history
-    timing = GroupEvolution.timing
 
 
 def evolution_for(group: Group, config: NSGA2Config | MOCMAConfig, states: Sequence[Any],
@@ -634,7 +638,7 @@ class Pipeline:
             config = self.mocma_config(group)
             if checkpoint.exists():
                 with np.load(checkpoint) as data:
-                    evolution: GroupEvolution | CMAGroupEvolution = CMAGroupEvolution(
+                    evolution: _Evolution = CMAGroupEvolution(
                         group, config, *_cma_states_from_npz(data))
             else:
                 evolution = CMAGroupEvolution.new(group, config, self.config.seed)
