@@ -46,4 +46,6 @@ done_at=$(date +%s)
   --also "$RUNS/fb2-random-nondominated-seed${SEEDS[1]}" \
   "$RUNS/fb2-random-nondominated-seed${SEEDS[2]}" "$RUNS/fb2-random-k86-seed${SEEDS[0]}" \
   "$RUNS/fb2-parents-nondominated-seed${SEEDS[0]}" "$RUNS/fb2-parents-k86-seed${SEEDS[0]}"
-echo "reproduce: checks $((checked - start)) s, runs $((done_at - checked)) s (reused runs count 0)"
+{ echo "# the last line scripts/reproduce.sh printed (this machine):"
+  echo "reproduce: checks $((checked - start)) s, runs $((done_at - checked)) s (reused runs count 0)"
+} | tee "$DOCS/cost.txt"
