@@ -9,13 +9,14 @@ STUDY="${1:-runs/study-n30}"
 if [ -f "$STUDY/study.yaml" ]; then
   ./run study --resume "$STUDY"
 else
-  # made before nsga2.ties and the paper's ancestor rule existed: index ties (parents), 86
-  # ancestors by rank then crowding, pinned here so it reproduces
+  # made before nsga2.ties, the paper's ancestor rule and MO-CMA-ES existed: index ties
+  # (parents), 86 ancestors by rank then crowding, NSGA-II alone, pinned here so it reproduces
   # and on the first shipped maze (fb-family-1; the family file then names that base file, so
   # its bytes differ from the published family.yaml, its trails do not)
   ./run study --preset study --set arena_file=src/fb_sim/fb_sim/config/fb-family-1.yaml \
     --set experiment.overrides.nsga2.ties=parents \
     --set experiment.overrides.source.ancestors=86 \
-    --set experiment.overrides.target.population=86 --output "$STUDY"
+    --set experiment.overrides.target.population=86 \
+    --set 'experiment.overrides.source.algorithms=[nsga2]' --output "$STUDY"
 fi
 ./run python scripts/publish_study.py "$STUDY" docs/results/families

@@ -30,6 +30,7 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 from collections.abc import Callable, Sequence
 from concurrent.futures import CancelledError
 from dataclasses import dataclass
@@ -58,7 +59,7 @@ if TYPE_CHECKING:
 
 __all__ = ["SEGMENT_SECONDS", "ClusterRunner", "DaskEvaluator", "LocalDaskCluster",
            "SchedulerLost", "TaskFailed", "close_client", "connect", "evaluate_task",
-           "evolve_segment", "free_port"]
+           "evolve_segment", "free_port", "local_workers", "open_scheduler"]
 
 SEGMENT_SECONDS = 5.0
 """A task evolves its group for about this long (whole generations): the client checkpoints at
@@ -115,7 +116,10 @@ def evaluate_task(arena: Arena, task: str, genomes: np.ndarray) -> EpisodeResult
 
 def quiet_logging() -> None:
     """Keep distributed's own log lines (reconnect tracebacks, warnings) off the client's
-    stderr: evolve and study say what went wrong in one line."""
+    stderr: evolve and study say what went wrong in one line. Its warning about large task
+    graphs is expected: the MO-CMA-ES group's state (a covariance matrix per parent) is about
+    14 MB at the paper's sizes, sent once per segment."""
+    warnings.filterwarnings("ignore", message="Sending large graph", category=UserWarning)
     for name in [n for n in logging.root.manager.loggerDict if n.startswith("distributed")] + [
             "distributed"]:
         logging.getLogger(name).setLevel(logging.CRITICAL + 1)
@@ -285,6 +289,38 @@ class ClusterRunner:
             left.discard(group.name)
             if not left:
                 self.source_done(pipeline)
+
+
+def local_workers(spec: str) -> int | None:
+    """The worker count of a `--scheduler` value naming a private cluster on this machine:
+    "local" -> one per core (os.cpu_count()), "local:N" -> N; None for a scheduler's address
+    (tcp://HOST:PORT). ValueError for "local:" with anything but a positive integer."""
+    if spec != "local" and not spec.startswith("local:"):
+        return None
+    if spec == "local":
+        return max(1, os.cpu_count() or 1)
+    count = spec.removeprefix("local:")
+    if not count.isdigit() or int(count) < 1:
+        raise ValueError(f"--scheduler {spec}: expected local, local:N (N >= 1 workers) or "
+                         f"tcp://HOST:PORT")
+    return int(count)
+
+
+def open_scheduler(spec: str, log_dir: Path) -> tuple[str, LocalDaskCluster | None]:
+    """The scheduler address for a `--scheduler` value, and the cluster started for it: for
+    "local"/"local:N" a private LocalDaskCluster of N one-thread workers on 127.0.0.1 (logs in
+    `log_dir`; the caller closes it), else (spec, None)."""
+    workers = local_workers(spec)
+    if workers is None:
+        return spec, None
+    log_dir.mkdir(parents=True, exist_ok=True)
+    cluster = LocalDaskCluster(workers=workers, log_dir=log_dir)
+    try:
+        cluster.__enter__()
+    except BaseException:
+        cluster.close()
+        raise
+    return cluster.address, cluster
 
 
 def free_port(host: str = "127.0.0.1") -> int:

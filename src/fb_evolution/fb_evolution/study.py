@@ -49,7 +49,8 @@ from fb_sim.arena import Arena
 
 STUDY_PRESETS = ("study", "study-quick")
 STARTS = ("EMO", "ESO", "random")
-PAIRS = (("EMO", "ESO"), ("EMO", "random"), ("ESO", "random"))
+PAIRS = (("EMO", "ESO"), ("EMO", "random"), ("ESO", "random"), ("EMO-CMA", "EMO"),
+         ("EMO-CMA", "ESO"), ("EMO-CMA", "random"))
 METRICS = ("success_rate", "mean_P", "best_time")
 """Per trail and start: share of runs with a solver; mean over runs of P (%); best time found."""
 OUTCOMES = ("first_solver_generation", "final_P")
@@ -187,10 +188,11 @@ def parse_study(data: Any, source: str) -> StudyConfig:
 
 
 def experiment_config(study: StudyConfig, family_file: Path, trails: Sequence[str],
-                      source_task: str | None = None, ancestries: Sequence[str] | None = None
-                      ) -> ExperimentConfig:
+                      source_task: str | None = None, ancestries: Sequence[str] | None = None,
+                      algorithms: Sequence[str] | None = None) -> ExperimentConfig:
     """The FB experiment over every trail of the family: the preset, the study's overrides, the
-    family as the arena, the study's seed (and optionally another source task and starts)."""
+    family as the arena, the study's seed (and optionally another source task, starts and
+    source algorithms)."""
     data = merge(load_yaml(experiment_preset_path(study.preset)), study.experiment)
     data["arena_file"] = str(Path(family_file).resolve())
     data["seed"] = study.seed
@@ -199,14 +201,18 @@ def experiment_config(study: StudyConfig, family_file: Path, trails: Sequence[st
         data["source"]["task"] = source_task
     if ancestries is not None:
         data["target"]["ancestries"] = list(ancestries)
+    if algorithms is not None:
+        data["source"]["algorithms"] = list(algorithms)
     return parse_experiment(data, f"study experiment (preset {study.preset} + overrides)")
 
 
 def experiment_configs(study: StudyConfig, family_file: Path, arena: Arena
                        ) -> dict[str, ExperimentConfig]:
     """One experiment per source task of the family, by directory name: "experiment" for the
-    preset's source task (every start: EMO, ESO, random), "experiment-<source>" for each other
-    source task (its seeded starts only: random starts do not depend on the source task)."""
+    preset's source task (every start: EMO, ESO, random, and EMO-CMA when source.algorithms
+    has mo-cma-es), "experiment-<source>" for each other source task (NSGA-II's seeded starts
+    EMO and ESO only: random starts do not depend on the source task, and one MO-CMA-ES
+    ancestry is the study's question about it)."""
     trails = arena.target_task_names
     main = experiment_config(study, family_file, trails)
     if main.source.task not in arena.source_task_names:
@@ -218,7 +224,7 @@ def experiment_configs(study: StudyConfig, family_file: Path, arena: Arena
     for source in arena.source_task_names:
         if source != main.source.task and seeded:
             configs[f"experiment-{source}"] = experiment_config(study, family_file, trails,
-                                                                source, seeded)
+                                                                source, seeded, ("nsga2",))
     return configs
 
 
@@ -276,13 +282,6 @@ def prepare_family(study: StudyConfig, files: StudyDirectory,
         return files.family
     from fb_sim.arena import load_arena
 
-    if study.family.file is not None:
-        arena = load_arena(study.family.file)  # validates it
-        if not arena.target_task_names or not arena.source_task_names:
-            raise ConfigError(study.family.file, "tasks",
-                              "a study's family needs a source task and target trails")
-        atomic_write_text(files.family, Path(study.family.file).read_text())
-        return files.family
     from fb_sim.families import (
         generate_family,
         generate_source_layout,
@@ -290,6 +289,20 @@ def prepare_family(study: StudyConfig, files: StudyDirectory,
         trail_names,
         write_family,
     )
+
+    if study.family.file is not None:
+        arena = load_arena(study.family.file)  # validates it
+        if not arena.target_task_names or not arena.source_task_names:
+            raise ConfigError(study.family.file, "tasks",
+                              "a study's family needs a source task and target trails")
+        text = Path(study.family.file).read_text()
+        missing = [x for x in study.extra_sources if x.name not in arena.task_names]
+        if missing:
+            text = with_extra_sources(text, arena, missing, load_generator_settings(
+                overrides=study.family.settings), generate_source_layout)
+            load_arena_text(text, str(files.family))
+        atomic_write_text(files.family, text)
+        return files.family
 
     base = load_arena(study.arena_file)
     settings = load_generator_settings(overrides=study.family.settings)
@@ -310,6 +323,44 @@ def prepare_family(study: StudyConfig, files: StudyDirectory,
             for x in study.extra_sources))
     write_family(files.family, family)
     return files.family
+
+
+def with_extra_sources(text: str, arena: Arena, extra: Sequence[SourceSpec], settings: Any,
+                       layout: Callable[..., np.ndarray]) -> str:
+    """A family file's text with further source tasks added after its own source tasks (each a
+    generated layout, `layout` = fb_sim.families.generate_source_layout, as for a generated
+    family); the file's header comments are kept and one line says what was added."""
+    data = yaml.safe_load(text)
+    header = [line for line in text.splitlines() if line.startswith("#")]
+    tasks: dict[str, Any] = {}
+    for name, task in data["tasks"].items():
+        if task.get("kind") == "target" and extra:
+            for x in extra:
+                lights = layout(arena, x.seed, settings, lights=x.lights)
+                tasks[x.name] = {"kind": "source", "description": f"{len(lights)} lights on "
+                                 f"(a further generated source layout, seed {x.seed}; added by "
+                                 f"the study)",
+                                 "lights": [[round(float(v), 6) for v in p] for p in lights]}
+            extra = ()
+        tasks[name] = task
+    data["tasks"] = tasks
+    added = ", ".join(x for x in tasks if x not in arena.task_names)
+    header.append(f"# The study added the source task(s) {added} to the family file it was given "
+                  f"(the trails are unchanged).")
+    return "\n".join(header) + "\n" + yaml.safe_dump(data, sort_keys=False,
+                                                      default_flow_style=None)
+
+
+def load_arena_text(text: str, name: str) -> Arena:
+    """An arena from a file's text (validated as load_arena validates a file)."""
+    import tempfile
+
+    from fb_sim.arena import load_arena
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / Path(name).name
+        path.write_text(text)
+        return load_arena(path)
 
 
 # --------------------------------------------------------------------------- outcomes

@@ -16,6 +16,7 @@ extra_sources:             # further source tasks (generated layouts): their EMO
 experiment:
   preset: paper            # the evolve preset every trail is evolved with
   overrides:               # merged over the preset (evolve --config layout); tasks are the trails
+    source: {algorithms: [nsga2, mo-cma-es]}  # a further start, EMO-CMA (main source task only)
     record: {best_paths: false}
 relatedness:
   radius: 0.075            # m: a route point within this of a path (or source route) is covered

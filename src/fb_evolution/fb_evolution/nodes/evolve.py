@@ -51,6 +51,8 @@ from fb_evolution.distributed import (
     TaskFailed,
     close_client,
     connect,
+    local_workers,
+    open_scheduler,
 )
 from fb_evolution.experiment import (
     PRESETS,
@@ -312,11 +314,13 @@ def add_worker_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--worker-timeout", type=float, default=120.0, metavar="S",
                         help="seconds a worker may take for one batch before its share is "
                              "sent elsewhere (default 120)")
-    parser.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+    parser.add_argument("--scheduler", metavar="tcp://HOST:PORT|local[:N]",
                         help="hand the groups to the Dask cluster of this scheduler (`dask "
                              "scheduler` on one host, `dask worker tcp://HOST:PORT` on the "
                              "others; README: several hosts) instead of the local simulator "
-                             "workers; the results are the same")
+                             "workers; `local` starts a private cluster on this machine, one "
+                             "worker per core (`local:N`: N), bound to 127.0.0.1, for the "
+                             "run's length; the results are the same")
     parser.add_argument("--segment-seconds", type=float, default=SEGMENT_SECONDS, metavar="S",
                         help="with --scheduler: seconds of evolution per Dask task, so also how "
                              "often each group is checkpointed (default %(default)g)")
@@ -613,6 +617,8 @@ def main(argv: list[str] | None = None) -> int:
                 "preset": args.preset, "commit": _git_commit(),
                 "started": datetime.now(UTC).isoformat()})
         load_config_arena(config)  # fail early on a bad arena file
+        if args.scheduler:
+            local_workers(args.scheduler)  # a bad local:N is bad usage
     except (ConfigError, ValueError, LibraryError) as error:
         print(f"evolve: error: {error}", file=sys.stderr)
         return 2
@@ -621,19 +627,21 @@ def main(argv: list[str] | None = None) -> int:
     stop.install()
     session = None
     progress = None
-    client = None
+    client = cluster = None
     resume = f"evolve --resume {run_dir}" + (f" --scheduler {args.scheduler}" if args.scheduler
                                              else "")
     try:
         if args.scheduler:
             # the groups on a Dask cluster; simulator nodes only to record the best paths
-            client = connect(args.scheduler)
+            address, cluster = open_scheduler(args.scheduler, run_dir / "logs" / "dask")
+            client = connect(address)
             progress = Progress(None, args.quiet)
             pipeline = Pipeline(config, run_dir, DaskEvaluator(client, load_config_arena(config)),
                                 progress.generation, progress.start, stop.requested)
-            print(f"evolve: run directory {run_dir}; groups on the Dask cluster at "
-                  f"{args.scheduler}", file=sys.stderr)
-            ClusterRunner(client, args.scheduler, args.segment_seconds,
+            where = f"a private Dask cluster of {cluster.n_workers} workers at {address}" \
+                if cluster is not None else f"the Dask cluster at {address}"
+            print(f"evolve: run directory {run_dir}; groups on {where}", file=sys.stderr)
+            ClusterRunner(client, address, args.segment_seconds,
                           should_stop=stop.requested,
                           after_source=lambda p: store_source_sets(p, args.quiet)).run([pipeline])
             progress.close()
@@ -679,6 +687,9 @@ def main(argv: list[str] | None = None) -> int:
             StopSignals.shielded(lambda: None)
         if client is not None:
             close_client(client)
+        if cluster is not None:
+            cluster.close()
+
 
 if __name__ == "__main__":
     sys.exit(main())

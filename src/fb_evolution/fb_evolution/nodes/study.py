@@ -17,7 +17,14 @@ from pathlib import Path
 
 import rclpy
 
-from fb_evolution.distributed import ClusterRunner, DaskEvaluator, close_client, connect
+from fb_evolution.distributed import (
+    ClusterRunner,
+    DaskEvaluator,
+    close_client,
+    connect,
+    local_workers,
+    open_scheduler,
+)
 from fb_evolution.experiment import ConfigError, load_run_config
 from fb_evolution.nodes.evolve import (
     Progress,
@@ -135,6 +142,8 @@ def main(argv: list[str] | None = None) -> int:
         _say(f"{summary['trails']} trails analysed; summary in {args.analyse / 'summary.md'}")
         return 0
     try:
+        if args.scheduler:
+            local_workers(args.scheduler)  # a bad local:N is bad usage
         root = _setup(args, raw)
         study = load_study_dir(root)
     except (ConfigError, ValueError) as error:
@@ -143,7 +152,7 @@ def main(argv: list[str] | None = None) -> int:
     files = StudyDirectory(root)
     stop = StopSignals()
     stop.install()
-    session = progress = client = None
+    session = progress = client = cluster = None
     resume = f"study --resume {root}" + (f" --scheduler {args.scheduler}" if args.scheduler
                                          else "")
     try:
@@ -170,14 +179,16 @@ def main(argv: list[str] | None = None) -> int:
              + ", ".join(c.source.task for c in configs.values()) + f"; study directory {root}")
         if args.scheduler:
             # every experiment's groups at once on the Dask cluster
-            client = connect(args.scheduler)
-            _say(f"groups on the Dask cluster at {args.scheduler}")
+            address, cluster = open_scheduler(args.scheduler, root / "logs" / "dask")
+            client = connect(address)
+            _say(f"groups on a private Dask cluster of {cluster.n_workers} workers at {address}"
+                 if cluster is not None else f"groups on the Dask cluster at {address}")
             progress = Progress(None, args.quiet)
             pipelines = [Pipeline(config, run_dir,
                                   DaskEvaluator(client, load_config_arena(config)),
                                   progress.generation, progress.start, stop.requested)
                          for run_dir, config in configs.items()]
-            ClusterRunner(client, args.scheduler, args.segment_seconds,
+            ClusterRunner(client, address, args.segment_seconds,
                           should_stop=stop.requested).run(pipelines)
         else:
             session = Session(args, files.experiment, main_config.arena_file, stop)
@@ -212,6 +223,9 @@ def main(argv: list[str] | None = None) -> int:
             StopSignals.shielded(lambda: None)
         if client is not None:
             close_client(client)
+        if cluster is not None:
+            cluster.close()
+
 
 if __name__ == "__main__":
     sys.exit(main())
