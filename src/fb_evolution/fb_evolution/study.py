@@ -281,7 +281,6 @@ def prepare_family(study: StudyConfig, files: StudyDirectory,
     if files.family.exists():
         return files.family
     from fb_sim.arena import load_arena
-
     from fb_sim.families import (
         generate_family,
         generate_source_layout,
