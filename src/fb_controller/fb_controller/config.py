@@ -18,11 +18,13 @@ import yaml
 class ConfigError(ValueError):
     """A configuration file is missing, unreadable or breaks a rule; the message says which."""
 
-    def __init__(self, source: str, field: str, problem: str) -> None:
+    def __init__(self, source: str, field: str, problem: str, *, where: str = "") -> None:
+        """`where` replaces the field in the message when the place is not a field (e.g.
+        ``line 3, column 5`` of a file that is not valid YAML)."""
         self.source = source
         self.field = field
         self.problem = problem
-        where = f"field '{field}'" if field else "top level"
+        where = where or (f"field '{field}'" if field else "top level")
         super().__init__(f"{source}: {where}: {problem}")
 
 
@@ -43,10 +45,28 @@ def load_yaml(path: str | Path) -> Any:
         raise ConfigError(
             source, "", f"cannot read the file ({error.strerror or error})"
         ) from error
+    except UnicodeDecodeError as error:
+        raise ConfigError(
+            source, "", f"not a text file (not UTF-8: byte {error.start} is not valid)"
+        ) from error
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError as error:
-        raise ConfigError(source, "", f"not valid YAML ({error})") from error
+        where, problem = yaml_problem(error, text)
+        raise ConfigError(source, "", f"not valid YAML: {problem}", where=where) from error
+
+
+def yaml_problem(error: yaml.YAMLError, text: str) -> tuple[str, str]:
+    """PyYAML's error as (``line L, column C``, its problem in one line); PyYAML's own message
+    spans several lines (context, the offending line, a caret) and names no file."""
+    mark = getattr(error, "problem_mark", None)
+    problem = getattr(error, "problem", None)
+    if isinstance(error, yaml.reader.ReaderError):  # a character YAML does not allow
+        mark = yaml.Mark("", error.position, text.count("\n", 0, error.position),
+                         error.position - (text.rfind("\n", 0, error.position) + 1), None, None)
+        problem = f"unacceptable character #x{error.character:04x}: {error.reason}"
+    where = "" if mark is None else f"line {mark.line + 1}, column {mark.column + 1}"
+    return where, " ".join(str(problem or error).split())
 
 
 class ConfigReader:

@@ -45,6 +45,20 @@ def test_load_yaml_errors(tmp_path):
     bad.write_text("a: [1, 2\n")
     with pytest.raises(ConfigError, match=r"bad\.yaml.*not valid YAML"):
         load_yaml(bad)
+    # one line: file, line and column, PyYAML's problem (its own text spans several lines)
+    for content, where, problem in (
+            ("a: 1\nb:\n  c: d: e\n", "line 3, column 7", "mapping values are not allowed here"),
+            ("a: 1\n- b\n", "line 2, column 1", "expected <block end>, but found '-'"),
+            ("x: 1\n\x00y\n", "line 2, column 1",
+             "unacceptable character #x0000: special characters are not allowed")):
+        bad.write_text(content)
+        with pytest.raises(ConfigError) as error:
+            load_yaml(bad)
+        assert str(error.value) == f"{bad}: {where}: not valid YAML: {problem}"
+    bad.write_bytes(b"a: \xff\n")
+    with pytest.raises(ConfigError) as error:
+        load_yaml(bad)
+    assert str(error.value) == f"{bad}: top level: not a text file (not UTF-8: byte 3 is not valid)"
 
 
 def test_shipped_rover_is_the_papers():
