@@ -25,7 +25,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 import yaml
@@ -899,8 +899,16 @@ exit status: 0 done / every trail passes; 1 gave up after max_attempts / a trail
 """
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse whose errors (of every subcommand) are one line, `families: error: ... (see
+    `families generate --help`)`, exit 2, instead of the usage text followed by the error."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"families: error: {_one_line(message)} (see `{self.prog} --help`)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="families",
         description="Generate task families (target trails that meet the structural "
         "constraints and pass\nthe acceptance test) as arena files, and re-check them. "
@@ -983,12 +991,21 @@ def _assignments(texts: Sequence[str]) -> dict[str, Any]:
         key, sep, value = text.partition("=")
         if not sep or not key.strip():
             raise ValueError(f"--set takes key=value (e.g. genomes=2000), got {text!r}")
-        out[key.strip()] = yaml.safe_load(value) if value.strip() else None
+        try:
+            out[key.strip()] = yaml.safe_load(value) if value.strip() else None
+        except yaml.YAMLError as error:
+            problem = getattr(error, "problem", None) or error
+            raise ValueError(f"--set {key.strip()}: {value!r} is not a valid YAML value "
+                             f"({_one_line(str(problem))})") from error
     return out
 
 
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
+
+
 def _error(message: str) -> int:
-    print(f"families: error: {message}", file=sys.stderr)
+    print(f"families: error: {_one_line(message)}", file=sys.stderr)
     return 2
 
 

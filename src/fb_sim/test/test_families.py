@@ -462,14 +462,32 @@ def test_bad_input_exits_2_with_the_message(tmp_path, capsys, shipped_arena):
          "does not exist"),
         (["check", shipped_arena.source_file], "not a generated family file"),
         (["check", str(tmp_path / "none.yaml")], "cannot read the file"),
+        # argparse's errors: one line too, not the usage text first
+        (["generate", "--trails", "-1", "--output", out],
+         "argument --trails: must be at least 1, got -1 (see `families generate --help`)"),
+        (["generate", "--trails", "0", "--output", out], "must be at least 1, got 0"),
+        (["generate", "--trails", "2", "--seed", "-3", "--output", out],
+         "argument --seed: must be >= 0, got -3"),
+        (["generate", "--trails", "2"], "the following arguments are required: --output"),
+        (["check", str(tmp_path / "none.yaml"), "--genomes", "0"], "argument --genomes"),
+        (["frob"], "invalid choice: 'frob'"),
+        (["generate", "--trails", "2", "--output", out, "--set", "genomes=[1"],
+         "--set genomes: '[1' is not a valid YAML value (expected ',' or ']'"),
     ]
+    not_yaml = tmp_path / "settings.yaml"
+    not_yaml.write_text("genomes: 10\nthreshold: 0.5: 1\n")
+    cases.append((["generate", "--trails", "2", "--output", out, "--settings", str(not_yaml)],
+                  f"{not_yaml}: line 2, column 15: not valid YAML: mapping values are not "
+                  f"allowed here"))
+    not_family = tmp_path / "notes.yaml"
+    not_family.write_text("- just\n- a list\n")
+    cases.append((["check", str(not_family)], f"{not_family}: top level: must be a mapping"))
     for argv, message in cases:
         assert main(argv) == 2, argv
         err = capsys.readouterr().err
-        assert "families: error:" in err and message in err, (argv, err)
+        assert err.startswith("families: error: ") and message in err, (argv, err)
+        assert len(err.splitlines()) == 1 and err.endswith("\n"), (argv, err)
     assert not os.path.exists(out)
-    assert main(["generate", "--trails", "0", "--output", out]) == 2  # argparse
-    assert "must be at least 1" in capsys.readouterr().err
     assert main(["--help"]) == 0
     assert "examples:" in capsys.readouterr().out
 
