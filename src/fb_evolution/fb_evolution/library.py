@@ -492,11 +492,15 @@ def probe_table(probes: Sequence[Probe], sizes: Sequence[int] | None = None) -> 
 # --- the `library` executable --------------------------------------------------------------
 
 class _Parser(argparse.ArgumentParser):
-    """Errors of every subcommand as `library: error: ...` (exit 2)."""
+    """Errors of every subcommand as one line, `library: error: ... (see `library show
+    --help`)` (exit 2), without the usage text before it."""
 
     def error(self, message: str) -> NoReturn:
-        self.print_usage(sys.stderr)
-        self.exit(2, f"library: error: {message}\n")
+        self.exit(2, f"library: error: {_one_line(message)} (see `{self.prog} --help`)\n")
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -621,8 +625,11 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"removed {args.name}")
         return 0
     except (LibraryError, ConfigError, KeyError, OSError) as error:
-        print(f"library: error: {error}", file=sys.stderr)
+        print(f"library: error: {_one_line(str(error))}", file=sys.stderr)
         return 2
+    except sqlite3.Error as error:  # at run time, e.g. a library another process keeps locked
+        print(f"library: error: {args.db}: {_one_line(str(error))}", file=sys.stderr)
+        return 1
 
 
 __all__ = ["SCHEMA_VERSION", "AncestorLibrary", "AncestorSet", "LibraryError", "Probe",

@@ -457,19 +457,47 @@ def test_the_library_command(tmp_path, source_run, capsys):
     assert "choice: fb-family-2/source/" in out and ">=4" in out
     assert main(["remove", str(db), "again/ESO/seed5"]) == 0
     capsys.readouterr()
+    not_sqlite = tmp_path / "notes.sqlite"
+    not_sqlite.write_text("not a database\n" * 100)
     for argv, message in (
             (["add", str(db), str(source_run)], "already stored"),
             (["show", str(db), "nope"], "known sets: fb-family-2/source/EMO/seed5"),
             (["probe", str(db), "--task", "T9"], "unknown task 'T9'"),
             (["list", str(tmp_path / "none.sqlite")], "no such ancestor library"),
+            (["show", str(tmp_path / "none.sqlite"), "x"], "no such ancestor library"),
+            (["list", str(not_sqlite)], f"{not_sqlite}: not an ancestor library"),
+            (["show", str(not_sqlite), "x"], f"{not_sqlite}: not an ancestor library"),
+            (["remove", str(db), "nope"], "known sets: fb-family-2/source/EMO/seed5"),
             (["add", str(db), str(tmp_path)], "not a run directory")):
         assert main(argv) == 2, argv
         err = capsys.readouterr().err
         assert err.startswith("library: error: ") and message in err, err
-    with pytest.raises(SystemExit) as exit_info:
-        main(["probe", str(db)])  # --task is required
-    assert exit_info.value.code == 2
-    assert "library: error:" in capsys.readouterr().err
+        assert len(err.splitlines()) == 1 and err.endswith("\n"), err
+    for argv, message in (  # argparse's errors: one line too, not the usage text first
+            (["probe", str(db)], "the following arguments are required: --task (see `library "
+                                 "probe --help`)"),
+            (["show", "NAME"], "the following arguments are required: NAME"),
+            (["frob"], "invalid choice: 'frob'")):
+        with pytest.raises(SystemExit) as exit_info:
+            main(argv)
+        assert exit_info.value.code == 2
+        err = capsys.readouterr().err
+        assert err.startswith("library: error: ") and message in err, err
+        assert len(err.splitlines()) == 1 and err.endswith("\n"), err
+
+
+def test_an_sqlite_failure_at_run_time_exits_1_with_one_line(tmp_path, arena, capsys,
+                                                              monkeypatch):
+    db = tmp_path / "lib.sqlite"
+    with AncestorLibrary(db) as library:
+        library.add(make_set("a", random_genomes(np.random.default_rng(3), 2), arena))
+
+    def locked(self):
+        raise sqlite3.OperationalError("database is locked")
+
+    monkeypatch.setattr(AncestorLibrary, "info", locked)
+    assert main(["list", str(db)]) == 1
+    assert capsys.readouterr().err == f"library: error: {db}: database is locked\n"
 
 
 def test_auto_leaves_out_sets_larger_than_the_population(tmp_path, library_file, arena):
