@@ -169,6 +169,52 @@ def test_run_time_sets_are_converted_validated_or_refused_as_read_only(context):
         node.destroy_node()
 
 
+def test_a_parameter_the_node_does_not_declare_is_refused_with_the_closest_name(context,
+                                                                                tmp_path):
+    node, params = make_node(context, "rate:=20", "mdoe:=free")
+    try:
+        params.declare_all(SPECS)
+        with pytest.raises(ParameterError) as caught:
+            parameters.refuse_undeclared(node)
+        assert str(caught.value) == (
+            "parameter mdoe:='free' is not a parameter of node /parameters_test (did you mean "
+            "mode?); allowed: frame, max_batch, mode, rate, speed, "
+            "start_type_description_service, step_timeout, use_sim_time")
+    finally:
+        node.destroy_node()
+    params_file = tmp_path / "params.yaml"  # a params file: the same
+    params_file.write_text("parameters_test:\n  ros__parameters:\n    frame: map\n"
+                           "    xyz: 3\n")
+    node = rclpy.create_node("parameters_test", context=context, start_parameter_services=False,
+                             cli_args=["--ros-args", "--params-file", str(params_file)])
+    try:
+        NodeParameters(node).declare_all(SPECS)
+        with pytest.raises(ParameterError, match=r"^parameter xyz:=3 is not a parameter of node "
+                                                 r"/parameters_test; allowed: frame, "):
+            parameters.refuse_undeclared(node)
+    finally:
+        node.destroy_node()
+    node, params = make_node(context, "rate:=20", "mode:=free", "use_sim_time:=true")
+    try:
+        params.declare_all(SPECS)
+        parameters.refuse_undeclared(node)  # every one declared (use_sim_time by rclpy)
+    finally:
+        node.destroy_node()
+
+
+def test_the_controller_exits_2_with_one_line_for_a_misspelled_parameter(capsys, monkeypatch):
+    from fb_controller.nodes import controller
+
+    monkeypatch.delenv(parameters.DEBUG_VARIABLE, raising=False)
+    with pytest.raises(SystemExit) as caught:
+        controller.main(["controller", "--ros-args", "-p", "genome_fle:=g.yaml"])
+    assert caught.value.code == 2
+    assert capsys.readouterr().err == (
+        "controller: error: parameter genome_fle:='g.yaml' is not a parameter of node "
+        "/controller (did you mean genome_file?); allowed: base_frame, genome_file, rover_file, "
+        "start_type_description_service, use_sim_time\n")
+
+
 # --- one line instead of a traceback -----------------------------------------------------------
 
 def exit_status(capsys, error, input_errors=()):

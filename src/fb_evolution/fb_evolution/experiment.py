@@ -100,6 +100,12 @@ class ExperimentConfig:
     ancestor_library: str | None = None
     """The ancestor library (SQLite file) that `auto` seeds from; evolve also stores the run's
     own source-stage ancestors in it (config key ancestors.library)."""
+    ancestor_rule: str = "probe"
+    """How `auto` chooses its seeds (ancestors.rule: fb_evolution.choice.RULES)."""
+    charge_choice: bool = False
+    """ancestors.charge: the rule's evaluations on the task count against the `auto` run (it
+    evolves fb_evolution.choice.charged_generations fewer generations), so that it spends what a
+    fixed choice spends. A config file without the key (every run made before it) means false."""
 
     @property
     def needs_source_stage(self) -> bool:
@@ -116,7 +122,9 @@ class ExperimentConfig:
         data["target"]["ancestries"] = list(self.target.ancestries)
         data["source"]["algorithms"] = list(self.source.algorithms)
         data["record"] = {"best_paths": data.pop("record_best_paths")}
-        data["ancestors"] = {"library": data.pop("ancestor_library")}
+        data["ancestors"] = {"library": data.pop("ancestor_library"),
+                             "rule": data.pop("ancestor_rule"),
+                             "charge": data.pop("charge_choice")}
         return data
 
 
@@ -230,10 +238,15 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
     arena_file = top.get("arena_file")
     if arena_file is not None:
         arena_file = check.string(arena_file, "arena_file")
-    anc = check.mapping(top.get("ancestors") or {}, "ancestors", optional=("library",))
+    anc = check.mapping(top.get("ancestors") or {}, "ancestors",
+                        optional=("library", "rule", "charge"))
     library = anc.get("library")
     if library is not None:
         library = check.string(library, "ancestors.library")
+    from fb_evolution.choice import RULES
+
+    rule = check.string(anc.get("rule", "probe"), "ancestors.rule", RULES)
+    charge = check.boolean(anc.get("charge", False), "ancestors.charge")
     source_stage = SourceStage(
         task=check.string(src["task"], "source.task"),
         runs=check.integer(src["runs"], "source.runs", 1, 1000),
@@ -304,7 +317,8 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
                             target=target_stage, nsga2=operators,
                             record_best_paths=check.boolean(rec["best_paths"],
                                                             "record.best_paths"),
-                            ancestor_library=library)
+                            ancestor_library=library, ancestor_rule=rule,
+                            charge_choice=charge)
 
 
 __all__ = ["ALGORITHMS", "ANCESTRIES", "CMA_ANCESTRY", "LEGACY_TIES", "NONDOMINATED", "PRESETS",

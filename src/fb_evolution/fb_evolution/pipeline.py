@@ -20,6 +20,7 @@ tests and benchmarks may evaluate in-process.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import time
@@ -39,11 +40,10 @@ from fb_evolution.batch import RunStack, ask_stack, tell_stack
 from fb_evolution.experiment import CMA_ANCESTRY, SOURCE_SEEDED, ExperimentConfig
 from fb_evolution.library import (
     AncestorLibrary,
+    AncestorSet,
     LibraryError,
-    choose,
     maze_sha256,
     no_sets_message,
-    probe_sets,
 )
 from fb_evolution.nsga2 import NSGA2Config, NSGA2State, initialize
 from fb_sim.arena import Arena, default_arena_path, load_arena
@@ -567,11 +567,52 @@ class Pipeline:
         self.should_stop = should_stop or (lambda: False)
         self.checkpoint_seconds = checkpoint_seconds
         self.lanes = max(1, lanes)
+        self._charges: dict[tuple[int, str], int] = {}
 
     @property
     def groups(self) -> list[Group]:
-        """The groups of the run (`plan`), target populations resolved once they are known."""
-        return plan(self.config, self.target_population())
+        """The groups of the run (`plan`), target populations resolved once they are known;
+        with ancestors.charge, each `auto` group evolves the generations its rule's evaluations
+        are worth fewer (`auto_charge`)."""
+        groups = plan(self.config, self.target_population())
+        if not self.config.charge_choice:
+            return groups
+        return [dataclasses.replace(g, generations=g.generations - self.auto_charge(g))
+                if g.ancestry == "auto" and g.population is not None else g for g in groups]
+
+    def candidate_sets(self, population: int) -> tuple[list[AncestorSet], list[AncestorSet]]:
+        """The library's sets of this run's maze that can seed a population of this size, and
+        those too large to (LibraryError if there is none of this maze)."""
+        if self.config.ancestor_library is None:
+            raise LibraryError("ancestors.library names no ancestor library")
+        library_path = Path(self.config.ancestor_library)
+        arena = load_config_arena(self.config)
+        with AncestorLibrary(library_path, create=False) as library:
+            stored = library.load_all(maze=maze_sha256(arena))
+            if not stored:
+                raise LibraryError(no_sets_message(library, arena))
+        # A set larger than the population cannot seed it: it is not a candidate.
+        return ([s for s in stored if len(s) <= population],
+                [s for s in stored if len(s) > population])
+
+    def auto_charge(self, group: Group) -> int:
+        """Generations an `auto` group gives up for its rule's evaluations (ancestors.charge;
+        fb_evolution.choice.charged_generations of the candidate sets' sizes)."""
+        from fb_evolution.choice import charged_generations
+
+        population = int(group.population or 0)
+        key = (population, self.config.ancestor_rule)
+        if key not in self._charges:
+            sets, _ = self.candidate_sets(population)
+            charge = charged_generations(self.config.ancestor_rule, [len(s) for s in sets],
+                                         population)
+            if charge >= self.config.target.generations:
+                raise LibraryError(
+                    f"the {self.config.ancestor_rule} rule over {len(sets)} sets costs {charge} "
+                    f"generations of {population}, not fewer than target.generations "
+                    f"{self.config.target.generations}: raise it or set ancestors.charge=false")
+            self._charges[key] = charge
+        return self._charges[key]
 
     def target_population(self) -> int | None:
         """target.population, or (when null) the size of the run's EMO ancestor set; None
@@ -823,40 +864,41 @@ class Pipeline:
         seeds_file = self.files.auto_ancestors(group.task)
         if choice_file.exists() and seeds_file.exists():
             return json.loads(choice_file.read_text())
-        if self.config.ancestor_library is None:
-            raise LibraryError(f"group {group.name}: ancestors.library names no ancestor library")
-        library_path = Path(self.config.ancestor_library)
-        arena = load_config_arena(self.config)
-        maze = maze_sha256(arena)
-        with AncestorLibrary(library_path, create=False) as library:
-            stored = library.load_all(maze=maze)
-            if not stored:
-                raise LibraryError(no_sets_message(library, arena))
-        # A set larger than the population cannot seed it: it is not a candidate.
-        sets = [s for s in stored if len(s) <= group.population]
-        too_large = [s.name for s in stored if len(s) > group.population]
+        from fb_evolution.choice import choose_by_rule
+
+        population = int(group.population or 0)
+        try:
+            sets, too_large = self.candidate_sets(population)
+        except LibraryError as error:
+            raise LibraryError(f"group {group.name}: {error}") from error
         if not sets:
-            sizes = ", ".join(f"{s.name!r} {len(s)}" for s in stored)
+            sizes = ", ".join(f"{s.name!r} {len(s)}" for s in too_large)
             raise LibraryError(
                 f"group {group.name}: every ancestor set of this maze has more genomes than "
                 f"target.population {group.population} ({sizes}): start a new run with --set "
-                f"target.population={min(len(s) for s in stored)} (or more)")
-        library_sha256 = file_sha256(library_path)
-        probes = probe_sets(sets, group.task, self.evaluator.evaluate)
-        chosen = choose(probes)
-        chosen_set = sets[probes.index(chosen)]
+                f"target.population={min(len(s) for s in too_large)} (or more)")
+        library_path = Path(self.config.ancestor_library or "")
+        arena = load_config_arena(self.config)
+        rule = self.config.ancestor_rule
+        choice = choose_by_rule(rule, sets, group.task, self.evaluator.evaluate,
+                                self.nsga2_config(group), self.config.seed)
+        by_name = {s.name: s for s in sets}
+        chosen_set = by_name.get(choice.chosen)
         record = {
-            "group": group.name, "task": group.task, "chosen": chosen.name,
-            "chosen_ancestry": chosen_set.ancestry, "chosen_size": len(chosen_set),
-            "library": str(library_path.resolve()), "library_sha256": library_sha256,
-            "maze_sha256": maze, "arena_sha256": arena.sha256,
-            "probes": [{"name": p.name, "ancestry": s.ancestry, "size": len(s),
-                        "at_least": list(p.at_least), "best_time": p.best_time,
-                        "score": list(p.score)} for p, s in zip(probes, sets, strict=True)],
-            "skipped_larger_than_population": too_large,
+            "group": group.name, "task": group.task, "rule": rule, "chosen": choice.chosen,
+            "chosen_ancestry": chosen_set.ancestry if chosen_set else "portfolio",
+            "chosen_size": len(choice.seeds),
+            "evaluations": choice.evaluations,
+            "charged_generations": self.auto_charge(group) if self.config.charge_choice else 0,
+            "library": str(library_path.resolve()), "library_sha256": file_sha256(library_path),
+            "maze_sha256": maze_sha256(arena), "arena_sha256": arena.sha256,
+            "probes": choice.record.get("probes", []),
+            **{k: v for k, v in choice.record.items() if k != "probes"},
+            "skipped_larger_than_population": [s.name for s in too_large],
         }
-        atomic_write_npz(seeds_file, X=chosen_set.X, F=chosen_set.F,
-                         objectives=np.array(chosen_set.objectives))
+        objectives = chosen_set.objectives if chosen_set else ()
+        atomic_write_npz(seeds_file, X=choice.seeds, F=chosen_set.F if chosen_set else
+                         np.zeros((len(choice.seeds), 0)), objectives=np.array(objectives))
         # Written last: its presence (with the npz) marks the choice made.
         atomic_write_text(choice_file, json.dumps(record, indent=1))
         return record

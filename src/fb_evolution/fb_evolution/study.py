@@ -94,6 +94,10 @@ class StudyConfig:
     experiment: dict  # overrides merged over the preset (same layout as evolve --config)
     radius: float  # relatedness: m within which a route point counts as covered
     extra_sources: tuple[SourceSpec, ...] = ()
+    auto_rules: tuple[str, ...] = ()
+    """Rules of the automatic ancestor choice (fb_evolution.choice.RULES) to run as further
+    starts `auto-<rule>` on every trail, from the study's library, at the budget of a fixed
+    choice (ancestors.charge), after every other experiment is done."""
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -101,6 +105,7 @@ class StudyConfig:
             "arena_file": self.arena_file,
             "family": asdict(self.family),
             "extra_sources": [asdict(x) for x in self.extra_sources],
+            "auto_rules": list(self.auto_rules),
             "experiment": {"preset": self.preset, "overrides": self.experiment},
             "relatedness": {"radius": self.radius},
         }
@@ -128,7 +133,7 @@ def parse_study(data: Any, source: str) -> StudyConfig:
     """Validate plain data into a StudyConfig; ConfigError names `source` and the field."""
     check = ConfigReader(source)
     top = check.mapping(data, "", required=("seed", "family", "experiment", "relatedness"),
-                        optional=("arena_file", "extra_sources"))
+                        optional=("arena_file", "extra_sources", "auto_rules"))
     fam = check.mapping(top["family"], "family", required=("file", "trails", "seed"),
                         optional=("settings", "source", "source_lights"))
     exp = check.mapping(top["experiment"], "experiment", required=("preset",),
@@ -176,8 +181,15 @@ def parse_study(data: Any, source: str) -> StudyConfig:
     names = [x.name for x in extra]
     if len(set(names)) != len(names):
         raise check.error("extra_sources", "must not name a source task twice")
+    from fb_evolution.choice import RULES
+
+    rules = tuple(check.string(r, f"auto_rules[{i}]", RULES) for i, r in
+                  enumerate(check.sequence(top.get("auto_rules") or [], "auto_rules")))
+    if len(set(rules)) != len(rules):
+        raise check.error("auto_rules", "must not name a rule twice")
     return StudyConfig(
         extra_sources=tuple(extra),
+        auto_rules=rules,
         seed=check.integer(top["seed"], "seed", 0, 2**63 - 1),
         arena_file=arena_file,
         family=family,
@@ -228,6 +240,53 @@ def experiment_configs(study: StudyConfig, family_file: Path, arena: Arena
     return configs
 
 
+AUTO_PREFIX = "auto-"
+"""The directory and start label of a rule's experiment: auto-<rule>."""
+
+
+def auto_config(main: ExperimentConfig, rule: str, library: Path, population: int
+                ) -> ExperimentConfig:
+    """The experiment of one automatic-choice rule: every trail of `main` from `auto` alone
+    (no source stage), seeded from the study's library by `rule`, at `population` (the main
+    experiment's, so the budget of a fixed choice) with the rule's evaluations charged."""
+    data = main.to_dict()
+    data["target"]["ancestries"] = ["auto"]
+    data["target"]["population"] = population
+    data["source"]["algorithms"] = ["nsga2"]
+    data["ancestors"] = {"library": str(Path(library).resolve()), "rule": rule, "charge": True}
+    return parse_experiment(data, f"study experiment {AUTO_PREFIX}{rule}")
+
+
+def auto_experiment_configs(study: StudyConfig, files: StudyDirectory,
+                            provenance: Mapping[str, Any]) -> dict[Path, ExperimentConfig]:
+    """Run directory -> config of every rule's experiment (study.auto_rules), once the other
+    experiments are done: the library is filled with their sets first, and a directory's
+    recorded config is kept (a resume). The population is the main experiment's."""
+    if not study.auto_rules:
+        return {}
+    from fb_evolution.experiment import load_run_config
+    from fb_evolution.pipeline import write_config
+    from fb_evolution.study_report import fill_library
+
+    fill_library(files)
+    main = Pipeline(load_run_config(files.experiment / "config.yaml"), files.experiment,
+                    evaluator=None)  # type: ignore[arg-type]
+    population = main.target_population()
+    if population is None:
+        raise ValueError(f"{files.experiment}: no ancestors yet; the rules run after it")
+    configs = {}
+    for rule in study.auto_rules:
+        run_dir = files.auto_experiment(rule)
+        if (run_dir / "config.yaml").exists():
+            configs[run_dir] = load_run_config(run_dir / "config.yaml")
+            continue
+        config = auto_config(main.config, rule, files.library, population)
+        run_dir.mkdir(parents=True, exist_ok=True)
+        write_config(config, run_dir, dict(provenance))
+        configs[run_dir] = config
+    return configs
+
+
 def start_label(ancestry: str, source_task: str, main_source: str) -> str:
     """How a start is named in the study: "EMO", "ESO", "random" for the main source task,
     "EMO@<source>" for ancestors of another source task."""
@@ -253,6 +312,10 @@ class StudyDirectory:
         """The experiment directories: "experiment" first, then one per further source task."""
         others = sorted(p for p in self.root.glob("experiment-*") if p.is_dir())
         return [self.experiment, *others] if self.experiment.exists() else others
+
+    def auto_experiment(self, rule: str) -> Path:
+        """The directory of a rule's experiment (StudyConfig.auto_rules)."""
+        return self.root / f"{AUTO_PREFIX}{rule}"
     library = property(lambda self: self.root / "library.sqlite")
     summary_json = property(lambda self: self.root / "summary.json")
     summary_md = property(lambda self: self.root / "summary.md")
@@ -403,20 +466,20 @@ def trail_outcome(result: Mapping[str, Any]) -> TrailOutcome:
 
 
 def collect_outcomes(pipeline: Pipeline, main_source: str | None = None,
-                     into: dict[str, dict[str, TrailOutcome]] | None = None
-                     ) -> dict[str, dict[str, TrailOutcome]]:
+                     into: dict[str, dict[str, TrailOutcome]] | None = None,
+                     label: str | None = None) -> dict[str, dict[str, TrailOutcome]]:
     """start label -> trail -> outcome, for every finished target group of one experiment
-    (labels by start_label against `main_source`, default the experiment's own source task),
-    added to `into` if given."""
+    (labels by start_label against `main_source`, default the experiment's own source task,
+    or `label` for all of them), added to `into` if given."""
     out = {} if into is None else into
     main = pipeline.config.source.task if main_source is None else main_source
     for group in pipeline.groups:
         if group.stage != "target" or not pipeline.done(group):
             continue
         result = json.loads(pipeline.files.results(group.name).read_text())
-        label = start_label(group.ancestry, pipeline.config.source.task, main)
-        out.setdefault(label, {})[group.task] = dataclasses.replace(trail_outcome(result),
-                                                                    start=label)
+        name = label or start_label(group.ancestry, pipeline.config.source.task, main)
+        out.setdefault(name, {})[group.task] = dataclasses.replace(trail_outcome(result),
+                                                                   start=name)
     return out
 
 
@@ -479,6 +542,52 @@ def best_start(outcomes: Mapping[str, Mapping[str, TrailOutcome]], trail: str,
     return keyed[-1][1]
 
 
+def best_fixed(outcomes: Mapping[str, Mapping[str, TrailOutcome]], fixed: Sequence[str]
+               ) -> str | None:
+    """The fixed choice that did best across trails: the highest mean success rate, then the
+    higher mean P, then the earlier in `fixed`."""
+    ranked = sorted((-start_summary(outcomes[s])["success_rate"],
+                     -start_summary(outcomes[s])["mean_P"], i, s)
+                    for i, s in enumerate(fixed) if outcomes.get(s))
+    return ranked[0][3] if ranked else None
+
+
+def rule_summary(rule: str, outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+                 choices: Mapping[str, Mapping[str, Any]], set_starts: Mapping[str, str],
+                 fixed: Sequence[str]) -> dict[str, Any]:
+    """How one automatic-choice rule did against the fixed choices (`fixed`: the starts that
+    are library sets): its paired test against the best fixed choice (`best_fixed`, every
+    metric), and on how many trails its pick was the best fixed start (`best_start`; trails
+    where the leading fixed starts tie are not counted). `choices`: trail -> the rule's
+    auto-<trail>.json; a portfolio's pick is the set that gave it the most seeds."""
+    label = f"{AUTO_PREFIX}{rule}"
+    best = best_fixed(outcomes, fixed)
+    per_trail, agreed, decided = {}, 0, 0
+    for trail, choice in sorted(choices.items()):
+        if "counts" in choice:
+            names = [p["name"] for p in choice["probes"]]
+            picked = names[int(np.argmax(choice["counts"]))]
+        else:
+            picked = choice["chosen"]
+        picked_start = set_starts.get(picked, picked)
+        winner = best_start(outcomes, trail, fixed)
+        per_trail[trail] = {"chosen": choice["chosen"], "picked_start": picked_start,
+                            "best_start": winner, "evaluations": choice.get("evaluations"),
+                            "charged_generations": choice.get("charged_generations")}
+        if winner is not None:
+            decided += 1
+            agreed += picked_start == winner
+    return {
+        "rule": rule, "start": label, "best_fixed": best,
+        "summary": start_summary(outcomes[label]) if label in outcomes else {},
+        "tests_vs_best_fixed": paired_tests(outcomes, [(label, best)]) if best else [],
+        "decided": decided, "picked_best": agreed,
+        "picks": {s: sum(e["picked_start"] == s for e in per_trail.values())
+                  for s in dict.fromkeys(e["picked_start"] for e in per_trail.values())},
+        "per_trail": per_trail,
+    }
+
+
 # --------------------------------------------------------------------------- relatedness
 
 
@@ -524,8 +633,11 @@ def study_pairs(starts: Sequence[str]) -> list[tuple[str, str]]:
 
 
 def ordered_starts(starts: Sequence[str]) -> list[str]:
-    """EMO, ESO, random first, then the other source tasks' starts in name order."""
-    return [s for s in STARTS if s in starts] + sorted(s for s in starts if s not in STARTS)
+    """EMO, ESO, random first, then the other source tasks' starts in name order, then the
+    automatic choice's rules."""
+    fixed = sorted(s for s in starts if s not in STARTS and not s.startswith(AUTO_PREFIX))
+    return [s for s in STARTS if s in starts] + fixed + sorted(
+        s for s in starts if s.startswith(AUTO_PREFIX))
 
 
 # --------------------------------------------------------------------------- writing
@@ -638,6 +750,28 @@ def summary_markdown(summary: Mapping[str, Any]) -> str:
               "For comparison, a fixed choice is right on as many trails as that start was "
               "best: " + ", ".join(f"{k} {v}" for k, v in auto.get("best_counts", {}).items())
               + ".", ""]
+    for r in summary.get("auto_rules", []):
+        lines += [f"## Automatic choice: rule `{r['rule']}` (start `{r['start']}`)", ""]
+        if not r["summary"]:
+            lines += ["Not evolved yet.", ""]
+            continue
+        evaluations = sorted({e["evaluations"] for e in r["per_trail"].values()})
+        charged = sorted({e["charged_generations"] for e in r["per_trail"].values()})
+        lines += [f"Evaluations before the run proper per trail: "
+                  f"{', '.join(str(e) for e in evaluations)} (charged: "
+                  f"{', '.join(str(c) for c in charged)} generations fewer). Mean success "
+                  f"rate {r['summary']['success_rate']:.2f}; the best fixed choice across "
+                  f"these trails is `{r['best_fixed']}`. The rule's pick was the best fixed "
+                  f"start on {r['picked_best']} of {r['decided']} trails where one fixed start "
+                  f"was best. Picks: " + ", ".join(f"{k} {v}" for k, v in r["picks"].items())
+                  + ".", "",
+                  "| metric | mean rule | mean best fixed | wins rule | wins fixed | W | p "
+                  "| effect |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
+        for t in r["tests_vs_best_fixed"]:
+            lines.append(f"| {t['metric']} | {t['mean_a']:.3g} | {t['mean_b']:.3g} | "
+                         f"{t['a_better']} | {t['b_better']} | {t['W']:.1f} | "
+                         f"{t['p_value']:.3g} | {t['effect_size']:+.2f} |")
+        lines.append("")
     lines += ["## Relatedness and convergence (Spearman across trails)", "",
               "rho (p) of each measure with the convergence of each start, across trails; – "
               "where a column is constant (rho undefined). Structural measures are against "
@@ -672,6 +806,7 @@ def write_relatedness_csv(path: Path, measures: Mapping[str, Mapping[str, Any]],
 
 
 __all__ = [
+    "AUTO_PREFIX",
     "METRICS",
     "OUTCOMES",
     "PAIRS",
@@ -682,6 +817,9 @@ __all__ = [
     "StudyConfig",
     "StudyDirectory",
     "TrailOutcome",
+    "auto_config",
+    "auto_experiment_configs",
+    "best_fixed",
     "best_start",
     "collect_outcomes",
     "correlation_rows",
@@ -693,6 +831,7 @@ __all__ = [
     "paired_tests",
     "parse_study",
     "prepare_family",
+    "rule_summary",
     "start_label",
     "start_summary",
     "study_pairs",

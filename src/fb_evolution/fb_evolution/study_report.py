@@ -31,6 +31,7 @@ from fb_evolution.library import (
 from fb_evolution.pipeline import Pipeline, file_sha256, load_config_arena
 from fb_evolution.relatedness import trail_measures
 from fb_evolution.study import (
+    AUTO_PREFIX,
     StudyDirectory,
     TrailOutcome,
     best_start,
@@ -39,6 +40,7 @@ from fb_evolution.study import (
     load_study_dir,
     ordered_starts,
     paired_tests,
+    rule_summary,
     start_label,
     start_summary,
     study_pairs,
@@ -214,7 +216,20 @@ def analyse_study(root: Path) -> dict[str, Any]:
             label = start_label(ancestry, source, main_source)
             times[label] = per_task
             sources[label] = main_source if ancestry == "random" else source
+    rule_choices: dict[str, dict[str, Any]] = {}
+    for rule in study.auto_rules:
+        run_dir = files.auto_experiment(rule)
+        if not (run_dir / "config.yaml").exists():
+            continue
+        pipeline = Pipeline(load_run_config(run_dir / "config.yaml"), run_dir, _NoEvaluation())
+        label = f"{AUTO_PREFIX}{rule}"
+        collect_outcomes(pipeline, main_source, into=outcomes, label=label)
+        times[label] = pipeline.final_target_times().get("auto", {})
+        rule_choices[rule] = {t: json.loads(pipeline.files.auto_choice(t).read_text())
+                              for t in pipeline.config.target.tasks
+                              if pipeline.files.auto_choice(t).exists()}
     outcomes = {s: outcomes[s] for s in ordered_starts(list(outcomes))}
+    fixed_outcomes = {s: o for s, o in outcomes.items() if not s.startswith(AUTO_PREFIX)}
     trails = [t for t in main.config.target.tasks if any(t in o for o in outcomes.values())]
     if not trails:
         raise ValueError(f"{root}: no trail has finished yet; nothing to analyse")
@@ -246,8 +261,8 @@ def analyse_study(root: Path) -> dict[str, Any]:
         def evaluate(task: str, genomes: np.ndarray) -> Any:
             return evaluate_genomes_fast(arena, task, genomes)
 
-        summary["auto_choice"] = auto_choice(library_sets, trails, outcomes, main_source,
-                                             evaluate)
+        summary["auto_choice"] = auto_choice(library_sets, trails, fixed_outcomes,
+                                             main_source, evaluate)
     else:
         summary["auto_choice"] = {"sets": [], "starts": {}, "decided": 0, "agreed": 0,
                                   "ties": 0, "picks": {}, "per_trail": {}}
@@ -258,12 +273,15 @@ def analyse_study(root: Path) -> dict[str, Any]:
             for per_source in measures[trail]["structural"].values():
                 per_source["random_at_least_3"] = share
     summary["relatedness"] = measures
-    summary["correlations"] = correlation_rows(measures, outcomes, sources)
-    write_relatedness_csv(files.relatedness_csv, measures, outcomes, sources)
+    fixed = [labels[s.name] for s in library_sets if labels[s.name] in outcomes]
+    summary["auto_rules"] = [rule_summary(rule, outcomes, rule_choices.get(rule, {}), labels,
+                                          fixed) for rule in study.auto_rules]
+    summary["correlations"] = correlation_rows(measures, fixed_outcomes, sources)
+    write_relatedness_csv(files.relatedness_csv, measures, fixed_outcomes, sources)
     files.figures.mkdir(parents=True, exist_ok=True)
     made = [figure_outcomes(outcomes, trails, files.figures / "outcomes.png")]
     if sets:
-        made.append(figure_relatedness(measures, outcomes, sources,
+        made.append(figure_relatedness(measures, fixed_outcomes, sources,
                                        files.figures / "relatedness.png"))
     summary["figures"] = [str(p.relative_to(files.root)) for p in made]
     atomic_write_text(files.summary_json, json.dumps(summary, indent=1, default=_plain))

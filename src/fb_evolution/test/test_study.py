@@ -242,9 +242,20 @@ def test_prepare_family_takes_a_given_file_and_refuses_one_without_trails(tmp_pa
     study = load_study("study", assignments=[f"family.file={given}"])
     files = StudyDirectory(tmp_path / "study")
     path = prepare_family(study, files)
-    assert path.read_bytes() == given.read_bytes()
-    assert experiment_configs(study, path, load_arena(path))["experiment"].target.tasks == (
+    original, copied = load_arena(given), load_arena(path)
+    # the study's extra source task is added; the given tasks are kept as they are
+    assert copied.source_task_names == ("source", "source-sparse")
+    assert len(copied.task("source-sparse").lights) == 5
+    for name in original.task_names:
+        assert np.array_equal(copied.task(name).lights, original.task(name).lights)
+    assert np.array_equal(copied.walls, original.walls)
+    assert "added the source task(s) source-sparse" in path.read_text()
+    assert experiment_configs(study, path, copied)["experiment"].target.tasks == (
         "T1", "T2", "T3", "T4", "T5", "T6")
+    # a file that already has every extra source is copied byte for byte
+    again = StudyDirectory(tmp_path / "again")
+    study = load_study("study", assignments=[f"family.file={path}"])
+    assert prepare_family(study, again).read_bytes() == path.read_bytes()
     bare = tmp_path / "bare.yaml"
     text = given.read_text()
     bare.write_text(text[:text.index("  T1:")])

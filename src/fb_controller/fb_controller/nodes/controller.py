@@ -59,6 +59,7 @@ class ControllerNode(Node):
         super().__init__("controller")
         try:
             self.params = NodeParameters(self).declare_all(PARAMETERS)
+            parameters.refuse_undeclared(self)
             self.base_frame = self.params["base_frame"]
             try:
                 self.rover = load_rover(self.params["rover_file"] or None)

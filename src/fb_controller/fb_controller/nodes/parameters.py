@@ -15,6 +15,10 @@ integer). How, with rclpy's public API only:
   read_only, and an on-set callback applies the rules a descriptor cannot say (choices, checks
   such as "a task of this arena"), refusing with a reason.
 
+Once a node has declared all its parameters, `refuse_undeclared(node)` refuses any parameter
+given at start (`-p mdoe:=free`, a params file) that the node does not declare, naming the
+closest declared one: rclpy itself would ignore it silently.
+
 A value that is not allowed raises `ParameterError`, one line naming the parameter, the value
 and what is allowed. `exit_on_user_error` turns it (and the errors of files a user named) into
 that one line on stderr and an exit status — 2 for a parameter or option that is not allowed,
@@ -25,6 +29,7 @@ environment variable FB_DEBUG=1 asks for the traceback.
 from __future__ import annotations
 
 import argparse
+import difflib
 import math
 import os
 import re
@@ -277,6 +282,25 @@ class NodeParameters:
             except ParameterError as error:
                 return SetParametersResult(successful=False, reason=str(error))
         return SetParametersResult(successful=True)
+
+
+def refuse_undeclared(node: Node) -> None:
+    """After `node` has declared all its parameters: ParameterError for a parameter given at
+    start (command line, params file, `parameter_overrides`) that it did not declare, naming
+    the closest declared name. rclpy keeps those overrides (`Node._parameter_overrides`, the
+    values `declare_parameter` takes; rclpy has no public accessor) and otherwise ignores the
+    ones never declared."""
+    overrides: dict[str, Parameter] = getattr(node, "_parameter_overrides", {})
+    undeclared = sorted(name for name in overrides if not node.has_parameter(name))
+    if not undeclared:
+        return
+    name = undeclared[0]
+    declared = sorted(node.list_parameters([], 0).names)
+    close = difflib.get_close_matches(name, declared, n=1)
+    guess = f" (did you mean {close[0]}?)" if close else ""
+    raise ParameterError(name, overrides[name].value,
+                         f"is not a parameter of node {node.get_fully_qualified_name()}{guess}",
+                         ", ".join(declared))
 
 
 # --- one line instead of a traceback -----------------------------------------------------------

@@ -35,3 +35,9 @@ record:
 ancestors:
   library: null            # an ancestor library (SQLite, `library --help`): `auto` seeds from it;
                            # evolve --library FILE sets it and stores the run's EMO/ESO sets in it
+  rule: probe              # how auto chooses (fb_evolution.choice): probe (generation 0, the
+                           # set whose genomes reach most lights), racing (successive halving of
+                           # short runs from each set), portfolio (seeds from every set in
+                           # proportion to its genomes at the best level the probe saw)
+  charge: true             # the rule's evaluations count against the auto run's budget (fewer
+                           # generations), so it spends what a fixed choice spends

@@ -24,3 +24,5 @@ record:
   best_paths: true
 ancestors:
   library: null
+  rule: probe
+  charge: false            # not charged: the probe would cost most of smoke's few generations

@@ -10,6 +10,7 @@ family:
   source_lights: null
 extra_sources:
   - {name: source-sparse, seed: 2, lights: 5}
+auto_rules: [probe, racing, portfolio]
 experiment:
   preset: paper
   overrides:

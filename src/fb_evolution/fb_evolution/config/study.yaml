@@ -13,6 +13,8 @@ family:                    # the trails: fb_sim.families (see the fb_sim README)
   source_lights: null      # with source: generated, exactly this many lights (null: until covered)
 extra_sources:             # further source tasks (generated layouts): their EMO and ESO ancestors
   - {name: source-sparse, seed: 2, lights: 5}  # go to the library and seed every trail too
+auto_rules: [probe, racing, portfolio]  # the automatic choice's rules, each a further start
+                           # auto-<rule> on every trail (fb_evolution.choice; after the rest)
 experiment:
   preset: paper            # the evolve preset every trail is evolved with
   overrides:               # merged over the preset (evolve --config layout); tasks are the trails

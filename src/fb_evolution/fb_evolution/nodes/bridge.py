@@ -83,6 +83,7 @@ class BridgeNode(Node):
         try:
             self.params = parameters.NodeParameters(self)
             self.params.declare_all(PARAMETERS)
+            parameters.refuse_undeclared(self)
             topics, profiles = [], {}
             for topic, (_, type_name, qos) in RECORDED_TOPICS.items():
                 name = self.resolve_topic_name(topic)

@@ -25,7 +25,7 @@ from fb_evolution.distributed import (
     local_workers,
     open_scheduler,
 )
-from fb_evolution.experiment import ConfigError, load_run_config
+from fb_evolution.experiment import ConfigError, ExperimentConfig, load_run_config
 from fb_evolution.nodes.evolve import (
     Progress,
     Session,
@@ -38,6 +38,7 @@ from fb_evolution.pipeline import Pipeline, StopRequested, load_config_arena, wr
 from fb_evolution.study import (
     STUDY_PRESETS,
     StudyDirectory,
+    auto_experiment_configs,
     experiment_configs,
     load_study,
     load_study_dir,
@@ -177,6 +178,7 @@ def main(argv: list[str] | None = None) -> int:
         main_config = next(iter(configs.values()))
         _say(f"{len(main_config.target.tasks)} trails; {len(configs)} source task(s): "
              + ", ".join(c.source.task for c in configs.values()) + f"; study directory {root}")
+        evolve = None
         if args.scheduler:
             # every experiment's groups at once on the Dask cluster
             address, cluster = open_scheduler(args.scheduler, root / "logs" / "dask")
@@ -184,20 +186,32 @@ def main(argv: list[str] | None = None) -> int:
             _say(f"groups on a private Dask cluster of {cluster.n_workers} workers at {address}"
                  if cluster is not None else f"groups on the Dask cluster at {address}")
             progress = Progress(None, args.quiet)
-            pipelines = [Pipeline(config, run_dir,
-                                  DaskEvaluator(client, load_config_arena(config)),
-                                  progress.generation, progress.start, stop.requested)
-                         for run_dir, config in configs.items()]
-            ClusterRunner(client, address, args.segment_seconds,
-                          should_stop=stop.requested).run(pipelines)
+
+            def evolve(configs: dict[Path, ExperimentConfig]) -> None:
+                pipelines = [Pipeline(config, run_dir,
+                                      DaskEvaluator(client, load_config_arena(config)),
+                                      progress.generation, progress.start, stop.requested)
+                             for run_dir, config in configs.items()]
+                ClusterRunner(client, address, args.segment_seconds,
+                              should_stop=stop.requested).run(pipelines)
         else:
             session = Session(args, files.experiment, main_config.arena_file, stop)
             stop.check()
             progress = Progress(session.node, args.quiet)
-            for run_dir, config in configs.items():
-                pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
-                                    progress.start, stop.requested)
-                pipeline.run()
+
+            def evolve(configs: dict[Path, ExperimentConfig]) -> None:
+                for run_dir, config in configs.items():
+                    pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
+                                        progress.start, stop.requested)
+                    pipeline.run()
+        evolve(configs)
+        # then the automatic choice's rules, from the library of the experiments' sets
+        rules = auto_experiment_configs(study, files, {
+            "command": ["study", *raw], "study": str(root), "commit": _git_commit(),
+            "started": datetime.now(UTC).isoformat()})
+        if rules:
+            _say(f"automatic choice: rules {', '.join(study.auto_rules)} on every trail")
+            evolve(rules)
         progress.close()
         from fb_evolution.study_report import analyse_study
 

@@ -167,6 +167,7 @@ class SimNode(Node):
             except ConfigError as error:
                 raise InputFileError("parameter arena_file", error) from error
             self.params.declare(task_parameter(self.arena))
+            parameters.refuse_undeclared(self)
         except BaseException:
             self.destroy_node()
             raise
