@@ -581,19 +581,8 @@ class Pipeline:
                 if g.ancestry == "auto" and g.population is not None else g for g in groups]
 
     def candidate_sets(self, population: int) -> tuple[list[AncestorSet], list[AncestorSet]]:
-        """The library's sets of this run's maze that can seed a population of this size, and
-        those too large to (LibraryError if there is none of this maze)."""
-        if self.config.ancestor_library is None:
-            raise LibraryError("ancestors.library names no ancestor library")
-        library_path = Path(self.config.ancestor_library)
-        arena = load_config_arena(self.config)
-        with AncestorLibrary(library_path, create=False) as library:
-            stored = library.load_all(maze=maze_sha256(arena))
-            if not stored:
-                raise LibraryError(no_sets_message(library, arena))
-        # A set larger than the population cannot seed it: it is not a candidate.
-        return ([s for s in stored if len(s) <= population],
-                [s for s in stored if len(s) > population])
+        """`library_candidates` of this run's config."""
+        return library_candidates(self.config, population)
 
     def auto_charge(self, group: Group) -> int:
         """Generations an `auto` group gives up for its rule's evaluations (ancestors.charge;
@@ -927,6 +916,22 @@ class Pipeline:
             run, index = np.unravel_index(np.argmin(F[..., 0]), F.shape[:2])
             best.append((group, X[run, index], float(F[run, index, 0])))
         return best
+
+
+def library_candidates(config: ExperimentConfig, population: int
+                       ) -> tuple[list[AncestorSet], list[AncestorSet]]:
+    """The sets of config's ancestor library on config's maze that can seed a population of
+    this size (the candidates of `auto`), and those too large to: a set larger than the
+    population is not a candidate. LibraryError if the library holds no set of this maze."""
+    if config.ancestor_library is None:
+        raise LibraryError("ancestors.library names no ancestor library")
+    arena = load_config_arena(config)
+    with AncestorLibrary(Path(config.ancestor_library), create=False) as library:
+        stored = library.load_all(maze=maze_sha256(arena))
+        if not stored:
+            raise LibraryError(no_sets_message(library, arena))
+    return ([s for s in stored if len(s) <= population],
+            [s for s in stored if len(s) > population])
 
 
 def write_config(config: ExperimentConfig, run_dir: Path, provenance: dict[str, Any]) -> None:

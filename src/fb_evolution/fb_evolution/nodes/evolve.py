@@ -26,7 +26,6 @@ import json
 import os
 import shutil
 import signal
-import subprocess
 import sys
 import time
 from collections.abc import Callable
@@ -80,10 +79,12 @@ from fb_evolution.pipeline import (
     Pipeline,
     RunDirectory,
     StopRequested,
+    library_candidates,
     load_config_arena,
     write_config,
 )
 from fb_evolution.processes import ChildProcess, python_module
+from fb_evolution.provenance import git_commit
 from fb_evolution.recording import write_bag
 from fb_msgs.msg import GenerationStats
 from fb_msgs.srv import EvaluateBatch
@@ -386,15 +387,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _git_commit() -> str:
-    try:
-        here = Path(__file__).resolve().parent
-        return subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True,
-                              text=True, timeout=5).stdout.strip() or "unknown"
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-
-
 class Session:
     """The processes and the ROS node of one evolve invocation."""
 
@@ -550,9 +542,8 @@ def check_library(config: ExperimentConfig, run_dir: Path | None) -> None:
     with AncestorLibrary(config.ancestor_library, create=not needs_sets) as library:
         if needs_sets and not library.names(maze=maze_sha256(arena)):
             raise LibraryError(no_sets_message(library, arena))
-        if needs_sets and config.target.population is not None and not any(
-                r["count"] <= config.target.population
-                for r in library.info() if r["maze_sha256"] == maze_sha256(arena)):
+        if needs_sets and config.target.population is not None and not library_candidates(
+                config, config.target.population)[0]:
             raise LibraryError(f"{library.path}: every ancestor set of this maze has more "
                                f"genomes than target.population {config.target.population}: "
                                f"raise it with --set target.population=N")
@@ -614,7 +605,7 @@ def main(argv: list[str] | None = None) -> int:
             run_dir.mkdir(parents=True, exist_ok=True)
             write_config(config, run_dir, {
                 "command": ["evolve", *raw],
-                "preset": args.preset, "commit": _git_commit(),
+                "preset": args.preset, "commit": git_commit(),
                 "started": datetime.now(UTC).isoformat()})
         load_config_arena(config)  # fail early on a bad arena file
         if args.scheduler:

@@ -31,10 +31,10 @@ from fb_evolution.nodes.evolve import (
     Session,
     StopSignals,
     WorkerError,
-    _git_commit,
     add_worker_arguments,
 )
 from fb_evolution.pipeline import Pipeline, StopRequested, load_config_arena, write_config
+from fb_evolution.provenance import git_commit
 from fb_evolution.study import (
     STUDY_PRESETS,
     StudyDirectory,
@@ -122,7 +122,7 @@ def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
                           "exists and is not empty: choose another or --resume it")
     root.mkdir(parents=True, exist_ok=True)
     write_study_config(study, StudyDirectory(root), {
-        "command": ["study", *raw], "preset": args.preset, "commit": _git_commit(),
+        "command": ["study", *raw], "preset": args.preset, "commit": git_commit(),
         "started": datetime.now(UTC).isoformat()})
     return root
 
@@ -158,7 +158,8 @@ def main(argv: list[str] | None = None) -> int:
                                          else "")
     try:
         if not files.family.exists():
-            _say(f"generating {study.family.trails} trails (generator seed "
+            _say(f"the family of {study.family.file}" if study.family.file else
+                 f"generating {study.family.trails} trails (generator seed "
                  f"{study.family.seed})")
         family = prepare_family(study, files, progress=None if args.quiet else _say)
         stop.check()
@@ -171,7 +172,7 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 run_dir.mkdir(parents=True, exist_ok=True)
                 write_config(config, run_dir, {"command": ["study", *raw], "study": str(root),
-                                               "commit": _git_commit(),
+                                               "commit": git_commit(),
                                                "started": datetime.now(UTC).isoformat()})
             load_config_arena(config)
             configs[run_dir] = config
@@ -207,7 +208,7 @@ def main(argv: list[str] | None = None) -> int:
         evolve(configs)
         # then the automatic choice's rules, from the library of the experiments' sets
         rules = auto_experiment_configs(study, files, {
-            "command": ["study", *raw], "study": str(root), "commit": _git_commit(),
+            "command": ["study", *raw], "study": str(root), "commit": git_commit(),
             "started": datetime.now(UTC).isoformat()})
         if rules:
             _say(f"automatic choice: rules {', '.join(study.auto_rules)} on every trail")
