@@ -194,6 +194,23 @@ def test_library_stores_the_emo_cma_set(whole, tmp_path):
     np.testing.assert_array_equal(back.X, got["EMO-CMA/X"])
 
 
+def test_evolve_refuses_a_library_whose_emo_cma_name_another_run_holds(whole, tmp_path):
+    """evolve's early check (before any node starts) covers every set the run will store."""
+    import dataclasses
+
+    from fb_evolution.library import AncestorLibrary, LibraryError, sets_from_run
+    from fb_evolution.nodes.evolve import check_library
+    run_dir, _, _ = whole
+    cma = next(s for s in sets_from_run(run_dir) if s.ancestry == "EMO-CMA")
+    db = tmp_path / "lib.sqlite"
+    with AncestorLibrary(db) as library:
+        library.add(dataclasses.replace(cma, run_dir=str(tmp_path / "another-run")))
+    cfg = dataclasses.replace(load_run_config(run_dir / "config.yaml"), ancestor_library=str(db))
+    with pytest.raises(LibraryError, match=r"EMO-CMA/seed4' is already stored"):
+        check_library(cfg, tmp_path / "new-run")
+    check_library(cfg, tmp_path / "another-run")  # the run that holds it: a resume, fine
+
+
 def test_config_errors_and_the_default_is_unchanged():
     for preset in ("paper", "smoke"):
         default = load_experiment(preset)

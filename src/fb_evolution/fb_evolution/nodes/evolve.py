@@ -54,6 +54,7 @@ from fb_evolution.distributed import (
     open_scheduler,
 )
 from fb_evolution.experiment import (
+    CMA_ANCESTRY,
     PRESETS,
     ConfigError,
     ExperimentConfig,
@@ -551,7 +552,8 @@ def check_library(config: ExperimentConfig, run_dir: Path | None) -> None:
             return
         mine = str(run_dir.resolve()) if run_dir is not None else None
         held = {r["name"]: r["run_dir"] for r in library.info()}
-        for ancestry in ("EMO", "ESO"):
+        stored = ("EMO", "ESO", CMA_ANCESTRY) if config.source.mocma else ("EMO", "ESO")
+        for ancestry in stored:
             name = set_name(arena.name, config.source.task, ancestry, config.seed)
             if name in held and held[name] != mine:
                 raise LibraryError(
