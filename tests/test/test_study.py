@@ -55,6 +55,11 @@ def tiny(tmp_path_factory):
 
 def test_the_study_directory_is_complete(tiny):
     _, out = tiny
+    sessions = json.loads((out / "timing.json").read_text())
+    assert [x["outcome"] for x in sessions] == ["done"]
+    assert list(sessions[0]["seconds"]) == ["set-up", "experiments", "rules", "analysis"]
+    assert sessions[0]["total_seconds"] == pytest.approx(sum(sessions[0]["seconds"].values()),
+                                                         abs=0.2)
     for name in ("study.yaml", "provenance.json", "family.yaml", "experiment/config.yaml",
                  "library.sqlite", "summary.json", "summary.md", "relatedness.csv",
                  "figures/outcomes.png", "figures/relatedness.png"):

@@ -16,6 +16,8 @@ Study directory (every step resumes from its files):
   trails/<trail>.md             one results table per trail (P, M, B and spread per start)
   summary.json, summary.md      the study summary (outcomes, tests, relatedness, auto choice)
   relatedness.csv               one row per trail and start: measures and outcomes
+  auto-<rule>/                  with auto_rules: an evolve run directory per rule (auto starts)
+  timing.json                   wall seconds per part of every `study` session (a resume adds one)
   figures/outcomes.png, figures/relatedness.png
 """
 
@@ -320,10 +322,42 @@ class StudyDirectory:
     summary_json = property(lambda self: self.root / "summary.json")
     summary_md = property(lambda self: self.root / "summary.md")
     relatedness_csv = property(lambda self: self.root / "relatedness.csv")
+    timing = property(lambda self: self.root / "timing.json")
     figures = property(lambda self: self.root / "figures")
 
     def trail_table(self, trail: str) -> Path:
         return self.root / "trails" / f"{trail}.md"
+
+
+class SessionTiming:
+    """Wall time of one `study` invocation, part by part (`lap`), appended to the study's
+    timing.json (`append_to`: a list with one entry per invocation, so a resumed study shows
+    every session)."""
+
+    def __init__(self, evaluation: str) -> None:
+        import time
+        from datetime import UTC, datetime
+
+        self.evaluation = evaluation
+        self.started = datetime.now(UTC).isoformat()
+        self.clock = time.perf_counter
+        self.last = self.clock()
+        self.parts: dict[str, float] = {}
+        self.outcome = "stopped"
+
+    def lap(self, part: str) -> None:
+        """The seconds since the last lap, as `part` (nothing for an empty name)."""
+        now = self.clock()
+        if part:
+            self.parts[part] = round(self.parts.get(part, 0.0) + now - self.last, 1)
+        self.last = now
+
+    def append_to(self, path: Path) -> None:
+        sessions = json.loads(path.read_text()) if path.exists() else []
+        sessions.append({"started": self.started, "evaluation": self.evaluation,
+                         "outcome": self.outcome, "seconds": self.parts,
+                         "total_seconds": round(sum(self.parts.values()), 1)})
+        atomic_write_text(path, json.dumps(sessions, indent=1))
 
 
 def write_study_config(study: StudyConfig, files: StudyDirectory, provenance: dict) -> None:
@@ -813,6 +847,7 @@ __all__ = [
     "STARTS",
     "STUDY_PRESETS",
     "FamilySpec",
+    "SessionTiming",
     "SourceSpec",
     "StudyConfig",
     "StudyDirectory",

@@ -1,6 +1,7 @@
 """The study's statistics and relatedness measures on hand-made examples (values worked by hand),
 and its configuration's errors."""
 
+import json
 import math
 from pathlib import Path
 
@@ -272,3 +273,20 @@ def test_extra_source_names_must_not_clash(tmp_path):
         prepare_family(study, StudyDirectory(tmp_path))
     with pytest.raises(ConfigError, match=r"extra_sources.*twice"):
         load_study("study", assignments=["extra_sources=[{name: a, seed: 1}, {name: a, seed: 2}]"])
+
+
+def test_session_timing_adds_one_entry_per_session(tmp_path):
+    from fb_evolution.study import SessionTiming
+
+    path = tmp_path / "timing.json"
+    for outcome in ("stopped", "done"):
+        timing = SessionTiming("local")
+        timing.lap("set-up")
+        timing.lap("experiments")
+        timing.lap("")  # not counted
+        timing.outcome = outcome
+        timing.append_to(path)
+    sessions = json.loads(path.read_text())
+    assert [s["outcome"] for s in sessions] == ["stopped", "done"]
+    assert all(list(s["seconds"]) == ["set-up", "experiments"] for s in sessions)
+    assert all(s["evaluation"] == "local" and s["total_seconds"] >= 0 for s in sessions)

@@ -37,6 +37,7 @@ from fb_evolution.pipeline import Pipeline, StopRequested, load_config_arena, wr
 from fb_evolution.provenance import git_commit
 from fb_evolution.study import (
     STUDY_PRESETS,
+    SessionTiming,
     StudyDirectory,
     auto_experiment_configs,
     experiment_configs,
@@ -154,6 +155,7 @@ def main(argv: list[str] | None = None) -> int:
     stop = StopSignals()
     stop.install()
     session = progress = client = cluster = None
+    timing = SessionTiming(args.scheduler or f"simulator nodes ({args.workers} worker(s))")
     resume = f"study --resume {root}" + (f" --scheduler {args.scheduler}" if args.scheduler
                                          else "")
     try:
@@ -205,7 +207,9 @@ def main(argv: list[str] | None = None) -> int:
                     pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
                                         progress.start, stop.requested)
                     pipeline.run()
+        timing.lap("set-up")
         evolve(configs)
+        timing.lap("experiments")
         # then the automatic choice's rules, from the library of the experiments' sets
         rules = auto_experiment_configs(study, files, {
             "command": ["study", *raw], "study": str(root), "commit": git_commit(),
@@ -213,10 +217,13 @@ def main(argv: list[str] | None = None) -> int:
         if rules:
             _say(f"automatic choice: rules {', '.join(study.auto_rules)} on every trail")
             evolve(rules)
+            timing.lap("rules")
         progress.close()
         from fb_evolution.study_report import analyse_study
 
         analyse_study(root)
+        timing.lap("analysis")
+        timing.outcome = "done"
         _say(f"done; summary in {files.summary_md}")
         return 0
     except (StopRequested, KeyboardInterrupt):
@@ -227,11 +234,14 @@ def main(argv: list[str] | None = None) -> int:
         _say(f"resume with: {resume}")
         return 128 + signum
     except (ConfigError, ValueError, RuntimeError, WorkerError) as error:
+        timing.outcome = "failed"
         if progress is not None:
             progress.close()
         print(f"study: error: {error}\nstudy: resume with: {resume}", file=sys.stderr)
         return 1
     finally:
+        timing.lap("" if timing.outcome == "done" else "the part cut short")
+        StopSignals.shielded(lambda: timing.append_to(files.timing))
         if session is not None:
             StopSignals.shielded(session.close)
         else:
