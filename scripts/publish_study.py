@@ -1,14 +1,16 @@
-"""Copy a finished study's small results into docs/results/families/ and write its README.md.
+"""Copy a finished study's small results into a docs directory and write its README.md.
 
 The README is the study's own summary.md (every number in it comes from the study's files) with
 the provenance, the family's trails and wall times, around the hand-written discussion in
-docs/results/families/discussion.md.
+DOCS_DIR/discussion.md (if there is one).
 
-Usage: ./run python scripts/publish_study.py STUDY_DIR [DOCS_DIR]
+Usage: ./run python scripts/publish_study.py STUDY_DIR DOCS_DIR [--reproduce "COMMAND"]
+  e.g. scripts/publish_study.py runs/study-n30 docs/results/families/first-study
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import re
 import shutil
@@ -18,10 +20,28 @@ from pathlib import Path
 
 SMALL_FILES = ("study.yaml", "provenance.json", "family.yaml", "summary.md", "summary.json",
                "relatedness.csv")
+OPTIONAL_FILES = ("timing.json",)
+
+
+def session_times(study: Path) -> str | None:
+    """The study's timing.json as a table: one row per session, its parts in minutes."""
+    path = study / "timing.json"
+    if not path.exists():
+        return None
+    sessions = json.loads(path.read_text())
+    parts = list(dict.fromkeys(k for s in sessions for k in s["seconds"]))
+    lines = ["| session | evaluation | outcome | " + " | ".join(parts) + " | total |",
+             "|---|---|---|" + "---:|" * (len(parts) + 1)]
+    for s in sessions:
+        cells = [f"{s['seconds'][k] / 60:.1f} min" if k in s["seconds"] else "–" for k in parts]
+        lines.append(f"| {s['started'][:19]} | {s['evaluation']} | {s['outcome']} | "
+                     + " | ".join(cells) + f" | {s['total_seconds'] / 60:.1f} min |")
+    return "\n".join(lines)
 
 
 def wall_times(study: Path) -> str:
-    """Seconds spent per experiment and stage, from the groups' results files."""
+    """Seconds spent per experiment and stage, from the groups' results files (the groups of
+    an experiment one after another, as the simulator-node path runs them)."""
     lines = ["| experiment | source stage | target stage (all trails) | groups |",
              "|---|---:|---:|---:|"]
     for run in sorted(p for p in study.glob("experiment*") if p.is_dir()):
@@ -39,13 +59,19 @@ def wall_times(study: Path) -> str:
 
 
 def main() -> int:
-    study = Path(sys.argv[1]).resolve()
-    docs = Path(sys.argv[2]) if len(sys.argv) > 2 else Path("docs/results/families")
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("study", type=Path)
+    parser.add_argument("docs", type=Path)
+    parser.add_argument("--reproduce", default="scripts/reproduce_study.sh",
+                        help="the command that reproduces the study (named in the README)")
+    args = parser.parse_args()
+    study, docs = args.study.resolve(), args.docs
     docs.mkdir(parents=True, exist_ok=True)
     (docs / "trails").mkdir(exist_ok=True)
     (docs / "figures").mkdir(exist_ok=True)
-    copies = [docs / name for name in SMALL_FILES]
-    for name in SMALL_FILES:
+    names = [*SMALL_FILES, *(n for n in OPTIONAL_FILES if (study / n).exists())]
+    copies = [docs / name for name in names]
+    for name in names:
         shutil.copy2(study / name, docs / name)
     for table in sorted((study / "trails").glob("*.md")):
         shutil.copy2(table, docs / "trails" / table.name)
@@ -68,13 +94,21 @@ def main() -> int:
         else "(discussion to be written)\n"
     analysed = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
                               cwd=Path(__file__).parent).stdout.strip() or "unknown"
+    import yaml
+
+    base = yaml.safe_load((docs / "family.yaml").read_text())["generator"]["base_arena"]["name"]
+    timing = session_times(study)
+    times = (f"Wall time on this 2-core machine, per `study` session and part "
+             f"([timing.json](timing.json)):\n\n{timing}" if timing else
+             f"Wall time on this 2-core machine (evolution only, from the groups' results "
+             f"files):\n\n{wall_times(study)}")
     readme = f"""# Family Bootstrapping across {summary['trails']} generated trails
 
-Reproduce: `scripts/reproduce_study.sh` (it runs `{' '.join(provenance.get('command', []))}`
+Reproduce: `{args.reproduce}` (it runs `{' '.join(provenance.get('command', []))}`
 and this script). Evolved at commit `{provenance.get('commit', 'unknown')}`, evolution seed
 {summary['seed']}, generator seed {summary['family']['generator_seed']}; started
 {provenance.get('started', '?')}. Analysis (`study --analyse`) at commit `{analysed}`.
-The family is [family.yaml](family.yaml) (an arena file: walls and start of `fb-family-1`, the
+The family is [family.yaml](family.yaml) (an arena file: walls and start of `{base}`, the
 source tasks `{'`, `'.join(summary['family']['source_tasks'])}`, the trails with their acceptance
 verdicts); the study's config is [study.yaml](study.yaml).
 
@@ -87,9 +121,7 @@ verdicts); the study's config is [study.yaml](study.yaml).
 - ![outcomes](figures/outcomes.png)
 - ![relatedness](figures/relatedness.png)
 
-Wall time on this 2-core machine (evolution only, from the groups' results files):
-
-{wall_times(study)}
+{times}
 
 Trails: {', '.join(t.stem for t in sorted((docs / 'trails').glob('*.md')))}.
 """

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate docs/results/families/ from scratch: the study preset (N = 30 generated trails,
+# Regenerate docs/results/families/first-study/ from scratch: the study preset (N = 30 generated trails,
 # generator seed 1, evolution seed 2015, the paper's numbers), then the published summary.
 # Usage: scripts/reproduce_study.sh [STUDY_DIR]   (default runs/study-n30; resumed if it exists)
 # About an hour on a 2-core machine.
@@ -19,4 +19,4 @@ else
     --set experiment.overrides.target.population=86 \
     --set 'experiment.overrides.source.algorithms=[nsga2]' --output "$STUDY"
 fi
-./run python scripts/publish_study.py "$STUDY" docs/results/families
+./run python scripts/publish_study.py "$STUDY" docs/results/families/first-study
