@@ -15,6 +15,7 @@ from fb_system_tests.runs import assert_same_populations, populations
 
 TINY = """\
 seed: 4
+auto_rules: [probe, portfolio]  # racing needs more generations than these tiny runs have
 family:
   trails: 2
   seed: 5

@@ -18,6 +18,7 @@ from fb_system_tests.runs import assert_same_populations, populations
 
 TINY = """\
 seed: 3
+auto_rules: [probe, portfolio]  # racing needs more generations than these tiny runs have
 family:
   trails: 3
   seed: 5

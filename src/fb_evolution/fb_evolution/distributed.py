@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from fb_evolution.experiment import CMA_ANCESTRY
 from fb_evolution.nsga2 import NSGA2Config, NSGA2State
 from fb_evolution.pipeline import (
     GenerationReport,
@@ -189,6 +190,7 @@ class ClusterRunner:
         self.poll_seconds = poll_seconds
         self.chains: dict[Any, _Chain] = {}
         self.source_left: dict[int, set[str]] = {}
+        self.launched: dict[int, set[str]] = {}
         self.arenas: dict[int, Arena] = {}
 
     def run(self, pipelines: Sequence[Pipeline]) -> None:
@@ -202,10 +204,10 @@ class ClusterRunner:
                 source = [g for g in pipeline.groups if g.stage == "source"]
                 self.source_left[id(pipeline)] = {g.name for g in source
                                                   if not pipeline.done(g)}
+                self.launched[id(pipeline)] = set()
                 for group in source:
                     self.launch(pipeline, group)
-                if not self.source_left[id(pipeline)]:
-                    self.source_done(pipeline)
+                self.release(pipeline)
             while self.chains:
                 try:
                     done = wait(list(self.chains), timeout=self.poll_seconds,
@@ -231,15 +233,28 @@ class ClusterRunner:
             raise SchedulerLost(f"lost the Dask scheduler at {self.address} (client "
                                 f"{self.client.status})")
 
-    def source_done(self, pipeline: Pipeline) -> None:
-        """The ancestors (if the run has a source stage), the hook, then the target groups."""
-        groups = pipeline.groups
-        if any(g.stage == "source" for g in groups):
-            pipeline.ensure_ancestors()
+    def release(self, pipeline: Pipeline) -> None:
+        """Launch the target groups whose ancestors can be made now (Pipeline.ancestries_ready:
+        EMO, ESO and random once the NSGA-II source groups are done, EMO-CMA once its own is too,
+        so a slow MO-CMA-ES source group holds back only its own targets); once the whole source
+        stage is done, the hook `after_source`."""
+        source = {g.name for g in pipeline.groups if g.stage == "source"}
+        left = self.source_left[id(pipeline)]
+        ready = pipeline.ancestries_ready(source - left) if source else set(
+            pipeline.config.target.ancestries)  # no source stage: nothing to wait for
+        launched = self.launched[id(pipeline)]
+        if not ready - launched:
+            return
+        if source and {"EMO", "ESO", "random"} & ready:
+            pipeline.ensure_nsga2_ancestors()
+        if source and CMA_ANCESTRY in ready and pipeline.config.source.mocma:
+            pipeline.ensure_cma_ancestors()
+        if source and not left:
             self.after_source(pipeline)
         for group in pipeline.groups:
-            if group.stage == "target":
+            if group.stage == "target" and group.ancestry in ready - launched:
                 self.launch(pipeline, group)
+        launched |= ready
 
     def launch(self, pipeline: Pipeline, group: Group) -> None:
         """A group's first task (from its checkpoint, or generation 0)."""
@@ -284,11 +299,9 @@ class ClusterRunner:
                   "generations_timed": group.generations - chain.first_generation}
         pipeline.finish_group(group, states, history, timing)
         pipeline.files.checkpoint(group.name).unlink(missing_ok=True)
-        left = self.source_left[id(pipeline)]
         if group.stage == "source":
-            left.discard(group.name)
-            if not left:
-                self.source_done(pipeline)
+            self.source_left[id(pipeline)].discard(group.name)
+            self.release(pipeline)
 
 
 def local_workers(spec: str) -> int | None:

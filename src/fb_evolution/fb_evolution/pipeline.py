@@ -782,7 +782,27 @@ class Pipeline:
                              f"history_{k}": v for k, v in history.items()})
 
     def ensure_ancestors(self) -> None:
-        """Family ancestors from the finished source groups (DESIGN.md's definitions): EMO first
+        """Family ancestors from the finished source groups (DESIGN.md's definitions): the
+        NSGA-II ones (`ensure_nsga2_ancestors`), then the MO-CMA-ES ones if the run has them."""
+        self.ensure_nsga2_ancestors()
+        if self.config.source.mocma:
+            self.ensure_cma_ancestors()
+
+    def ancestries_ready(self, done: set[str]) -> set[str]:
+        """The target ancestries that can start once the source groups named in `done` are
+        finished, in a run with a source stage: EMO, ESO and random once source-EMO and
+        source-ESO are (the ancestors, and with target.population null the population, come
+        from them), EMO-CMA once source-EMO-CMA is too; `auto` once the whole stage is."""
+        ready = {"auto"} if {g.name for g in self.groups if g.stage == "source"} <= done \
+            else set()
+        if {"source-EMO", "source-ESO"} <= done:
+            ready |= {"EMO", "ESO", "random"}
+            if f"source-{CMA_ANCESTRY}" in done:
+                ready.add(CMA_ANCESTRY)
+        return ready
+
+    def ensure_nsga2_ancestors(self) -> None:
+        """The EMO and ESO ancestors from the finished NSGA-II source groups: EMO first
         (source.ancestors "nondominated": its whole non-dominated set; a number k: the k best),
         then ESO of the same size. The EMO file also records the sizes of the union of the run
         fronts and of its non-dominated set (`union_fronts`, `nondominated`)."""
@@ -813,8 +833,6 @@ class Pipeline:
             atomic_write_npz(path, X=chosen_X,
                              F=reported_objectives(chosen_F, OBJECTIVES[ancestry]),
                              objectives=np.array(OBJECTIVES[ancestry]), **extra)
-        if self.config.source.mocma:
-            self.ensure_cma_ancestors()
 
     def ensure_cma_ancestors(self) -> None:
         """The EMO-CMA ancestors (ancestors/EMO-CMA.npz) from the MO-CMA-ES source runs, by the

@@ -259,6 +259,28 @@ def auto_config(main: ExperimentConfig, rule: str, library: Path, population: in
     return parse_experiment(data, f"study experiment {AUTO_PREFIX}{rule}")
 
 
+def check_rule_budgets(study: StudyConfig) -> None:
+    """Before anything is made: every rule of study.auto_rules must leave its runs generations
+    to evolve once charged. The library will hold one set per seeded ancestry of each source
+    task (EMO, ESO; EMO-CMA of the main one with mo-cma-es), none larger than the population;
+    a rule costs at most that many full-size sets' generations
+    (fb_evolution.choice.charged_generations). ConfigError naming the rule otherwise."""
+    from fb_evolution.choice import charged_generations
+
+    data = merge(load_yaml(experiment_preset_path(study.preset)), study.experiment)
+    seeded = [a for a in data["target"]["ancestries"] if a in ("EMO", "ESO")]
+    sets = len(seeded) * (1 + len(study.extra_sources)) + (
+        "mo-cma-es" in data["source"].get("algorithms", ["nsga2"]))
+    generations = int(data["target"]["generations"])
+    for rule in study.auto_rules:
+        cost = charged_generations(rule, [1] * sets, 1)
+        if cost >= generations:
+            raise ConfigError("study", "auto_rules",
+                              f"the {rule} rule over {sets} ancestor sets costs up to {cost} "
+                              f"generations, not fewer than target.generations {generations}: "
+                              f"raise them or leave the rule out")
+
+
 def auto_experiment_configs(study: StudyConfig, files: StudyDirectory,
                             provenance: Mapping[str, Any]) -> dict[Path, ExperimentConfig]:
     """Run directory -> config of every rule's experiment (study.auto_rules), once the other
@@ -856,6 +878,7 @@ __all__ = [
     "auto_experiment_configs",
     "best_fixed",
     "best_start",
+    "check_rule_budgets",
     "collect_outcomes",
     "correlation_rows",
     "experiment_config",

@@ -153,3 +153,20 @@ def test_an_auto_run_is_charged_its_rules_evaluations(tmp_path):
     uncharged = load_experiment("smoke", assignments=[*common, "ancestors.rule=racing"], seed=5)
     (group,) = Pipeline(uncharged, tmp_path / "free", Counting()).groups
     assert group.generations == 40  # smoke's charge: false
+
+
+def test_target_ancestries_wait_only_for_their_own_source_groups(tmp_path):
+    from fb_evolution.experiment import load_experiment
+    from fb_evolution.pipeline import Pipeline
+
+    cma = load_experiment("smoke", assignments=["source.algorithms=[nsga2, mo-cma-es]"])
+    pipeline = Pipeline(cma, tmp_path, Counting())
+    assert pipeline.ancestries_ready(set()) == set()
+    assert pipeline.ancestries_ready({"source-EMO"}) == set()
+    assert pipeline.ancestries_ready({"source-EMO-CMA"}) == set()
+    assert pipeline.ancestries_ready({"source-EMO", "source-ESO"}) == {"EMO", "ESO", "random"}
+    assert pipeline.ancestries_ready({"source-EMO", "source-ESO", "source-EMO-CMA"}) == {
+        "EMO", "ESO", "random", "EMO-CMA", "auto"}
+    plain = Pipeline(load_experiment("smoke"), tmp_path, Counting())
+    assert plain.ancestries_ready({"source-EMO", "source-ESO"}) == {
+        "EMO", "ESO", "random", "auto"}

@@ -290,3 +290,15 @@ def test_session_timing_adds_one_entry_per_session(tmp_path):
     assert [s["outcome"] for s in sessions] == ["stopped", "done"]
     assert all(list(s["seconds"]) == ["set-up", "experiments"] for s in sessions)
     assert all(s["evaluation"] == "local" and s["total_seconds"] >= 0 for s in sessions)
+
+
+def test_a_rule_that_would_spend_the_whole_budget_is_refused_before_anything_runs():
+    from fb_evolution.study import check_rule_budgets
+
+    check_rule_budgets(load_study("study"))  # 5 sets: racing costs 72 of 500 generations
+    check_rule_budgets(load_study("study-quick"))  # 4 sets: 64 of 100
+    short = load_study("study-quick", assignments=["experiment.overrides.target.generations=64"])
+    with pytest.raises(ConfigError, match=r"racing rule over 4 ancestor sets costs up to 64"):
+        check_rule_budgets(short)
+    check_rule_budgets(load_study("study-quick", assignments=[
+        "experiment.overrides.target.generations=64", "auto_rules=[probe, portfolio]"]))

@@ -40,6 +40,7 @@ from fb_evolution.study import (
     SessionTiming,
     StudyDirectory,
     auto_experiment_configs,
+    check_rule_budgets,
     experiment_configs,
     load_study,
     load_study_dir,
@@ -114,6 +115,7 @@ def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
             raise ConfigError(str(args.family), "--family", "no such file")
         assignments.append(f"family.file={args.family.resolve()}")
     study = load_study(args.preset, args.config, assignments, args.seed)
+    check_rule_budgets(study)
     if study.arena_file is not None:
         load_arena(study.arena_file)
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
