@@ -115,7 +115,11 @@ def test_sigint_while_recording_leaves_only_complete_bags(tmp_path, uninterrupte
              "the first bag")
     process.send_signal(signal.SIGINT)
     code, err = finish(process)
-    assert code in (0, 130), err  # 0 if the recording happened to finish first
+    # The signal lands while bags are being recorded (the first is there, five more follow):
+    # the bag in progress is finished, the run stops before the next (or, if it was the last,
+    # before the report) and says how to resume. Never 0: that would mean it was not stopped.
+    assert code == 130 and "SIGINT" in err and f"evolve --resume {run_dir}" in err, err
+    assert not (run_dir / "table2.md").exists(), "the run went on to its report"
     loadable(run_dir)
     code, err = finish(evolve("--resume", str(run_dir)))
     assert code == 0, err
