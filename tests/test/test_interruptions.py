@@ -2,7 +2,6 @@
 during recording, SIGKILL at a random moment, nodes that stop answering, two runs at once."""
 
 import os
-import random
 import re
 import signal
 import subprocess
@@ -62,6 +61,17 @@ def started_evolving(run_dir):
     finishes) or a finished group's population."""
     return any((run_dir / sub).glob("*.npz") for sub in ("checkpoints", "populations")
                if (run_dir / sub).exists())
+
+
+def checkpoint_times(run_dir):
+    """checkpoint file name -> its modification time (ns), for those there now."""
+    times = {}
+    for path in (run_dir / "checkpoints").glob("*.npz"):
+        try:
+            times[path.name] = path.stat().st_mtime_ns
+        except FileNotFoundError:  # replaced or removed between glob and stat
+            pass
+    return times
 
 
 def holders(directory):
@@ -131,8 +141,12 @@ def test_sigkill_at_a_random_moment_loses_only_the_generation_in_progress(tmp_pa
                                                                           uninterrupted):
     run_dir = tmp_path / "run"
     process = evolve("--output", str(run_dir), *SMALL)
-    wait_for(lambda: (run_dir / "checkpoints").exists(), 60, "the run to start")
-    time.sleep(random.Random(os.getpid()).uniform(0.5, 4.0))
+    wait_for(lambda: started_evolving(run_dir), 120, "the first saved generation")
+    # Killed just after a checkpoint has been replaced: mid-generation, with files being
+    # written all the time (not after a sleep, whose moment would depend on the machine).
+    first = checkpoint_times(run_dir)
+    wait_for(lambda: checkpoint_times(run_dir).items() - first.items(), 120,
+             "a later checkpoint")
     process.kill()
     process.communicate(timeout=30)
     loadable(run_dir, killed=True)
