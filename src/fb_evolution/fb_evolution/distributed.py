@@ -270,10 +270,14 @@ class ClusterRunner:
 
     def submit(self, chain: _Chain, states: list[NSGA2State],
                history: dict[str, np.ndarray]) -> None:
-        """The group's next segment; its key: group|run directory|g<generation>|<unique>."""
+        """The group's next segment, source groups at a higher Dask priority than target
+        groups; its key: group|run directory|g<generation>|<unique>."""
+        # Source groups first: every target group of a run waits for them, and with many
+        # chains on few workers a chain's next segment otherwise waits behind all the others'.
         future = self.client.submit(
             evolve_segment, chain.group, chain.config, states, history,
             self.arenas[id(chain.pipeline)], self.segment_seconds, pure=False, retries=2,
+            priority=1 if chain.group.stage == "source" else 0,
             key=f"{chain.group.name}|{chain.pipeline.files.root.name}|g{states[0].generation}"
                 f"|{time.monotonic_ns()}")
         self.chains[future] = chain
