@@ -1063,7 +1063,7 @@ def _run_batch(  # pragma: no cover - compiled
 class _Prepared:
     """The kernel's per-(arena, task, rover) arrays, built once and cached."""
 
-    def __init__(self: float, arena: Arena, task: Task, rover: RoverSpec) -> None:
+    def __init__(self, arena: Arena, task: Task, rover: RoverSpec) -> None:
         raw = np.ascontiguousarray(np.asarray(arena.walls, dtype=np.float64))
         ex = raw[:, 2] - raw[:, 0]
         ey = raw[:, 3] - raw[:, 1]
