@@ -28,6 +28,7 @@
   <!-- on a full ROS 2 install only (not on PyPI): test_replay checks /tf plays where it is -->
   <test_depend>tf2_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-yaml</test_depend>
   <test_depend>python3-hypothesis</test_depend>
   <test_depend>mcap-ros2-support</test_depend>
 

@@ -187,3 +187,24 @@ def test_the_check_finds_what_is_not_declared(tmp_path, ros_packages):
         "mapped to a rosdep key in THIRD_PARTY_KEYS",
     ]
     assert f"{package / 'demo' / '__init__.py'}:9: imports numpy; declare" in "\n".join(problems)
+
+
+# Keys of THIRD_PARTY_KEYS that rosdistro's rosdep/python.yaml defines (checked against
+# ros/rosdistro as of 2026-08-22); the others must come from the project's own rosdep source.
+ROSDISTRO_KEYS = {"python3-numpy", "python3-yaml", "python3-numba", "python3-matplotlib",
+                  "python3-scipy", "python3-tqdm", "python3-rosbags-pip", "mcap-ros2-support",
+                  "python3-pytest", "python3-hypothesis", "python-deap-pip"}
+
+
+def test_every_key_rosdistro_lacks_is_in_the_projects_rosdep_source():
+    import yaml
+
+    ours = yaml.safe_load((REPO_ROOT / "rosdep" / "fb.yaml").read_text())
+    missing = set(THIRD_PARTY_KEYS.values()) - ROSDISTRO_KEYS
+    assert missing == set(ours), (missing, set(ours))
+    pip_names = {"python3-dask": "dask", "python3-distributed": "distributed",
+                 "python3-foxglove-sdk-pip": "foxglove-sdk", "python3-pymoo-pip": "pymoo"}
+    lock = (REPO_ROOT / "requirements.lock").read_text().lower()
+    for key, rules in ours.items():
+        assert rules["*"]["pip"]["packages"] == [pip_names[key]]  # the PyPI name we pin
+        assert f"\n{pip_names[key]}==" in lock, f"{pip_names[key]} is not pinned"
