@@ -11,7 +11,11 @@
 (the target part scaled by 6 / number of tasks; tasks differ in how long their rovers live, so
 that figure is an estimate). Figures are printed, never asserted.
 
+`--scheduler local` times `evolve --scheduler local` (every group in a worker process of a
+private Dask cluster, the engine in-process) instead of the simulator-node path.
+
 Usage: ./run python benchmarks/protocol.py [--tasks T1 ...] [--seed 2015] [--no-record]
+       [--scheduler local]
 Last line: `protocol: X min` (the real run, or its projection), the engine's share beside it.
 """
 
@@ -75,6 +79,9 @@ def main() -> None:
     parser.add_argument("--tasks", nargs="+", default=ALL_TASKS)
     parser.add_argument("--seed", type=int, default=2015)
     parser.add_argument("--no-record", action="store_true")
+    parser.add_argument("--scheduler", metavar="SPEC",
+                        help="run evolve with --scheduler SPEC (e.g. local: a private Dask "
+                             "cluster, one worker per core) instead of the simulator nodes")
     args = parser.parse_args()
     root = Path(tempfile.mkdtemp(prefix="fb-protocol-"))
     tasks = f"target.tasks=[{', '.join(args.tasks)}]"
@@ -85,6 +92,8 @@ def main() -> None:
                str(args.seed), "--output", str(run_dir), "--quiet", "--set", tasks]
     if args.no_record:
         command.append("--no-record")
+    if args.scheduler:
+        command += ["--scheduler", args.scheduler]
     started = time.perf_counter()
     subprocess.run(command, check=True)
     wall = time.perf_counter() - started
