@@ -1,7 +1,8 @@
 """Steps per second of the lockstep loop through DDS: simulator and controller nodes in their own
 processes, this process driving episodes (load_genome, reset_episode, step_simulation) and
 capturing every topic as evolve's recorder does. Compared with the batched engine stepping the
-same single rover in-process (the baseline in the same run).
+same single rover in-process (the baseline in the same run). Also the CPU time each process took
+per step (user + system, Linux): on a loaded machine it varies less than the rate.
 
 Usage: ./run python benchmarks/lockstep.py [--episodes 5]
 """
@@ -9,6 +10,7 @@ Usage: ./run python benchmarks/lockstep.py [--episodes 5]
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -20,6 +22,15 @@ from fb_evolution.nodes.lockstep import LockstepDriver
 from fb_evolution.processes import ChildProcess, python_module
 from fb_sim.arena import load_arena
 from fb_sim.engine import evaluate_genomes, surviving_genomes
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU seconds of a process so far (0.0 where /proc is not there)."""
+    try:
+        fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def main() -> None:
@@ -51,11 +62,15 @@ def main() -> None:
         try:
             driver = LockstepDriver(node)
             driver.drive(genomes[0], args.task)  # discovery and warm-up
+            pids = {"simulator": sim.pid, "controller": controller.pid, "driver": os.getpid()}
+            cpu_before = {name: cpu_seconds(pid) for name, pid in pids.items()}
             steps = 0
             started = time.perf_counter()
             for genome in genomes:
                 steps += driver.drive(genome, args.task).steps
             elapsed = time.perf_counter() - started
+            cpu = {name: (cpu_seconds(pid) - cpu_before[name]) / steps
+                   for name, pid in pids.items()}
         finally:
             node.destroy_node()
             rclpy.shutdown()
@@ -64,6 +79,8 @@ def main() -> None:
     rate = steps / elapsed
     print(f"in-process batched engine, one rover: {engine_rate:9.0f} steps/s")
     print(f"episode of {arena.max_steps} steps through DDS:  {elapsed / len(genomes):.3f} s")
+    print("CPU per step: " + ", ".join(f"{name} {1e3 * seconds:.2f} ms"
+                                       for name, seconds in cpu.items()))
     print(f"lockstep: {rate:.0f} steps/s through DDS ({rate / engine_rate:.3f}x in-process)")
 
 

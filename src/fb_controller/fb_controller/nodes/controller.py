@@ -13,12 +13,15 @@ stderr (FB_DEBUG=1: the traceback).
 
 from __future__ import annotations
 
+import threading
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import rclpy
 from geometry_msgs.msg import TwistStamped
 from rclpy.executors import ExternalShutdownException
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import LaserScan
@@ -52,6 +55,65 @@ PARAMETERS = (
 )
 
 
+class ScanInbox:
+    """ir_scan and light_scan, read straight from their subscriptions through a wait set, on a
+    thread of their own that hands each scan to `on_scan` as it arrives.
+
+    Through the executor every scan cost a round of its bookkeeping over all the node's entities
+    (its parameter services among them), about a third of a lockstep step; the executor now
+    serves only the services. The subscriptions live on a hidden helper node that no executor
+    spins (as the simulator's cmd_vel inbox); a guard condition wakes the thread to stop.
+    """
+
+    KINDS = ("ir", "light")
+
+    def __init__(self, node: Node, on_scan: Callable[[str, LaserScan], None]) -> None:
+        self.on_scan = on_scan
+        self.logger = node.get_logger()
+        self.helper = rclpy.create_node("_controller_scans", namespace=node.get_namespace(),
+                                        context=node.context, start_parameter_services=False)
+        self.subscriptions = [self.helper.create_subscription(LaserScan, f"{kind}_scan",
+                                                              lambda msg: None, SCAN_QOS)
+                              for kind in self.KINDS]
+        self.wake = _rclpy.GuardCondition(node.context.handle)
+        self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 1, 0, 0, 0, 0,
+                                       node.context.handle)
+        self.stopping = False
+        self.error: BaseException | None = None
+        self.context = node.context
+        self.thread = threading.Thread(target=self.run, name="scan_inbox", daemon=True)
+        self.thread.start()
+
+    def run(self) -> None:
+        try:
+            while not self.stopping:
+                self.wait_set.clear_entities()
+                for subscription in self.subscriptions:
+                    self.wait_set.add_subscription(subscription.handle)
+                self.wait_set.add_guard_condition(self.wake)
+                self.wait_set.wait(-1)
+                if self.stopping:
+                    return
+                ready = self.wait_set.get_ready_entities("subscription")
+                for kind, subscription in zip(self.KINDS, self.subscriptions, strict=True):
+                    if subscription.handle.pointer in ready:
+                        taken = subscription.handle.take_message(LaserScan, False)
+                        if taken is not None:
+                            self.on_scan(kind, taken[0])
+        except BaseException as error:  # a real bug: end the node (main re-raises it)
+            if not self.stopping:
+                self.error = error
+                self.context.try_shutdown()
+
+    def destroy(self) -> None:
+        self.stopping = True
+        self.wake.trigger_guard_condition()
+        self.thread.join()
+        self.wait_set.destroy_when_not_in_use()
+        self.wake.destroy_when_not_in_use()
+        self.helper.destroy_node()
+
+
 class ControllerNode(Node):
     """Network in the loop: scans in, one wheel command out per scan pair."""
 
@@ -78,15 +140,9 @@ class ControllerNode(Node):
         self.pending: dict[int, dict[str, np.ndarray]] = {}
         self.commands_sent = 0
         self.cmd_pub = self.create_publisher(TwistStamped, "cmd_vel", SCAN_QOS)
-        self.create_subscription(LaserScan, "ir_scan", self.on_ir_scan, SCAN_QOS)
-        self.create_subscription(LaserScan, "light_scan", self.on_light_scan, SCAN_QOS)
+        # The scan subscriptions before the service: whoever sees load_genome finds them too.
+        self.scans = ScanInbox(self, self.on_scan)
         self.create_service(LoadGenome, "load_genome", self.on_load_genome)
-
-    def on_ir_scan(self, msg: LaserScan) -> None:
-        self.on_scan("ir", msg)
-
-    def on_light_scan(self, msg: LaserScan) -> None:
-        self.on_scan("light", msg)
 
     def on_scan(self, kind: str, msg: LaserScan) -> None:
         stamp = time_nanoseconds(msg.header.stamp)
@@ -137,8 +193,11 @@ def main(args: list[str] | None = None) -> None:
             pass
         finally:
             if node is not None:
+                node.scans.destroy()
                 node.destroy_node()
             rclpy.try_shutdown()
+        if node is not None and node.scans.error is not None:
+            raise node.scans.error
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ fb_evolution.recording.write_bag.
 
 from __future__ import annotations
 
+import struct
 import time
 from dataclasses import dataclass
 
@@ -16,10 +17,11 @@ import numpy as np
 import rclpy
 from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
+from rclpy.subscription import Subscription
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from visualization_msgs.msg import MarkerArray
@@ -49,8 +51,18 @@ RECORDED_TOPICS = {
 
 # Wall-clock seconds a lockstep step may take beyond the cmd_vel timeout (a step takes ~3 ms).
 STEP_ALLOWANCE = 0.05
+# Wall-clock seconds the probe step of the first episode waits for its command before another.
+PROBE_TIMEOUT = 1.0
 # Per topic, more than an episode's messages (max steps + 1), so none is dropped before it is taken.
 HISTORY_DEPTH = 5000
+
+
+# Where a recorded message's stamp is in its CDR bytes, after the 4-byte encapsulation header:
+# every type starts with its stamp (a std_msgs/Header's, or Clock's clock), except MarkerArray,
+# whose stamp is its first marker's, after the sequence length (no stamp: 0).
+_STAMP_OFFSET = {MarkerArray: 8}
+# Plain CDR's encapsulation ids (what rmw writes) -> struct byte order.
+_BYTE_ORDERS = {0x0000: ">", 0x0001: "<"}
 
 
 def _stamp_ns(msg: object) -> int:
@@ -59,6 +71,19 @@ def _stamp_ns(msg: object) -> int:
     if isinstance(msg, MarkerArray):
         return time_nanoseconds(msg.markers[0].header.stamp) if msg.markers else 0
     return time_nanoseconds(msg.header.stamp)
+
+
+def cdr_stamp_ns(data: bytes, msg_type: type) -> int:
+    """The stamp, ns, of a recorded message from its CDR bytes, read in place (equal to
+    deserialising it: a step's messages are no longer deserialised only for their stamps)."""
+    order = _BYTE_ORDERS.get(int.from_bytes(data[:2], "big"))
+    if order is None:  # an encoding not seen from rmw: deserialise
+        return _stamp_ns(deserialize_message(data, msg_type))
+    offset = _STAMP_OFFSET.get(msg_type, 4)
+    if msg_type is MarkerArray and struct.unpack_from(order + "I", data, 4)[0] == 0:
+        return 0
+    sec, nanosec = struct.unpack_from(order + "iI", data, offset)
+    return sec * 1_000_000_000 + nanosec
 
 
 @dataclass
@@ -91,20 +116,24 @@ class LockstepDriver:
         self.load = node.create_client(LoadGenome, f"{prefix}/load_genome")
         self.reset = node.create_client(ResetEpisode, f"{prefix}/reset_episode")
         self.step = node.create_client(StepSimulation, f"{prefix}/step_simulation")
-        # The subscriptions live on a node of their own that is not spun during the episode:
-        # DDS keeps the messages (deep history) and they are taken after the last step, so the
-        # recorder takes no CPU from the simulator and controller while they run.
-        self.recorder = rclpy.create_node(f"{node.get_name()}_recorder", context=node.context)
-        self.executor = SingleThreadedExecutor(context=node.context)
-        self.executor.add_node(self.recorder)
+        # The subscriptions live on a node of their own that no executor spins: DDS keeps the
+        # messages (deep history) and they are taken after the last step, so the recorder takes
+        # no CPU from the simulator and controller while they run. They are taken straight from
+        # the subscriptions through a wait set, and their stamps read from the CDR bytes: an
+        # executor round and a deserialisation per message took a fifth of an episode's time.
+        self.recorder = rclpy.create_node(f"{node.get_name()}_recorder", context=node.context,
+                                          start_parameter_services=False)
         self.matched = False
         self.captured: dict[str, list[bytes]] = {topic: [] for topic in RECORDED_TOPICS}
+        self.subscriptions: dict[str, Subscription] = {}
         for topic, (msg_type, _, qos) in RECORDED_TOPICS.items():
             profile = QoSProfile(depth=HISTORY_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
             if qos.durability == "transient_local":
                 profile.durability = DurabilityPolicy.TRANSIENT_LOCAL
-            self.recorder.create_subscription(msg_type, self.names[topic],
-                                              self.captured[topic].append, profile, raw=True)
+            self.subscriptions[topic] = self.recorder.create_subscription(
+                msg_type, self.names[topic], lambda msg: None, profile, raw=True)
+        self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 0, 0, 0, 0, 0,
+                                       node.context.handle)
 
     def call(self, client: object, request: object, timeout: float) -> object:
         deadline = time.monotonic() + timeout
@@ -128,45 +157,69 @@ class LockstepDriver:
     def drain(self, timeout: float) -> int:
         """Take the recorded messages waiting (waiting up to `timeout` s for a first one);
         returns how many were taken."""
-        before = self.captured_count()
-        self.executor.spin_once(timeout_sec=timeout)
-        count = before
-        while self.captured_count() != count:
-            count = self.captured_count()
-            self.executor.spin_once(timeout_sec=0.0)
-        return count - before
+        self.wait_set.clear_entities()
+        for subscription in self.subscriptions.values():
+            self.wait_set.add_subscription(subscription.handle)
+        self.wait_set.wait(max(0, int(timeout * 1e9)))
+        ready = set(self.wait_set.get_ready_entities("subscription"))
+        count = 0
+        for topic, subscription in self.subscriptions.items():
+            if subscription.handle.pointer not in ready:
+                continue
+            queue, msg_type = self.captured[topic], subscription.msg_type
+            while (taken := subscription.handle.take_message(msg_type, True)) is not None:
+                queue.append(taken[0])
+                count += 1
+        return count
 
-    def wait_for_publishers(self) -> None:
+    def wait_for_publishers(self, task: str | None = None) -> None:
         """Until every recorded topic is matched (messages before that would be lost) and the
-        controller is on the graph."""
+        controller is on the graph; with `task`, until a probe step on it is answered too."""
         if self.matched:
             return
         deadline = time.monotonic() + self.discovery_timeout
-        needed = [n for t, n in self.names.items() if t not in ("cmd_vel",)]
-        while any(self.recorder.count_publishers(name) == 0 for name in needed):
+        needed = [t for t in self.names if t != "cmd_vel"]
+        while any(self.subscriptions[t].get_publisher_count() == 0 for t in needed):
             if time.monotonic() > deadline:
-                missing = [n for n in needed if self.recorder.count_publishers(n) == 0]
+                missing = [self.names[t] for t in needed
+                           if self.subscriptions[t].get_publisher_count() == 0]
                 raise LockstepError(f"no publisher on {', '.join(missing)} (is the simulator "
                                     f"running?)")
-            self.executor.spin_once(timeout_sec=0.05)
+            time.sleep(0.05)
         # The controller too: its scan subscriptions and its cmd_vel publisher on the graph (a
         # step whose scans reach no controller waits for a command that never comes).
         scans = [self.names["ir_scan"], self.names["light_scan"]]
         while (any(self.recorder.count_subscribers(name) < 2 for name in scans)
-               or self.recorder.count_publishers(self.names["cmd_vel"]) == 0):
+               or self.subscriptions["cmd_vel"].get_publisher_count() == 0):
             if time.monotonic() > deadline:
                 raise LockstepError(f"no controller subscribed to {', '.join(scans)} and "
                                     f"publishing {self.names['cmd_vel']} (is it running?)")
-            self.executor.spin_once(timeout_sec=0.05)
-        end = time.monotonic() + 0.3  # let the publishers' side match the new subscriptions
-        while time.monotonic() < end:
-            self.executor.spin_once(timeout_sec=0.05)
+            time.sleep(0.05)
+        if task is None:
+            time.sleep(0.3)  # let the publishers' side match the new subscriptions
+        else:
+            self.probe(task, deadline)
         self.matched = True
+
+    def probe(self, task: str, deadline: float) -> None:
+        """Reset and step once until the step is answered: the graph above is what this process
+        sees, and a scan or command sent before the simulator and controller have matched each
+        other is lost (the step would wait for it to the end of its timeout)."""
+        while True:
+            self.call(self.reset, ResetEpisode.Request(task=task), 10.0)
+            request = StepSimulation.Request(steps=1, timeout=PROBE_TIMEOUT)
+            try:
+                self.call(self.step, request, self.timeout + PROBE_TIMEOUT)
+            except LockstepError as error:
+                if "no cmd_vel stamped" not in str(error) or time.monotonic() > deadline:
+                    raise
+            else:
+                return
 
     def drive(self, genome: np.ndarray, task: str, seed: int = 0,
               steps: int | None = None) -> LockstepEpisode:
         """One episode of `genome` on `task`, to its end (or `steps` steps)."""
-        self.wait_for_publishers()
+        self.wait_for_publishers(task)
         self.call(self.load, LoadGenome.Request(genome=Genome(genes=np.asarray(genome,
                                                                                float))), 10.0)
         while self.drain(0.0):  # whatever an earlier episode left
@@ -184,20 +237,22 @@ class LockstepDriver:
         deadline = time.monotonic() + self.timeout
         while any(len(self.captured[t]) < n for t, n in expected.items()) or \
                 not self.captured["arena"]:
-            if time.monotonic() > deadline:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0.0:
                 counts = {t: len(q) for t, q in self.captured.items()}
                 raise LockstepError(f"messages of the episode missing after {self.timeout} s: "
                                     f"got {counts}, expected {expected}")
-            self.drain(0.02)
+            self.drain(remaining)
         messages = []
         poses = []
         for topic, queue in self.captured.items():
             msg_type, type_name, _ = RECORDED_TOPICS[topic]
+            name = self.names[topic]
             for data in queue:
-                msg = deserialize_message(data, msg_type)
-                messages.append(RecordedMessage(self.names[topic], type_name, bytes(data),
-                                                _stamp_ns(msg)))
+                messages.append(RecordedMessage(name, type_name, bytes(data),
+                                                cdr_stamp_ns(data, msg_type)))
                 if topic == "odom":
+                    msg = deserialize_message(data, msg_type)
                     poses.append((msg.pose.pose.position.x, msg.pose.pose.position.y,
                                   quaternion_yaw(msg.pose.pose.orientation)))
         messages.sort(key=lambda m: m.log_time_ns)
@@ -205,5 +260,5 @@ class LockstepDriver:
         return LockstepEpisode(messages, qos, step.state, np.array(poses))
 
     def destroy(self) -> None:
-        self.executor.shutdown()
+        self.wait_set.destroy_when_not_in_use()
         self.recorder.destroy_node()

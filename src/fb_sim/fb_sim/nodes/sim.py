@@ -238,13 +238,18 @@ class SimNode(Node):
             0.0, rover.light.range, duration))
         return self.clock_ns
 
-    def advance(self, left: float, right: float) -> None:
+    def advance(self, left: float, right: float, scans: bool = False) -> int | None:
+        """One step with these wheel speeds. `scans` (lockstep, more steps to go): the next
+        step's scans go out first, so the controller works on them while the step's state goes
+        out; returns their stamp, ns (None: none published, the episode has ended)."""
         lights_before = self.episode.lights_on.copy()
         self.episode.advance(np.array([[left, right]]))
         self.clock_ns += self.step_ns
+        stamp = self.publish_scans() if scans and not self.episode.done[0] else None
         self.publish_state()
         if not np.array_equal(lights_before, self.episode.lights_on):
             self.publish_arena()
+        return stamp
 
     def publish_state(self) -> None:
         episode = self.episode
@@ -334,8 +339,8 @@ class SimNode(Node):
         else:
             timeout = request.timeout if request.timeout > 0.0 else self.step_timeout
             response.success, response.message = True, ""
-            while response.steps_done < request.steps and not self.episode.done[0]:
-                stamp = self.publish_scans()
+            stamp: int | None = self.publish_scans()
+            while stamp is not None:
                 command = self.commands.wait_for(stamp, timeout)
                 if command is None:
                     response.success = False
@@ -343,8 +348,8 @@ class SimNode(Node):
                         f"no cmd_vel stamped {stamp / 1e9:.3f} s arrived within {timeout} s "
                         f"(is a controller subscribed to ir_scan and light_scan?)")
                     break
-                self.advance(*command)
                 response.steps_done += 1
+                stamp = self.advance(*command, scans=response.steps_done < request.steps)
             if response.success:
                 response.message = f"{response.steps_done} step(s) done"
         response.state = self.state_message()
