@@ -55,8 +55,9 @@ def survivors(arena, task, n, seed):
     rng = np.random.default_rng(seed)
     kept = []
     while sum(len(k) for k in kept) < n:
-        kept.append(surviving_genomes(arena, task, random_genomes(20 * n, rng),
-                                      fast.evaluate_genomes_fast))
+        kept.append(
+            surviving_genomes(arena, task, random_genomes(20 * n, rng), fast.evaluate_genomes_fast)
+        )
     return np.concatenate(kept)[:n]
 
 

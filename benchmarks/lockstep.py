@@ -55,8 +55,9 @@ def main() -> None:
     logs = Path(tempfile.mkdtemp(prefix="fb-lockstep-bench-"))
     with isolated_ros_domain():
         sim = ChildProcess(python_module("fb_sim.nodes.sim"), logs / "sim.log")
-        controller = ChildProcess(python_module("fb_controller.nodes.controller"),
-                                  logs / "controller.log")
+        controller = ChildProcess(
+            python_module("fb_controller.nodes.controller"), logs / "controller.log"
+        )
         rclpy.init()
         node = rclpy.create_node("lockstep_benchmark")
         try:
@@ -69,8 +70,9 @@ def main() -> None:
             for genome in genomes:
                 steps += driver.drive(genome, args.task).steps
             elapsed = time.perf_counter() - started
-            cpu = {name: (cpu_seconds(pid) - cpu_before[name]) / steps
-                   for name, pid in pids.items()}
+            cpu = {
+                name: (cpu_seconds(pid) - cpu_before[name]) / steps for name, pid in pids.items()
+            }
         finally:
             node.destroy_node()
             rclpy.shutdown()
@@ -79,8 +81,10 @@ def main() -> None:
     rate = steps / elapsed
     print(f"in-process batched engine, one rover: {engine_rate:9.0f} steps/s")
     print(f"episode of {arena.max_steps} steps through DDS:  {elapsed / len(genomes):.3f} s")
-    print("CPU per step: " + ", ".join(f"{name} {1e3 * seconds:.2f} ms"
-                                       for name, seconds in cpu.items()))
+    print(
+        "CPU per step: "
+        + ", ".join(f"{name} {1e3 * seconds:.2f} ms" for name, seconds in cpu.items())
+    )
     print(f"lockstep: {rate:.0f} steps/s through DDS ({rate / engine_rate:.3f}x in-process)")
 
 

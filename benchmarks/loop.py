@@ -42,23 +42,30 @@ class StandIn:
         n = len(genomes)
         t = np.clip(np.round(np.abs(genomes[:, 0] * genomes[:, 1]) * 4) / 8, 0.0, 1.0)
         zeros = np.zeros(n)
-        return EpisodeResults(f1=zeros, f2=zeros, target_time=t,
-                              lights_reached=np.zeros(n, int), steps_survived=np.zeros(n, int),
-                              crashed=np.zeros(n, bool))
+        return EpisodeResults(
+            f1=zeros,
+            f2=zeros,
+            target_time=t,
+            lights_reached=np.zeros(n, int),
+            steps_survived=np.zeros(n, int),
+            crashed=np.zeros(n, bool),
+        )
 
 
 def per_run(pipeline: Pipeline, groups: list[Group], root: Path) -> dict[str, np.ndarray]:
     evaluator, out = StandIn(), {}
     for group in groups:
         cfg = pipeline.nsga2_config(group)
-        states = [initialize(cfg, run_seed(pipeline.config.seed, group.name, r))
-                  for r in range(group.runs)]
+        states = [
+            initialize(cfg, run_seed(pipeline.config.seed, group.name, r))
+            for r in range(group.runs)
+        ]
         for _ in range(group.generations):
             asked = [ask(s, cfg) for s in states]
             results = evaluator.evaluate(group.task, np.vstack([X for X, _ in asked]))
             F = minimised_objectives(results, group.objectives)
             n = cfg.pop_size
-            states = [tell(s, cfg, X, F[r * n:(r + 1) * n]) for r, (X, s) in enumerate(asked)]
+            states = [tell(s, cfg, X, F[r * n : (r + 1) * n]) for r, (X, s) in enumerate(asked)]
             atomic_write_npz(root / f"{group.name}.npz", **_states_to_npz(states, {}))
         out[group.name] = np.stack([s.X for s in states])
     return out
@@ -69,11 +76,14 @@ def main() -> None:
     parser.add_argument("--generations", type=int, default=60)
     args = parser.parse_args()
     root = Path(tempfile.mkdtemp(prefix="fb-loop-"))
-    config = load_experiment("paper", assignments=["target.population=86",
-                                                   "record.best_paths=false"])
+    config = load_experiment(
+        "paper", assignments=["target.population=86", "record.best_paths=false"]
+    )
     write_config(config, root / "run", {})
-    groups = [Group(f"target-T1-{a}", "target", "T1", "random", 10, 86, args.generations)
-              for a in ("a", "b", "c")]
+    groups = [
+        Group(f"target-T1-{a}", "target", "T1", "random", 10, 86, args.generations)
+        for a in ("a", "b", "c")
+    ]
     pipeline = Pipeline(config, root / "run", StandIn())
     started = time.perf_counter()
     expected = per_run(pipeline, groups, root)
@@ -86,10 +96,14 @@ def main() -> None:
         with np.load(pipeline.files.population(group.name)) as data:
             same &= bool(np.array_equal(data["X"], expected[group.name]))
     per_generation = 1e3 / args.generations
-    print(f"per run, checkpoint every generation: {old * per_generation:.1f} ms a generation of "
-          f"3 x 10 x 86")
-    print(f"stacked, co-advanced, throttled:      {new * per_generation:.1f} ms "
-          f"(same populations: {same})")
+    print(
+        f"per run, checkpoint every generation: {old * per_generation:.1f} ms a generation of "
+        f"3 x 10 x 86"
+    )
+    print(
+        f"stacked, co-advanced, throttled:      {new * per_generation:.1f} ms "
+        f"(same populations: {same})"
+    )
     print(f"loop: {old / new:.1f}x less time around the engine")
 
 

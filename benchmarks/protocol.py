@@ -79,17 +79,32 @@ def main() -> None:
     parser.add_argument("--tasks", nargs="+", default=ALL_TASKS)
     parser.add_argument("--seed", type=int, default=2015)
     parser.add_argument("--no-record", action="store_true")
-    parser.add_argument("--scheduler", metavar="SPEC",
-                        help="run evolve with --scheduler SPEC (e.g. local: a private Dask "
-                             "cluster, one worker per core) instead of the simulator nodes")
+    parser.add_argument(
+        "--scheduler",
+        metavar="SPEC",
+        help="run evolve with --scheduler SPEC (e.g. local: a private Dask "
+        "cluster, one worker per core) instead of the simulator nodes",
+    )
     args = parser.parse_args()
     root = Path(tempfile.mkdtemp(prefix="fb-protocol-"))
     tasks = f"target.tasks=[{', '.join(args.tasks)}]"
     scale = len(ALL_TASKS) / len(args.tasks)
 
     run_dir = root / "evolve"
-    command = [sys.executable, "-m", "fb_evolution.nodes.evolve", "--preset", "paper", "--seed",
-               str(args.seed), "--output", str(run_dir), "--quiet", "--set", tasks]
+    command = [
+        sys.executable,
+        "-m",
+        "fb_evolution.nodes.evolve",
+        "--preset",
+        "paper",
+        "--seed",
+        str(args.seed),
+        "--output",
+        str(run_dir),
+        "--quiet",
+        "--set",
+        tasks,
+    ]
     if args.no_record:
         command.append("--no-record")
     if args.scheduler:
@@ -100,12 +115,15 @@ def main() -> None:
     source, target = stage_seconds(run_dir)
     rest = wall - source - target
     real = source + scale * target + rest
-    print(f"evolve: {wall:.1f} s wall ({source:.1f} s source stage, {target:.1f} s target "
-          f"stage of {len(args.tasks)} task(s), {rest:.1f} s start-up, recording and report)",
-          flush=True)
+    print(
+        f"evolve: {wall:.1f} s wall ({source:.1f} s source stage, {target:.1f} s target "
+        f"stage of {len(args.tasks)} task(s), {rest:.1f} s start-up, recording and report)",
+        flush=True,
+    )
 
-    config = load_experiment("paper", assignments=[tasks, "record.best_paths=false"],
-                             seed=args.seed)
+    config = load_experiment(
+        "paper", assignments=[tasks, "record.best_paths=false"], seed=args.seed
+    )
     local = root / "in-process"
     write_config(config, local, {})
     warm_up()
@@ -115,14 +133,20 @@ def main() -> None:
     in_process = time.perf_counter() - started
     # the same genomes: the two runs' final populations are bit-identical
     same = same_populations(run_dir, local)
-    print(f"in-process: {in_process:.1f} s wall, engine {sum(engine.seconds.values()):.1f} s "
-          f"for {engine.genomes} episodes (the same populations as evolve's: {same})",
-          flush=True)
+    print(
+        f"in-process: {in_process:.1f} s wall, engine {sum(engine.seconds.values()):.1f} s "
+        f"for {engine.genomes} episodes (the same populations as evolve's: {same})",
+        flush=True,
+    )
     engine_total = engine.seconds.get("source", 0.0) + scale * sum(
-        s for task, s in engine.seconds.items() if task != "source")
+        s for task, s in engine.seconds.items() if task != "source"
+    )
     label = "projected from " + " ".join(args.tasks) if scale != 1 else "measured"
-    print(f"protocol: {real / 60:.1f} min ({label}; the engine's own time "
-          f"{engine_total / 60:.1f} min, {100 * engine_total / real:.0f} %)")
+    print(
+        f"protocol: {real / 60:.1f} min ({label}; the engine's own time "
+        f"{engine_total / 60:.1f} min, {100 * engine_total / real:.0f} %)"
+    )
+
 
 if __name__ == "__main__":
     main()

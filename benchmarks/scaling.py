@@ -30,8 +30,18 @@ from fb_evolution.distributed import LocalDaskCluster, close_client, connect
 
 def study(*args: str) -> float:
     started = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "fb_evolution.nodes.study", "--preset", "study-quick",
-                    "--quiet", *args], check=True)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "fb_evolution.nodes.study",
+            "--preset",
+            "study-quick",
+            "--quiet",
+            *args,
+        ],
+        check=True,
+    )
     return time.perf_counter() - started
 
 
@@ -119,9 +129,16 @@ def main() -> None:
     root = Path(tempfile.mkdtemp(prefix="fb-scaling-"))
     # the family once (generation is not part of the comparison)
     with LocalDaskCluster(workers=1) as cluster:
-        study("--output", str(root / "family"), "--scheduler", cluster.address,
-              "--set", "experiment.overrides.target.generations=1",
-              "--set", "experiment.overrides.source.generations=1")
+        study(
+            "--output",
+            str(root / "family"),
+            "--scheduler",
+            cluster.address,
+            "--set",
+            "experiment.overrides.target.generations=1",
+            "--set",
+            "experiment.overrides.source.generations=1",
+        )
     family = root / "family" / "family.yaml"
     seconds: dict[int, float] = {}
     evolution: dict[int, float] = {}
@@ -131,34 +148,50 @@ def main() -> None:
         with LocalDaskCluster(workers=k) as cluster:
             task_stream(cluster.address)
             since = time.time()
-            seconds[k] = study("--family", str(family), "--output", str(root / f"w{k}"),
-                               "--scheduler", cluster.address)
+            seconds[k] = study(
+                "--family",
+                str(family),
+                "--output",
+                str(root / f"w{k}"),
+                "--scheduler",
+                cluster.address,
+            )
             tasks = task_stream(cluster.address, since)
             evolution[k] = busy_span(tasks)
             if k == args.workers[1]:
                 stream = tasks
                 overhead = round_trip(cluster.address)
-        print(f"{k} worker(s): {seconds[k]:.1f} s wall, of which {evolution[k]:.1f} s from the "
-              f"first group task's start to the last one's end", flush=True)
+        print(
+            f"{k} worker(s): {seconds[k]:.1f} s wall, of which {evolution[k]:.1f} s from the "
+            f"first group task's start to the last one's end",
+            flush=True,
+        )
     times = chains(stream)
     every = [d for v in times.values() for d in v]
     k1, k2 = args.workers
     busy = sum(every)
     serial = seconds[k2] - simulate(times, k2, overhead)
-    print(f"tasks: {len(every)} in {len(times)} group chains; compute per task median "
-          f"{sorted(every)[len(every) // 2]:.2f} s, max {max(every):.2f} s; total "
-          f"{busy:.1f} worker-s; scheduler round trip {overhead * 1e3:.1f} ms per task; "
-          f"serial part (client: start, ancestors, analysis) {serial:.1f} s")
+    print(
+        f"tasks: {len(every)} in {len(times)} group chains; compute per task median "
+        f"{sorted(every)[len(every) // 2]:.2f} s, max {max(every):.2f} s; total "
+        f"{busy:.1f} worker-s; scheduler round trip {overhead * 1e3:.1f} ms per task; "
+        f"serial part (client: start, ancestors, analysis) {serial:.1f} s"
+    )
     for k in args.project:
         projected = serial + simulate(times, k, overhead)
-        print(f"projected with {k} workers: {projected:.1f} s "
-              f"(speedup {seconds[k1] / projected:.2f} over {k1} worker(s))")
+        print(
+            f"projected with {k} workers: {projected:.1f} s "
+            f"(speedup {seconds[k1] / projected:.2f} over {k1} worker(s))"
+        )
     inner = evolution[k1] / evolution[k2]
-    print(f"evolution on the cluster: speedup {inner:.2f} with {k2} workers (efficiency "
-          f"{inner / (k2 / k1):.2f})")
+    print(
+        f"evolution on the cluster: speedup {inner:.2f} with {k2} workers (efficiency "
+        f"{inner / (k2 / k1):.2f})"
+    )
     speedup = seconds[k1] / seconds[k2]
-    print(f"scaling: speedup {speedup:.2f} with {k2} workers "
-          f"(efficiency {speedup / (k2 / k1):.2f})")
+    print(
+        f"scaling: speedup {speedup:.2f} with {k2} workers (efficiency {speedup / (k2 / k1):.2f})"
+    )
 
 
 if __name__ == "__main__":

@@ -43,8 +43,10 @@ def main() -> None:
     survived = evaluate(arena, args.task, pool).steps_survived
     long_lived = pool[np.argsort(-survived, kind="stable")]
     with isolated_ros_domain():
-        sim = ChildProcess(python_module("fb_sim.nodes.sim"),
-                           Path(tempfile.mkdtemp(prefix="fb-service-bench-")) / "sim.log")
+        sim = ChildProcess(
+            python_module("fb_sim.nodes.sim"),
+            Path(tempfile.mkdtemp(prefix="fb-service-bench-")) / "sim.log",
+        )
         rclpy.init()
         node = rclpy.create_node("service_benchmark")
         try:
@@ -55,12 +57,13 @@ def main() -> None:
                 evaluate(arena, args.task, genomes)
                 evaluator.evaluate(args.task, genomes)  # warm-up both
                 local = best_of(lambda g=genomes: evaluate(arena, args.task, g), args.repeats)
-                remote = best_of(lambda g=genomes: evaluator.evaluate(args.task, g),
-                                 args.repeats)
+                remote = best_of(lambda g=genomes: evaluator.evaluate(args.task, g), args.repeats)
                 steps = int(evaluate(arena, args.task, genomes).steps_survived.sum())
-                print(f"{n:4d} genomes ({steps / n:.0f} steps each on average): in-process "
-                      f"{local * 1e3:7.2f} ms, through the service {remote * 1e3:7.2f} ms, "
-                      f"overhead {100 * (remote / local - 1):+.1f}%")
+                print(
+                    f"{n:4d} genomes ({steps / n:.0f} steps each on average): in-process "
+                    f"{local * 1e3:7.2f} ms, through the service {remote * 1e3:7.2f} ms, "
+                    f"overhead {100 * (remote / local - 1):+.1f}%"
+                )
         finally:
             node.destroy_node()
             rclpy.shutdown()

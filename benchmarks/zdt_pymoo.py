@@ -57,12 +57,18 @@ def main(argv=None):
     parser.add_argument("--n-var", type=int, default=30)
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--problems", nargs="+", default=["zdt1", "zdt2", "zdt3"])
-    parser.add_argument("--ties", choices=["random", "parents"], default="random",
-                        help="our survival's tie rule (default random, the paper preset's)")
+    parser.add_argument(
+        "--ties",
+        choices=["random", "parents"],
+        default="random",
+        help="our survival's tie rule (default random, the paper preset's)",
+    )
     args = parser.parse_args(argv)
 
-    print(f"pop {args.pop} x {args.generations} generations, n_var {args.n_var}, "
-          f"{args.seeds} seeds, HV ref {tuple(REF.tolist())}, our ties {args.ties}")
+    print(
+        f"pop {args.pop} x {args.generations} generations, n_var {args.n_var}, "
+        f"{args.seeds} seeds, HV ref {tuple(REF.tolist())}, our ties {args.ties}"
+    )
     print(f"{'problem':8} {'ours':>8} {'pymoo':>8} {'ratio':>7}  {'ours s':>7} {'pymoo s':>7}")
     passed = True
     for name in args.problems:
@@ -84,8 +90,7 @@ def main(argv=None):
         m_theirs = statistics.median(hv_theirs)
         ratio = m_ours / m_theirs
         passed &= ratio >= 0.98
-        print(f"{name:8} {m_ours:8.4f} {m_theirs:8.4f} {ratio:7.4f}  {t_ours:7.2f} "
-              f"{t_theirs:7.2f}")
+        print(f"{name:8} {m_ours:8.4f} {m_theirs:8.4f} {ratio:7.4f}  {t_ours:7.2f} {t_theirs:7.2f}")
     print("PASS" if passed else "FAIL", "(ours >= 0.98 x pymoo, median of seeds)")
     return 0 if passed else 1
 

@@ -36,13 +36,26 @@ def main() -> int:
     for outcome in outcomes:
         print(outcome.line())
     passed = all(o.passed for o in outcomes)
-    print(f"{'PASS' if passed else 'FAIL'}: {sum(o.passed for o in outcomes)} of "
-          f"{len(outcomes)} (trail, tie rule) pairs without a solver ({seconds:.0f} s)")
-    atomic_write_text(args.out_json, json.dumps({
-        "arena": arena.name, "arena_sha256": arena.sha256, "runs": args.runs,
-        "population": 86, "generations": 500, "seconds": seconds, "passed": passed,
-        "outcomes": [{**dataclasses.asdict(o), "passed": o.passed} for o in outcomes]},
-        indent=1))
+    print(
+        f"{'PASS' if passed else 'FAIL'}: {sum(o.passed for o in outcomes)} of "
+        f"{len(outcomes)} (trail, tie rule) pairs without a solver ({seconds:.0f} s)"
+    )
+    atomic_write_text(
+        args.out_json,
+        json.dumps(
+            {
+                "arena": arena.name,
+                "arena_sha256": arena.sha256,
+                "runs": args.runs,
+                "population": 86,
+                "generations": 500,
+                "seconds": seconds,
+                "passed": passed,
+                "outcomes": [{**dataclasses.asdict(o), "passed": o.passed} for o in outcomes],
+            },
+            indent=1,
+        ),
+    )
     return 0 if passed else 1
 
 

@@ -30,53 +30,85 @@ def main() -> int:
     a = json.loads((tuning / "summary.json").read_text())
     h = json.loads((held_out / "summary.json").read_text())
     rules = [r for r in a["auto_rules"] if r["summary"]]
-    ranked = sorted(rules, key=lambda r: (-r["summary"]["success_rate"], -r["summary"]["mean_P"],
-                                          evaluations(r), ORDER.index(r["rule"])))
+    ranked = sorted(
+        rules,
+        key=lambda r: (
+            -r["summary"]["success_rate"],
+            -r["summary"]["mean_P"],
+            evaluations(r),
+            ORDER.index(r["rule"]),
+        ),
+    )
     chosen = ranked[0]["rule"]
-    lines = ["# The automatic choice's rule: chosen on one family, tested on another", "",
-             f"Tuning: {tuning}/summary.json ({a['trails']} trails, family "
-             f"`{a['family']['name']}`); held out: {held_out}/summary.json ({h['trails']} "
-             f"trails, family `{h['family']['name']}`). `scripts/choose_rule.py`.", "",
-             "## The choice, on the tuning trails", "",
-             "| rank | rule | mean success rate | mean P % | evaluations before the run "
-             "| best fixed choice | its mean success rate |", "|---:|---|---:|---:|---:|---|---:|"]
+    lines = [
+        "# The automatic choice's rule: chosen on one family, tested on another",
+        "",
+        f"Tuning: {tuning}/summary.json ({a['trails']} trails, family "
+        f"`{a['family']['name']}`); held out: {held_out}/summary.json ({h['trails']} "
+        f"trails, family `{h['family']['name']}`). `scripts/choose_rule.py`.",
+        "",
+        "## The choice, on the tuning trails",
+        "",
+        "| rank | rule | mean success rate | mean P % | evaluations before the run "
+        "| best fixed choice | its mean success rate |",
+        "|---:|---|---:|---:|---:|---|---:|",
+    ]
     fixed_a = a["starts"]
     for k, r in enumerate(ranked, 1):
         best = r["best_fixed"]
-        lines.append(f"| {k} | {r['rule']} | {r['summary']['success_rate']:.3f} | "
-                     f"{r['summary']['mean_P']:.1f} | {evaluations(r):.0f} | {best} | "
-                     f"{fixed_a[best]['success_rate']:.3f} |")
-    lines += ["", f"Chosen: **{chosen}**.", "", "## On the held-out trails", "",
-              "| rule | role | mean success rate | best fixed choice | its mean success rate "
-              "| wins rule–fixed | p (success rate) | picked the best fixed start |",
-              "|---|---|---:|---|---:|---:|---:|---:|"]
+        lines.append(
+            f"| {k} | {r['rule']} | {r['summary']['success_rate']:.3f} | "
+            f"{r['summary']['mean_P']:.1f} | {evaluations(r):.0f} | {best} | "
+            f"{fixed_a[best]['success_rate']:.3f} |"
+        )
+    lines += [
+        "",
+        f"Chosen: **{chosen}**.",
+        "",
+        "## On the held-out trails",
+        "",
+        "| rule | role | mean success rate | best fixed choice | its mean success rate "
+        "| wins rule–fixed | p (success rate) | picked the best fixed start |",
+        "|---|---|---:|---|---:|---:|---:|---:|",
+    ]
     verdict = None
-    for r in sorted((r for r in h["auto_rules"] if r["summary"]),
-                    key=lambda r: (r["rule"] != chosen, ORDER.index(r["rule"]))):
-        test = next((t for t in r["tests_vs_best_fixed"] if t["metric"] == "success_rate"),
-                    None)
+    for r in sorted(
+        (r for r in h["auto_rules"] if r["summary"]),
+        key=lambda r: (r["rule"] != chosen, ORDER.index(r["rule"])),
+    ):
+        test = next((t for t in r["tests_vs_best_fixed"] if t["metric"] == "success_rate"), None)
         best = r["best_fixed"]
-        role = ("the test" + (" (and the baseline)" if chosen == "probe" else "")
-                if r["rule"] == chosen else "baseline" if r["rule"] == "probe" else
-                "further rule")
+        role = (
+            "the test" + (" (and the baseline)" if chosen == "probe" else "")
+            if r["rule"] == chosen
+            else "baseline"
+            if r["rule"] == "probe"
+            else "further rule"
+        )
         wins = f"{test['a_better']}–{test['b_better']}" if test else "–"
         p = f"{test['p_value']:.3g}" if test else "–"
-        lines.append(f"| {r['rule']} | {role} | {r['summary']['success_rate']:.3f} | {best} | "
-                     f"{h['starts'][best]['success_rate']:.3f} | {wins} | {p} | "
-                     f"{r['picked_best']} of {r['decided']} |")
+        lines.append(
+            f"| {r['rule']} | {role} | {r['summary']['success_rate']:.3f} | {best} | "
+            f"{h['starts'][best]['success_rate']:.3f} | {wins} | {p} | "
+            f"{r['picked_best']} of {r['decided']} |"
+        )
         if r["rule"] == chosen and test:
             verdict = (bool(r["decided"] and r["picked_best"] >= r["decided"] / 2), test, r)
     if verdict:
         half, test, r = verdict
-        lines += ["", "## The goal", "",
-                  f"- at least as good as the best fixed choice: "
-                  f"{'met' if test['mean_a'] >= test['mean_b'] else 'not met'} on the means "
-                  f"({test['mean_a']:.3f} against {test['mean_b']:.3f}; wins "
-                  f"{test['a_better']}–{test['b_better']}, p = {test['p_value']:.3g}: "
-                  f"{'no' if test['p_value'] >= 0.05 else 'a'} significant difference);",
-                  f"- picks the best fixed start on at least half of the trails where one is "
-                  f"best: {'met' if half else 'not met'} ({r['picked_best']} of {r['decided']}).",
-                  ""]
+        lines += [
+            "",
+            "## The goal",
+            "",
+            f"- at least as good as the best fixed choice: "
+            f"{'met' if test['mean_a'] >= test['mean_b'] else 'not met'} on the means "
+            f"({test['mean_a']:.3f} against {test['mean_b']:.3f}; wins "
+            f"{test['a_better']}–{test['b_better']}, p = {test['p_value']:.3g}: "
+            f"{'no' if test['p_value'] >= 0.05 else 'a'} significant difference);",
+            f"- picks the best fixed start on at least half of the trails where one is "
+            f"best: {'met' if half else 'not met'} ({r['picked_best']} of {r['decided']}).",
+            "",
+        ]
     out.write_text("\n".join(lines) + "\n")
     print(f"chosen {chosen}; wrote {out}")
     return 0

@@ -20,7 +20,7 @@ ALPHA = 0.05
 
 
 def conclusion(row: dict) -> str | None:
-    """"a" or "b" (the better start), or None when the test does not reach ALPHA."""
+    """ "a" or "b" (the better start), or None when the test does not reach ALPHA."""
     if row["p_value"] >= ALPHA or row["mean_a"] == row["mean_b"]:
         return None
     larger_a = row["mean_a"] > row["mean_b"]
@@ -52,24 +52,35 @@ def main() -> int:
         if trails_a != trails_b:
             raise SystemExit("error: the studies are not on the same trails")
     tests_b = {(r["a"], r["b"], r["metric"]): r for r in sb["paired_tests"]}
-    lines = [f"# {na} and {nb} side by side", "",
-             f"Studies: `{na}` ({args.a}/summary.json) and `{nb}` ({args.b}/summary.json), "
-             f"{sa['trails']} and {sb['trails']} trails of family `{sa['family']['name']}`. "
-             f"Paired Wilcoxon signed-rank across trails; a conclusion is the better start "
-             f"when p < {ALPHA} (`scripts/compare_studies.py`).", "",
-             "## Starts", "",
-             f"| start | mean success rate ({na}) | ({nb}) | mean P % ({na}) | ({nb}) "
-             f"| trails solved in some run ({na}) | ({nb}) |",
-             "|---|---:|---:|---:|---:|---:|---:|"]
+    lines = [
+        f"# {na} and {nb} side by side",
+        "",
+        f"Studies: `{na}` ({args.a}/summary.json) and `{nb}` ({args.b}/summary.json), "
+        f"{sa['trails']} and {sb['trails']} trails of family `{sa['family']['name']}`. "
+        f"Paired Wilcoxon signed-rank across trails; a conclusion is the better start "
+        f"when p < {ALPHA} (`scripts/compare_studies.py`).",
+        "",
+        "## Starts",
+        "",
+        f"| start | mean success rate ({na}) | ({nb}) | mean P % ({na}) | ({nb}) "
+        f"| trails solved in some run ({na}) | ({nb}) |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
     for start in [s for s in sa["starts"] if s in sb["starts"]]:
         x, y = sa["starts"][start], sb["starts"][start]
-        lines.append(f"| {start} | {x['success_rate']:.3f} | {y['success_rate']:.3f} | "
-                     f"{x['mean_P']:.1f} | {y['mean_P']:.1f} | "
-                     f"{x['trails_solved_in_some_run']} | {y['trails_solved_in_some_run']} |")
-    lines += ["", "## Paired tests", "",
-              f"| a | b | metric | wins a–b ({na}) | p ({na}) | wins a–b ({nb}) | p ({nb}) "
-              f"| better ({na}) | better ({nb}) | conclusion |",
-              "|---|---|---|---:|---:|---:|---:|---|---|---|"]
+        lines.append(
+            f"| {start} | {x['success_rate']:.3f} | {y['success_rate']:.3f} | "
+            f"{x['mean_P']:.1f} | {y['mean_P']:.1f} | "
+            f"{x['trails_solved_in_some_run']} | {y['trails_solved_in_some_run']} |"
+        )
+    lines += [
+        "",
+        "## Paired tests",
+        "",
+        f"| a | b | metric | wins a–b ({na}) | p ({na}) | wins a–b ({nb}) | p ({nb}) "
+        f"| better ({na}) | better ({nb}) | conclusion |",
+        "|---|---|---|---:|---:|---:|---:|---|---|---|",
+    ]
     counts: dict[str, int] = {}
     for row in sa["paired_tests"]:
         other = tests_b.get((row["a"], row["b"], row["metric"]))
@@ -79,12 +90,17 @@ def main() -> int:
         v = verdict(ca, cb)
         counts[v] = counts.get(v, 0) + 1
         name = {"a": row["a"], "b": row["b"], None: "–"}
-        lines.append(f"| {row['a']} | {row['b']} | {row['metric']} | "
-                     f"{row['a_better']}–{row['b_better']} | {row['p_value']:.3g} | "
-                     f"{other['a_better']}–{other['b_better']} | {other['p_value']:.3g} | "
-                     f"{name[ca]} | {name[cb]} | {v} |")
-    lines += ["", "Conclusions: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
-              + ".", ""]
+        lines.append(
+            f"| {row['a']} | {row['b']} | {row['metric']} | "
+            f"{row['a_better']}–{row['b_better']} | {row['p_value']:.3g} | "
+            f"{other['a_better']}–{other['b_better']} | {other['p_value']:.3g} | "
+            f"{name[ca]} | {name[cb]} | {v} |"
+        )
+    lines += [
+        "",
+        "Conclusions: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())) + ".",
+        "",
+    ]
     args.out.write_text("\n".join(lines))
     print(f"wrote {args.out}: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
     return 0

@@ -25,20 +25,22 @@ from fb_sim.fast import evaluate_genomes_fast
 LEVELS = tuple(range(TRAIL_LENGTH, 0, -1))
 
 
-def scores(arena: Arena, sets: Sequence[AncestorSet], start_of: Mapping[str, str],
-           task: str) -> dict[str, dict[str, tuple]]:
+def scores(
+    arena: Arena, sets: Sequence[AncestorSet], start_of: Mapping[str, str], task: str
+) -> dict[str, dict[str, tuple]]:
     """start -> score name -> sortable key (larger = more related)."""
     out = {}
     for s in sets:
         r = evaluate_genomes_fast(arena, task, s.X)
         behaviour = np.column_stack([r.lights_reached, np.round(r.f2, 9), r.steps_survived])
         shares = tuple(float(np.mean(r.lights_reached >= k)) for k in LEVELS)
-        distinct = tuple(len(np.unique(behaviour[r.lights_reached >= k], axis=0))
-                         for k in LEVELS)
+        distinct = tuple(len(np.unique(behaviour[r.lights_reached >= k], axis=0)) for k in LEVELS)
         best = -float(r.target_time.min())
-        out[start_of[s.name]] = {"library (shares)": (*shares, best),
-                                 "distinct behaviours": (*distinct, best),
-                                 "mean lights": (float(r.lights_reached.mean()), best)}
+        out[start_of[s.name]] = {
+            "library (shares)": (*shares, best),
+            "distinct behaviours": (*distinct, best),
+            "mean lights": (float(r.lights_reached.mean()), best),
+        }
     return out
 
 

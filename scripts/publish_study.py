@@ -18,8 +18,14 @@ import subprocess
 import sys
 from pathlib import Path
 
-SMALL_FILES = ("study.yaml", "provenance.json", "family.yaml", "summary.md", "summary.json",
-               "relatedness.csv")
+SMALL_FILES = (
+    "study.yaml",
+    "provenance.json",
+    "family.yaml",
+    "summary.md",
+    "summary.json",
+    "relatedness.csv",
+)
 OPTIONAL_FILES = ("timing.json",)
 
 
@@ -30,20 +36,27 @@ def session_times(study: Path) -> str | None:
         return None
     sessions = json.loads(path.read_text())
     parts = list(dict.fromkeys(k for s in sessions for k in s["seconds"]))
-    lines = ["| session | evaluation | outcome | " + " | ".join(parts) + " | total |",
-             "|---|---|---|" + "---:|" * (len(parts) + 1)]
+    lines = [
+        "| session | evaluation | outcome | " + " | ".join(parts) + " | total |",
+        "|---|---|---|" + "---:|" * (len(parts) + 1),
+    ]
     for s in sessions:
         cells = [f"{s['seconds'][k] / 60:.1f} min" if k in s["seconds"] else "–" for k in parts]
-        lines.append(f"| {s['started'][:19]} | {s['evaluation']} | {s['outcome']} | "
-                     + " | ".join(cells) + f" | {s['total_seconds'] / 60:.1f} min |")
+        lines.append(
+            f"| {s['started'][:19]} | {s['evaluation']} | {s['outcome']} | "
+            + " | ".join(cells)
+            + f" | {s['total_seconds'] / 60:.1f} min |"
+        )
     return "\n".join(lines)
 
 
 def wall_times(study: Path) -> str:
     """Seconds spent per experiment and stage, from the groups' results files (the groups of
     an experiment one after another, as the simulator-node path runs them)."""
-    lines = ["| experiment | source stage | target stage (all trails) | groups |",
-             "|---|---:|---:|---:|"]
+    lines = [
+        "| experiment | source stage | target stage (all trails) | groups |",
+        "|---|---:|---:|---:|",
+    ]
     for run in sorted(p for p in study.glob("experiment*") if p.is_dir()):
         source = target = 0.0
         groups = 0
@@ -62,8 +75,11 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("study", type=Path)
     parser.add_argument("docs", type=Path)
-    parser.add_argument("--reproduce", default="scripts/reproduce_study.sh",
-                        help="the command that reproduces the study (named in the README)")
+    parser.add_argument(
+        "--reproduce",
+        default="scripts/reproduce_study.sh",
+        help="the command that reproduces the study (named in the README)",
+    )
     args = parser.parse_args()
     study, docs = args.study.resolve(), args.docs
     docs.mkdir(parents=True, exist_ok=True)
@@ -90,26 +106,36 @@ def main() -> int:
     summary = json.loads((docs / "summary.json").read_text())
     provenance = summary["provenance"]
     body = (docs / "summary.md").read_text().split("\n", 2)[2]  # without its title line
-    discussion = (docs / "discussion.md").read_text() if (docs / "discussion.md").exists() \
+    discussion = (
+        (docs / "discussion.md").read_text()
+        if (docs / "discussion.md").exists()
         else "(discussion to be written)\n"
-    analysed = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                              cwd=Path(__file__).parent).stdout.strip() or "unknown"
+    )
+    analysed = (
+        subprocess.run(
+            ["git", "rev-parse", "HEAD"], capture_output=True, text=True, cwd=Path(__file__).parent
+        ).stdout.strip()
+        or "unknown"
+    )
     import yaml
 
     base = yaml.safe_load((docs / "family.yaml").read_text())["generator"]["base_arena"]["name"]
     timing = session_times(study)
-    times = (f"Wall time on this 2-core machine, per `study` session and part "
-             f"([timing.json](timing.json)):\n\n{timing}" if timing else
-             f"Wall time on this 2-core machine (evolution only, from the groups' results "
-             f"files):\n\n{wall_times(study)}")
-    readme = f"""# Family Bootstrapping across {summary['trails']} generated trails
+    times = (
+        f"Wall time on this 2-core machine, per `study` session and part "
+        f"([timing.json](timing.json)):\n\n{timing}"
+        if timing
+        else f"Wall time on this 2-core machine (evolution only, from the groups' results "
+        f"files):\n\n{wall_times(study)}"
+    )
+    readme = f"""# Family Bootstrapping across {summary["trails"]} generated trails
 
-Reproduce: `{args.reproduce}` (it runs `{' '.join(provenance.get('command', []))}`
-and this script). Evolved at commit `{provenance.get('commit', 'unknown')}`, evolution seed
-{summary['seed']}, generator seed {summary['family']['generator_seed']}; started
-{provenance.get('started', '?')}. Analysis (`study --analyse`) at commit `{analysed}`.
+Reproduce: `{args.reproduce}` (it runs `{" ".join(provenance.get("command", []))}`
+and this script). Evolved at commit `{provenance.get("commit", "unknown")}`, evolution seed
+{summary["seed"]}, generator seed {summary["family"]["generator_seed"]}; started
+{provenance.get("started", "?")}. Analysis (`study --analyse`) at commit `{analysed}`.
 The family is [family.yaml](family.yaml) (an arena file: walls and start of `{base}`, the
-source tasks `{'`, `'.join(summary['family']['source_tasks'])}`, the trails with their acceptance
+source tasks `{"`, `".join(summary["family"]["source_tasks"])}`, the trails with their acceptance
 verdicts); the study's config is [study.yaml](study.yaml).
 
 {discussion}
@@ -123,7 +149,7 @@ verdicts); the study's config is [study.yaml](study.yaml).
 
 {times}
 
-Trails: {', '.join(t.stem for t in sorted((docs / 'trails').glob('*.md')))}.
+Trails: {", ".join(t.stem for t in sorted((docs / "trails").glob("*.md")))}.
 """
     (docs / "README.md").write_text(readme)
     print(f"published {study} to {docs}")

@@ -56,8 +56,10 @@ def main() -> int:
         return 2
     venv = Path(sys.argv[1]).resolve()
     changed = repair(venv)
-    print(f"fb set-up: repaired {len(changed)} CMake/ament file(s) naming {FOREIGN_PREFIX}",
-          file=sys.stderr)
+    print(
+        f"fb set-up: repaired {len(changed)} CMake/ament file(s) naming {FOREIGN_PREFIX}",
+        file=sys.stderr,
+    )
     return 0
 
 

@@ -50,11 +50,13 @@ def same_world(a: Path, b: Path) -> list[str]:
     if not np.array_equal(wa.walls, wb.walls) or not np.array_equal(wa.start, wb.start):
         problems.append("the mazes or starts differ")
     if (wa.step_duration, wa.max_steps, wa.light_reward) != (
-            wb.step_duration, wb.max_steps, wb.light_reward):
+        wb.step_duration,
+        wb.max_steps,
+        wb.light_reward,
+    ):
         problems.append("the episode rules differ")
     task = ca.source.task
-    if task not in wb.task_names or not np.array_equal(wa.task(task).lights,
-                                                       wb.task(task).lights):
+    if task not in wb.task_names or not np.array_equal(wa.task(task).lights, wb.task(task).lights):
         problems.append(f"the source task {task!r} differs")
     return problems
 
@@ -71,16 +73,21 @@ def main() -> int:
         if problems:
             print(f"error: {experiment.name}: " + "; ".join(problems), file=sys.stderr)
             return 2
-        files = [*sorted((origin / "populations").glob("source-*.npz")),
-                 *sorted((origin / "results").glob("source-*.json")),
-                 *sorted((origin / "ancestors").glob("*.npz"))]
+        files = [
+            *sorted((origin / "populations").glob("source-*.npz")),
+            *sorted((origin / "results").glob("source-*.json")),
+            *sorted((origin / "ancestors").glob("*.npz")),
+        ]
         files = [f for f in files if not f.name.startswith("auto-")]
         groups = {f.stem for f in (origin / "populations").glob("source-*.npz")}
         expected = {f"source-{a}" for a in ("ESO", "EMO")} | (
-            {"source-EMO-CMA"} if load_run_config(origin / "config.yaml").source.mocma else set())
+            {"source-EMO-CMA"} if load_run_config(origin / "config.yaml").source.mocma else set()
+        )
         if groups != expected:
-            print(f"error: {origin}: its source stage is not finished ({sorted(groups)})",
-                  file=sys.stderr)
+            print(
+                f"error: {origin}: its source stage is not finished ({sorted(groups)})",
+                file=sys.stderr,
+            )
             return 2
         record = {"from": str(origin.resolve()), "files": {}}
         for path in files:

@@ -10,6 +10,8 @@ cd "$ROOT"
 status=0
 echo "== ruff check"
 if ! ruff check .; then status=1; fi
+echo "== ruff format --check"
+if ! ruff format --check .; then status=1; fi
 
 echo "== colcon test"
 rm -rf "$ROOT"/build/*/pytest.xml

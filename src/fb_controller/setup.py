@@ -21,8 +21,10 @@ setup(
     maintainer_email="fb@example.org",
     description=open("package.xml").read().split("<description>")[1].split("</description>")[0],
     license="Apache-2.0",
-    entry_points={"console_scripts": [
-        "controller = fb_controller.nodes.controller:main",
-        "monitor = fb_controller.nodes.monitor:main",
-    ]},
+    entry_points={
+        "console_scripts": [
+            "controller = fb_controller.nodes.controller:main",
+            "monitor = fb_controller.nodes.monitor:main",
+        ]
+    },
 )

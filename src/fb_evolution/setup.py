@@ -22,12 +22,14 @@ setup(
     maintainer_email="fb@example.org",
     description=open("package.xml").read().split("<description>")[1].split("</description>")[0],
     license="Apache-2.0",
-    entry_points={"console_scripts": [
-        "evolve = fb_evolution.nodes.evolve:main",
-        "replay = fb_evolution.nodes.replay:main",
-        "report = fb_evolution.report:main",
-        "library = fb_evolution.library:main",
-        "study = fb_evolution.nodes.study:main",
-        "bridge = fb_evolution.nodes.bridge:main",
-    ]},
+    entry_points={
+        "console_scripts": [
+            "evolve = fb_evolution.nodes.evolve:main",
+            "replay = fb_evolution.nodes.replay:main",
+            "report = fb_evolution.report:main",
+            "library = fb_evolution.library:main",
+            "study = fb_evolution.nodes.study:main",
+            "bridge = fb_evolution.nodes.bridge:main",
+        ]
+    },
 )

@@ -31,9 +31,20 @@ EXPERIMENTS = ("experiment", "experiment-source-sparse")
 
 
 def study(*args):
-    return subprocess.Popen([sys.executable, "-m", "fb_evolution.nodes.study", "--preset",
-                             "study-quick", "--quiet", *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "fb_evolution.nodes.study",
+            "--preset",
+            "study-quick",
+            "--quiet",
+            *args,
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def finish(process, timeout=300):
@@ -44,6 +55,7 @@ def finish(process, timeout=300):
 def tables(root):
     """What the study reports: per-trail tables, relatedness rows, the summary (its paths under
     the study directory written relative to it; without the command line and start time)."""
+
     def text(name):
         return (root / name).read_text().replace(str(root), "STUDY")
 
@@ -52,8 +64,9 @@ def tables(root):
     out = {"summary.json": summary, "relatedness.csv": text("relatedness.csv")}
     for path in sorted((root / "trails").glob("*.md")):
         out[path.name] = text(path.relative_to(root))
-    out["summary.md"] = [line for line in text("summary.md").splitlines()
-                         if "command `" not in line]
+    out["summary.md"] = [
+        line for line in text("summary.md").splitlines() if "command `" not in line
+    ]
     return out
 
 
@@ -77,7 +90,8 @@ def local(tmp_path_factory):
 def checkpointed(root):
     """True once some group of the study has a checkpoint or a final population."""
     return any(root.glob("experiment*/checkpoints/*.npz")) or any(
-        root.glob("experiment*/populations/*.npz"))
+        root.glob("experiment*/populations/*.npz")
+    )
 
 
 def test_a_study_on_the_cluster_equals_the_local_study(local, tmp_path):
@@ -85,8 +99,9 @@ def test_a_study_on_the_cluster_equals_the_local_study(local, tmp_path):
     with LocalDaskCluster(workers=2, log_dir=tmp_path) as cluster:
         assert cluster.address.startswith("tcp://127.0.0.1:")
         out = tmp_path / "cluster"
-        code, err = finish(study("--config", str(config), "--output", str(out),
-                                 "--scheduler", cluster.address))
+        code, err = finish(
+            study("--config", str(config), "--output", str(out), "--scheduler", cluster.address)
+        )
     assert code == 0, err
     assert f"groups on the Dask cluster at {cluster.address}" in err
     assert_same_study(expected, out)
@@ -96,8 +111,16 @@ def test_a_worker_killed_mid_run_changes_nothing(local, tmp_path):
     config, expected = local
     with LocalDaskCluster(workers=2, log_dir=tmp_path) as cluster:
         out = tmp_path / "cluster"
-        process = study("--config", str(config), "--output", str(out), "--scheduler",
-                        cluster.address, "--segment-seconds", "0.2")
+        process = study(
+            "--config",
+            str(config),
+            "--output",
+            str(out),
+            "--scheduler",
+            cluster.address,
+            "--segment-seconds",
+            "0.2",
+        )
         wait_for(lambda: checkpointed(out), 120, "a checkpoint of the study")
         cluster.kill_worker(0)
         code, err = finish(process)
@@ -110,8 +133,16 @@ def test_the_scheduler_gone_one_line_and_the_resume_command(local, tmp_path):
     config, expected = local
     out = tmp_path / "cluster"
     with LocalDaskCluster(workers=1, log_dir=tmp_path) as cluster:
-        process = study("--config", str(config), "--output", str(out), "--scheduler",
-                        cluster.address, "--segment-seconds", "0.2")
+        process = study(
+            "--config",
+            str(config),
+            "--output",
+            str(out),
+            "--scheduler",
+            cluster.address,
+            "--segment-seconds",
+            "0.2",
+        )
         wait_for(lambda: checkpointed(out), 120, "a checkpoint of the study")
         cluster.kill_scheduler()
         code, err = finish(process, timeout=120)
@@ -123,9 +154,22 @@ def test_the_scheduler_gone_one_line_and_the_resume_command(local, tmp_path):
     assert not (out / "summary.json").exists()
     # a new cluster, and the resume: the uninterrupted study
     with LocalDaskCluster(workers=2, log_dir=tmp_path) as again:
-        code, err = finish(subprocess.Popen(
-            [sys.executable, "-m", "fb_evolution.nodes.study", "--resume", str(out), "--quiet",
-             "--scheduler", again.address], stderr=subprocess.PIPE, text=True))
+        code, err = finish(
+            subprocess.Popen(
+                [
+                    sys.executable,
+                    "-m",
+                    "fb_evolution.nodes.study",
+                    "--resume",
+                    str(out),
+                    "--quiet",
+                    "--scheduler",
+                    again.address,
+                ],
+                stderr=subprocess.PIPE,
+                text=True,
+            )
+        )
     assert code == 0, err
     assert_same_study(expected, out)
 
@@ -136,8 +180,9 @@ def test_no_scheduler_there(local, tmp_path):
 
     address = f"tcp://127.0.0.1:{free_port()}"
     out = tmp_path / "nowhere"
-    code, err = finish(study("--config", str(config), "--output", str(out), "--scheduler",
-                             address), timeout=120)
+    code, err = finish(
+        study("--config", str(config), "--output", str(out), "--scheduler", address), timeout=120
+    )
     assert code == 1, err
     lines = err.strip().splitlines()
     assert lines[-2].startswith(f"study: error: no Dask scheduler answers at {address}")
@@ -145,9 +190,22 @@ def test_no_scheduler_there(local, tmp_path):
 
 
 def evolve(*args):
-    return subprocess.Popen([sys.executable, "-m", "fb_evolution.nodes.evolve", "--preset",
-                             "smoke", "--quiet", "--set", "target.tasks=[T2]", *args],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "fb_evolution.nodes.evolve",
+            "--preset",
+            "smoke",
+            "--quiet",
+            "--set",
+            "target.tasks=[T2]",
+            *args,
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def test_evolve_on_the_cluster_equals_evolve_through_the_nodes(tmp_path):
@@ -156,12 +214,14 @@ def test_evolve_on_the_cluster_equals_evolve_through_the_nodes(tmp_path):
     code, err = finish(evolve("--output", str(tmp_path / "local")))
     assert code == 0, err
     with LocalDaskCluster(workers=2, log_dir=tmp_path) as cluster:
-        code, err = finish(evolve("--output", str(tmp_path / "cluster"), "--scheduler",
-                                  cluster.address))
+        code, err = finish(
+            evolve("--output", str(tmp_path / "cluster"), "--scheduler", cluster.address)
+        )
     assert code == 0, err
     assert_same_populations(populations(tmp_path / "local"), populations(tmp_path / "cluster"))
     bags = sorted(p.name for p in (tmp_path / "local" / "bags").iterdir())
     assert bags == sorted(p.name for p in (tmp_path / "cluster" / "bags").iterdir())
     assert len(bags) == 3
     assert (tmp_path / "cluster" / "table2.csv").read_text() == (
-        tmp_path / "local" / "table2.csv").read_text()
+        tmp_path / "local" / "table2.csv"
+    ).read_text()

@@ -51,8 +51,9 @@ class Import:
     line: int
 
     def where(self) -> str:
-        path = self.path.relative_to(REPO_ROOT) if self.path.is_relative_to(REPO_ROOT) else \
-            self.path
+        path = (
+            self.path.relative_to(REPO_ROOT) if self.path.is_relative_to(REPO_ROOT) else self.path
+        )
         return f"{path}:{self.line}"
 
 
@@ -107,23 +108,28 @@ def local_modules(directory: Path) -> set[str]:
     if not directory.is_dir():
         return set()
     return {path.stem for path in directory.glob("*.py")} | {
-        path.name for path in directory.iterdir() if (path / "__init__.py").is_file()}
+        path.name for path in directory.iterdir() if (path / "__init__.py").is_file()
+    }
 
 
-def undeclared(manifest: Manifest, own_packages: set[str], ros_packages: set[str]
-               ) -> list[str]:
+def undeclared(manifest: Manifest, own_packages: set[str], ros_packages: set[str]) -> list[str]:
     """What the package imports without declaring it, one line per module (at its first
     import); empty: everything is declared."""
     problems: dict[str, str] = {}
     test_dir = manifest.directory / "test"
-    stages = [(imports_of(manifest.directory / manifest.name), RUN_TIME, set()),
-              (imports_of(test_dir) if test_dir.is_dir() else [], TEST_TIME,
-               local_modules(test_dir))]
+    stages = [
+        (imports_of(manifest.directory / manifest.name), RUN_TIME, set()),
+        (imports_of(test_dir) if test_dir.is_dir() else [], TEST_TIME, local_modules(test_dir)),
+    ]
     for found, tags, local in stages:
         for item in found:
             module = item.module
-            if (module in problems or module in sys.stdlib_module_names
-                    or module == manifest.name or module in local):
+            if (
+                module in problems
+                or module in sys.stdlib_module_names
+                or module == manifest.name
+                or module in local
+            ):
                 continue
             if module in own_packages:
                 key, allowed = module, ("depend",)
@@ -132,13 +138,17 @@ def undeclared(manifest: Manifest, own_packages: set[str], ros_packages: set[str
             elif module in ros_packages or module in ROS_PACKAGES_OFF_PYPI:
                 key, allowed = module, tags
             else:
-                problems[module] = (f"{item.where()}: {module} is not the standard library, a "
-                                    "workspace or ROS package, nor mapped to a rosdep key in "
-                                    "THIRD_PARTY_KEYS")
+                problems[module] = (
+                    f"{item.where()}: {module} is not the standard library, a "
+                    "workspace or ROS package, nor mapped to a rosdep key in "
+                    "THIRD_PARTY_KEYS"
+                )
                 continue
             if key not in manifest.declared(allowed):
-                problems[module] = (f"{item.where()}: imports {module}; declare "
-                                    f"<{allowed[-1]}>{key}</{allowed[-1]}>")
+                problems[module] = (
+                    f"{item.where()}: imports {module}; declare "
+                    f"<{allowed[-1]}>{key}</{allowed[-1]}>"
+                )
     return list(problems.values())
 
 
@@ -152,8 +162,7 @@ def ros_packages():
 
 
 def test_every_python_package_of_the_workspace_is_checked():
-    assert {"fb_controller", "fb_sim", "fb_evolution", "fb_system_tests"} <= set(
-        PYTHON_PACKAGES)
+    assert {"fb_controller", "fb_sim", "fb_evolution", "fb_system_tests"} <= set(PYTHON_PACKAGES)
 
 
 @pytest.mark.parametrize("package", PYTHON_PACKAGES)
@@ -171,13 +180,16 @@ def test_the_check_finds_what_is_not_declared(tmp_path, ros_packages):
     (package / "package.xml").write_text(
         "<package format='3'><name>demo</name><exec_depend>fb_sim</exec_depend>"
         "<exec_depend>rclpy</exec_depend><test_depend>python3-pytest</test_depend>"
-        "<export><build_type>ament_python</build_type></export></package>")
+        "<export><build_type>ament_python</build_type></export></package>"
+    )
     (package / "demo" / "__init__.py").write_text(
         "import json\nimport rclpy.node\nfrom . import sibling\nfrom demo import x\n"
-        "from fb_sim.arena import load_arena\n\n\ndef lazy():\n    import numpy as np\n")
+        "from fb_sim.arena import load_arena\n\n\ndef lazy():\n    import numpy as np\n"
+    )
     (package / "test" / "helpers.py").write_text("")
     (package / "test" / "test_demo.py").write_text(
-        "import pytest\nimport helpers\nimport pymoo.core\nimport no_such_module_anywhere\n")
+        "import pytest\nimport helpers\nimport pymoo.core\nimport no_such_module_anywhere\n"
+    )
     problems = undeclared(Manifest.read(package / "package.xml"), set(MANIFESTS), ros_packages)
     assert [p.split(": ", 1)[1] for p in sorted(problems)] == [
         "imports fb_sim; declare <depend>fb_sim</depend>",
@@ -191,9 +203,19 @@ def test_the_check_finds_what_is_not_declared(tmp_path, ros_packages):
 
 # Keys of THIRD_PARTY_KEYS that rosdistro's rosdep/python.yaml defines (checked against
 # ros/rosdistro as of 2026-08-22); the others must come from the project's own rosdep source.
-ROSDISTRO_KEYS = {"python3-numpy", "python3-yaml", "python3-numba", "python3-matplotlib",
-                  "python3-scipy", "python3-tqdm", "python3-rosbags-pip", "mcap-ros2-support",
-                  "python3-pytest", "python3-hypothesis", "python-deap-pip"}
+ROSDISTRO_KEYS = {
+    "python3-numpy",
+    "python3-yaml",
+    "python3-numba",
+    "python3-matplotlib",
+    "python3-scipy",
+    "python3-tqdm",
+    "python3-rosbags-pip",
+    "mcap-ros2-support",
+    "python3-pytest",
+    "python3-hypothesis",
+    "python-deap-pip",
+}
 
 
 def test_every_key_rosdistro_lacks_is_in_the_projects_rosdep_source():
@@ -202,8 +224,12 @@ def test_every_key_rosdistro_lacks_is_in_the_projects_rosdep_source():
     ours = yaml.safe_load((REPO_ROOT / "rosdep" / "fb.yaml").read_text())
     missing = set(THIRD_PARTY_KEYS.values()) - ROSDISTRO_KEYS
     assert missing == set(ours), (missing, set(ours))
-    pip_names = {"python3-dask": "dask", "python3-distributed": "distributed",
-                 "python3-foxglove-sdk-pip": "foxglove-sdk", "python3-pymoo-pip": "pymoo"}
+    pip_names = {
+        "python3-dask": "dask",
+        "python3-distributed": "distributed",
+        "python3-foxglove-sdk-pip": "foxglove-sdk",
+        "python3-pymoo-pip": "pymoo",
+    }
     lock = (REPO_ROOT / "requirements.lock").read_text().lower()
     for key, rules in ours.items():
         assert rules["*"]["pip"]["packages"] == [pip_names[key]]  # the PyPI name we pin

@@ -20,8 +20,12 @@ ANCESTRIES = ["EMO", "ESO", "random"]
 
 
 def evolve(*args, timeout=600):
-    return subprocess.run([sys.executable, "-m", "fb_evolution.nodes.evolve", *args],
-                          capture_output=True, text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "fb_evolution.nodes.evolve", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -33,9 +37,19 @@ def smoke_run(tmp_path_factory):
 
 
 def test_the_run_directory_is_complete(smoke_run):
-    for name in ("config.yaml", "provenance.json", "table2.csv", "table2.md", "rank_tests.md",
-                 "summary.json", "figures/best_paths.png", "figures/convergence.png",
-                 "figures/source_fronts.png", "ancestors/EMO.npz", "ancestors/ESO.npz"):
+    for name in (
+        "config.yaml",
+        "provenance.json",
+        "table2.csv",
+        "table2.md",
+        "rank_tests.md",
+        "summary.json",
+        "figures/best_paths.png",
+        "figures/convergence.png",
+        "figures/source_fronts.png",
+        "ancestors/EMO.npz",
+        "ancestors/ESO.npz",
+    ):
         assert (smoke_run / name).is_file(), name
     groups = ["source-ESO", "source-EMO"] + [f"target-{t}-{a}" for t in TASKS for a in ANCESTRIES]
     for group in groups:
@@ -53,8 +67,12 @@ def test_table2_has_the_papers_rows_and_columns(smoke_run):
     for ancestry in ANCESTRIES:
         got = [r["row"] for r in rows if r["ancestry"] == ancestry]
         assert got[:3] == ["P", "M", "B"], got
-        p = [float(r[t]) for r in rows if r["ancestry"] == ancestry and r["row"] == "P"
-             for t in TASKS]
+        p = [
+            float(r[t])
+            for r in rows
+            if r["ancestry"] == ancestry and r["row"] == "P"
+            for t in TASKS
+        ]
         assert all(0.0 <= v <= 100.0 for v in p)
 
 
@@ -69,12 +87,22 @@ def test_bags_are_read_by_rosbags_and_mcap_ros2_and_match_the_engine(smoke_run):
         genome = np.array(eval(metadata["genome"]), dtype=float)  # a JSON list of floats
         assert metadata["task"] == task and metadata["ancestry"] == ancestry
         topics = {topic for topic, *_ in read_bag_messages(bag)}
-        assert {"/ir_scan", "/light_scan", "/cmd_vel", "/odom", "/arena", "/episode_state",
-                "/clock", "/tf", "/path"} <= topics
+        assert {
+            "/ir_scan",
+            "/light_scan",
+            "/cmd_vel",
+            "/odom",
+            "/arena",
+            "/episode_state",
+            "/clock",
+            "/tf",
+            "/path",
+        } <= topics
         poses = read_bag_poses(bag)
-        expected = evaluate_genomes(arena, task, genome[np.newaxis],
-                                    record_trajectories=True).trajectories[0]
-        np.testing.assert_allclose(poses[:, :2], expected[:len(poses), :2], atol=1e-9)
+        expected = evaluate_genomes(
+            arena, task, genome[np.newaxis], record_trajectories=True
+        ).trajectories[0]
+        np.testing.assert_allclose(poses[:, :2], expected[: len(poses), :2], atol=1e-9)
         mcap_file = next(bag.glob("*.mcap"))
         decoded = [m for m in read_ros2_messages(str(mcap_file), topics=["/odom"])]
         assert len(decoded) == len(poses)
@@ -84,15 +112,20 @@ def test_bags_are_read_by_rosbags_and_mcap_ros2_and_match_the_engine(smoke_run):
 def test_report_rebuilds_the_same_table(smoke_run, tmp_path):
     before = (smoke_run / "table2.csv").read_text()
     (smoke_run / "table2.csv").unlink()
-    done = subprocess.run([sys.executable, "-m", "fb_evolution.report", str(smoke_run)],
-                          capture_output=True, text=True, timeout=300)
+    done = subprocess.run(
+        [sys.executable, "-m", "fb_evolution.report", str(smoke_run)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert done.returncode == 0, done.stderr
     assert (smoke_run / "table2.csv").read_text() == before
 
 
 def test_bad_command_lines_fail_with_a_message(tmp_path):
-    done = evolve("--preset", "smoke", "--set", "target.population=2", "--output",
-                  str(tmp_path / "x"))
+    done = evolve(
+        "--preset", "smoke", "--set", "target.population=2", "--output", str(tmp_path / "x")
+    )
     assert done.returncode == 2 and "target.population" in done.stderr
     done = evolve("--resume", str(tmp_path / "nothing"))
     assert done.returncode == 2 and "no run to resume" in done.stderr
@@ -103,11 +136,17 @@ def test_bad_command_lines_fail_with_a_message(tmp_path):
 def test_sigint_mid_run_then_resume_gives_the_uninterrupted_result(smoke_run, tmp_path):
     run_dir = tmp_path / "interrupted"
     args = ["--preset", "smoke", "--quiet", "--no-record"]
-    process = subprocess.Popen([sys.executable, "-m", "fb_evolution.nodes.evolve", *args,
-                                "--output", str(run_dir)],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    wait_for(lambda: len(list((run_dir / "populations").glob("target-*.npz"))) >= 2, 120,
-             "two finished target groups")
+    process = subprocess.Popen(
+        [sys.executable, "-m", "fb_evolution.nodes.evolve", *args, "--output", str(run_dir)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    wait_for(
+        lambda: len(list((run_dir / "populations").glob("target-*.npz"))) >= 2,
+        120,
+        "two finished target groups",
+    )
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=60)
     assert process.returncode == 130, err

@@ -44,8 +44,10 @@ def client_missing() -> str | None:
     if NODE is None:
         return "Node.js is not installed: the Foxglove client test needs node (Node 20) and npm"
     if not (CLIENT_DIR / "node_modules" / "@foxglove" / "ws-protocol").is_dir():
-        return ("the npm packages of tests/foxglove_client are not installed (./run setup runs "
-                "npm ci there when npm is on the PATH)")
+        return (
+            "the npm packages of tests/foxglove_client are not installed (./run setup runs "
+            "npm ci there when npm is on the PATH)"
+        )
     return None
 
 
@@ -58,8 +60,13 @@ class FoxgloveClient:
 
     def __init__(self, url: str, *topics: str) -> None:
         self.popen = subprocess.Popen(
-            [NODE, str(CLIENT_DIR / "client.mjs"), url, *topics], cwd=CLIENT_DIR,
-            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            [NODE, str(CLIENT_DIR / "client.mjs"), url, *topics],
+            cwd=CLIENT_DIR,
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         self.events: list[dict] = []
         self.reader = threading.Thread(target=self._read, daemon=True)
         self.reader.start()
@@ -74,9 +81,12 @@ class FoxgloveClient:
     def wait(self, condition, what: str) -> None:
         def ready():
             if self.popen.poll() is not None:
-                raise AssertionError(f"the Foxglove client exited ({self.popen.returncode}): "
-                                     f"{self.events[-3:]} {self.popen.stderr.read()}")
+                raise AssertionError(
+                    f"the Foxglove client exited ({self.popen.returncode}): "
+                    f"{self.events[-3:]} {self.popen.stderr.read()}"
+                )
             return condition()
+
         wait_for(ready, DEADLINE, what)
 
     def close(self) -> int:
@@ -101,6 +111,7 @@ def serving_url(process: ChildProcess, what: str, prefix: str = SERVING) -> str:
         match = re.search(re.escape(prefix) + r"(ws://127\.0\.0\.1:\d+)", process.output())
         found["url"] = match and match.group(1)
         return match is not None
+
     wait_for(served, DEADLINE, f"{what} to serve (log: {process.log_path})")
     return found["url"]
 
@@ -122,12 +133,18 @@ def stamp_ns(stamp: dict) -> int:
 def graph(tmp_path_factory):
     """A simulator (lockstep), a controller and a bridge on a free port: (bridge, its URL)."""
     logs = tmp_path_factory.mktemp("live")
-    sim = ChildProcess(python_module("fb_sim.nodes.sim", "--ros-args", "-p", f"task:={TASK}",
-                                     "-p", "engine:=numpy"), logs / "sim.log")
-    controller = ChildProcess(python_module("fb_controller.nodes.controller"),
-                              logs / "controller.log")
-    bridge = ChildProcess(python_module("fb_evolution.nodes.bridge", "--port", "0"),
-                          logs / "bridge.log")
+    sim = ChildProcess(
+        python_module(
+            "fb_sim.nodes.sim", "--ros-args", "-p", f"task:={TASK}", "-p", "engine:=numpy"
+        ),
+        logs / "sim.log",
+    )
+    controller = ChildProcess(
+        python_module("fb_controller.nodes.controller"), logs / "controller.log"
+    )
+    bridge = ChildProcess(
+        python_module("fb_evolution.nodes.bridge", "--port", "0"), logs / "bridge.log"
+    )
     try:
         yield bridge, serving_url(bridge, "the bridge")
     finally:
@@ -159,27 +176,46 @@ def live_episode(graph, genome):
         driver.wait_for_publishers()  # the simulator is up: its start-up messages are out
         # ... and the controller: scans reach it (besides the bridge), its cmd_vel the
         # simulator; then a moment for the publishers' side to match, as the driver allows.
-        wait_for(lambda: node.count_subscribers("/ir_scan") >= 2
-                 and node.count_subscribers("/light_scan") >= 2
-                 and node.count_publishers("/cmd_vel") >= 1
-                 and node.count_subscribers("/cmd_vel") >= 2, DEADLINE, "the controller")
+        wait_for(
+            lambda: (
+                node.count_subscribers("/ir_scan") >= 2
+                and node.count_subscribers("/light_scan") >= 2
+                and node.count_publishers("/cmd_vel") >= 1
+                and node.count_subscribers("/cmd_vel") >= 2
+            ),
+            DEADLINE,
+            "the controller",
+        )
         rclpy.spin_once(node, timeout_sec=0.5)
         client = FoxgloveClient(url, *topics)
         # The bridge has the subscriptions before a message of the episode exists.
-        wait_for(lambda: subscriptions_logged(bridge, topics), DEADLINE,
-                 f"the client's subscriptions in the bridge's log ({bridge.log_path})")
+        wait_for(
+            lambda: subscriptions_logged(bridge, topics),
+            DEADLINE,
+            f"the client's subscriptions in the bridge's log ({bridge.log_path})",
+        )
         episode = driver.drive(genome[0], TASK, seed=3, steps=STEPS)
-        last = {topic: max(m.log_time_ns for m in episode.messages if m.topic == topic)
-                for topic in ("/odom", "/clock")}
+        last = {
+            topic: max(m.log_time_ns for m in episode.messages if m.topic == topic)
+            for topic in ("/odom", "/clock")
+        }
 
         def everything_arrived():  # the topics' messages may interleave on their way
             paths, states = client.messages("/path"), client.messages("/episode_state")
             times = [int(e["timestamp"]) for e in list(client.events) if e["event"] == "time"]
-            return (len(client.messages("/ir_scan")) >= STEPS and paths and states and times
-                    and stamp_ns(paths[-1]["message"]["header"]["stamp"]) == last["/odom"]
-                    and states[-1]["message"]["step"] == STEPS and times[-1] == last["/clock"])
-        client.wait(everything_arrived, "the episode's scans, its whole path, its last state "
-                                        "and time")
+            return (
+                len(client.messages("/ir_scan")) >= STEPS
+                and paths
+                and states
+                and times
+                and stamp_ns(paths[-1]["message"]["header"]["stamp"]) == last["/odom"]
+                and states[-1]["message"]["step"] == STEPS
+                and times[-1] == last["/clock"]
+            )
+
+        client.wait(
+            everything_arrived, "the episode's scans, its whole path, its last state and time"
+        )
         assert client.close() == 0, client.popen.stderr.read()
         return client.events, episode
     finally:
@@ -197,9 +233,13 @@ def test_the_client_decodes_ir_scan_as_rclpy_and_the_simulator_have_it(live_epis
     assert "time" in info["capabilities"]
     channel = next(e for e in events if e["event"] == "channel" and e["topic"] == "/ir_scan")
     assert (channel["schemaName"], channel["schemaEncoding"], channel["encoding"]) == (
-        "sensor_msgs/msg/LaserScan", "ros2msg", "cdr")
-    received = [deserialize_message(m.data, LaserScan) for m in episode.messages
-                if m.topic == "/ir_scan"]
+        "sensor_msgs/msg/LaserScan",
+        "ros2msg",
+        "cdr",
+    )
+    received = [
+        deserialize_message(m.data, LaserScan) for m in episode.messages if m.topic == "/ir_scan"
+    ]
     decoded = [e for e in events if e["event"] == "message" and e["topic"] == "/ir_scan"]
     assert len(received) == STEPS and len(decoded) == STEPS
     arena = load_arena()
@@ -211,13 +251,19 @@ def test_the_client_decodes_ir_scan_as_rclpy_and_the_simulator_have_it(live_epis
         intensities = np.array([as_float(v) for v in message["intensities"]], dtype=np.float32)
         # as rclpy received it, field by field
         np.testing.assert_array_equal(ranges, np.asarray(scan.ranges, dtype=np.float32))
-        np.testing.assert_array_equal(intensities, np.asarray(scan.intensities,
-                                                              dtype=np.float32))
+        np.testing.assert_array_equal(intensities, np.asarray(scan.intensities, dtype=np.float32))
         assert stamp_ns(message["header"]["stamp"]) == (
-            scan.header.stamp.sec * 1_000_000_000 + scan.header.stamp.nanosec)
+            scan.header.stamp.sec * 1_000_000_000 + scan.header.stamp.nanosec
+        )
         assert message["header"]["frame_id"] == scan.header.frame_id == "base_link"
-        for field in ("angle_min", "angle_max", "angle_increment", "range_min", "range_max",
-                      "scan_time"):
+        for field in (
+            "angle_min",
+            "angle_max",
+            "angle_increment",
+            "range_min",
+            "range_max",
+            "scan_time",
+        ):
             assert np.float32(message[field]) == np.float32(getattr(scan, field)), field
         # as fb_sim's own sensor function has it at the engine's pose before step k
         np.testing.assert_array_equal(intensities, expected_ir[k])
@@ -243,8 +289,11 @@ def test_the_client_sees_the_arena_the_transforms_and_the_path(live_episode, gen
     markers = by_topic["/arena"][-1]["markers"]
     walls = next(m for m in markers if m["ns"] == "walls")
     assert len(walls["points"]) == 2 * len(arena.walls)
-    lights = [(m["pose"]["position"]["x"], m["pose"]["position"]["y"]) for m in markers
-              if m["ns"] == "lights"]
+    lights = [
+        (m["pose"]["position"]["x"], m["pose"]["position"]["y"])
+        for m in markers
+        if m["ns"] == "lights"
+    ]
     np.testing.assert_allclose(lights, arena.task(TASK).lights, atol=1e-12)
     # the path so far is the episode's odometry: the reset pose and one per step
     odometry = [m for m in episode.messages if m.topic == "/odom"]
@@ -253,16 +302,17 @@ def test_the_client_sees_the_arena_the_transforms_and_the_path(live_episode, gen
     assert len(path["poses"]) == len(odometry) == STEPS + 1
     xy = [(p["pose"]["position"]["x"], p["pose"]["position"]["y"]) for p in path["poses"]]
     np.testing.assert_array_equal(xy, poses[:, :2])
-    np.testing.assert_allclose(poses[:, :2], genome[1][:STEPS + 1, :2], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(poses[:, :2], genome[1][: STEPS + 1, :2], rtol=0, atol=1e-9)
     assert path["header"]["frame_id"] == "odom"
     # /tf: odom -> base_link at every odometry message of the episode
     transforms = [t["transforms"][0] for t in by_topic["/tf"]]
-    tail = transforms[-(STEPS + 1):]
-    assert {(t["header"]["frame_id"], t["child_frame_id"]) for t in tail} == {("odom",
-                                                                               "base_link")}
+    tail = transforms[-(STEPS + 1) :]
+    assert {(t["header"]["frame_id"], t["child_frame_id"]) for t in tail} == {("odom", "base_link")}
     for transform, pose in zip(tail, poses, strict=True):
-        translation, rotation = transform["transform"]["translation"], transform["transform"][
-            "rotation"]
+        translation, rotation = (
+            transform["transform"]["translation"],
+            transform["transform"]["rotation"],
+        )
         assert (translation["x"], translation["y"]) == (pose[0], pose[1])
         yaw = 2.0 * math.atan2(rotation["z"], rotation["w"])  # a turn about z
         assert math.isclose(math.remainder(yaw - pose[2], 2 * math.pi), 0.0, abs_tol=1e-12)
@@ -277,21 +327,31 @@ def test_the_client_sees_the_arena_the_transforms_and_the_path(live_episode, gen
 def test_replay_live_serves_a_recorded_bag_to_the_client(live_episode, tmp_path):
     _, episode = live_episode
     bag = write_bag(tmp_path / f"{TASK}-EMO", episode.messages, episode.qos, {"task": TASK})
-    recorded = [deserialize_message(r.data, LaserScan) for r in iter_bag_records(bag,
-                                                                                 ["/ir_scan"])]
-    replay = ChildProcess(python_module("fb_evolution.nodes.replay", str(bag), "--rate", "0",
-                                        "--live", "--live-port", "0"), tmp_path / "replay.log")
+    recorded = [deserialize_message(r.data, LaserScan) for r in iter_bag_records(bag, ["/ir_scan"])]
+    replay = ChildProcess(
+        python_module(
+            "fb_evolution.nodes.replay", str(bag), "--rate", "0", "--live", "--live-port", "0"
+        ),
+        tmp_path / "replay.log",
+    )
     client = None
     try:
         url = serving_url(replay, "replay --live", prefix="replay: live view on ")
         # /ir_scan first: the replay plays once the first subscription is in (the others,
         # latched, are sent again on subscribing).
         client = FoxgloveClient(url, "/ir_scan", "/arena", "/path")
-        client.wait(lambda: len(client.messages("/ir_scan")) >= STEPS and any(
-            len(m["message"]["poses"]) == STEPS + 1 for m in client.messages("/path")),
-            "the bag's scans and its whole path")
-        wait_for(lambda: "live view stays up until Ctrl-C" in replay.output(), DEADLINE,
-                 "the replay to finish playing")
+        client.wait(
+            lambda: (
+                len(client.messages("/ir_scan")) >= STEPS
+                and any(len(m["message"]["poses"]) == STEPS + 1 for m in client.messages("/path"))
+            ),
+            "the bag's scans and its whole path",
+        )
+        wait_for(
+            lambda: "live view stays up until Ctrl-C" in replay.output(),
+            DEADLINE,
+            "the replay to finish playing",
+        )
         assert client.close() == 0
     finally:
         if client is not None:
@@ -310,8 +370,14 @@ def test_replay_live_serves_a_recorded_bag_to_the_client(live_episode, tmp_path)
 
 def run_bridge(*args: str) -> subprocess.CompletedProcess:
     env = {key: value for key, value in os.environ.items() if key != DEBUG_VARIABLE}
-    return subprocess.run(python_module("fb_evolution.nodes.bridge", *args), capture_output=True,
-                          text=True, timeout=DEADLINE, env=env, stdin=subprocess.DEVNULL)
+    return subprocess.run(
+        python_module("fb_evolution.nodes.bridge", *args),
+        capture_output=True,
+        text=True,
+        timeout=DEADLINE,
+        env=env,
+        stdin=subprocess.DEVNULL,
+    )
 
 
 def test_the_bridge_refuses_a_taken_or_bad_port_in_one_line(graph):
@@ -321,9 +387,10 @@ def test_the_bridge_refuses_a_taken_or_bad_port_in_one_line(graph):
     assert taken.returncode == 1, taken
     assert taken.stderr.strip().splitlines() == [
         f"bridge: error: cannot serve the live view on 127.0.0.1:{port}: Failed to bind port: "
-        "Address already in use (os error 98)"]
+        "Address already in use (os error 98)"
+    ]
     bad = run_bridge("--ros-args", "-p", "port:=70000")
     assert bad.returncode == 2, bad
     assert bad.stderr.strip().splitlines() == [
-        "bridge: error: parameter port:=70000 is out of range; allowed: an integer from 0 to "
-        "65535"]
+        "bridge: error: parameter port:=70000 is out of range; allowed: an integer from 0 to 65535"
+    ]

@@ -21,14 +21,23 @@ from fb_sim.engine import surviving_genomes
 from fb_system_tests.processes import ChildProcess, python_module, wait_for
 from fb_system_tests.runs import assert_same_populations, populations
 
-SMALL = ["--set", "source.generations=6", "--set", "target.generations=6",
-         "--set", "target.tasks=[T1, T3]"]
+SMALL = [
+    "--set",
+    "source.generations=6",
+    "--set",
+    "target.generations=6",
+    "--set",
+    "target.tasks=[T1, T3]",
+]
 
 
 def evolve(*args):
-    return subprocess.Popen([sys.executable, "-m", "fb_evolution.nodes.evolve", "--preset",
-                             "smoke", "--quiet", *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [sys.executable, "-m", "fb_evolution.nodes.evolve", "--preset", "smoke", "--quiet", *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def finish(process, timeout=300):
@@ -45,6 +54,7 @@ def loadable(run_dir, killed=False):
                 data[key]
     for path in run_dir.rglob("*.json"):
         import json
+
         json.loads(path.read_text())
     for bag in (run_dir / "bags").glob("*") if (run_dir / "bags").exists() else []:
         if bag.name.startswith("."):  # a bag being written (staged under a hidden name)
@@ -52,15 +62,19 @@ def loadable(run_dir, killed=False):
             continue
         assert read_bag_poses(bag).shape[1] == 3, bag
     if not killed:
-        assert not [p for p in run_dir.rglob("*") if p.name.startswith(".") and
-                    p.name.endswith(".tmp")], "temporary files left"
+        assert not [
+            p for p in run_dir.rglob("*") if p.name.startswith(".") and p.name.endswith(".tmp")
+        ], "temporary files left"
 
 
 def started_evolving(run_dir):
     """A generation has been saved: a checkpoint (transient: a group's is removed when the group
     finishes) or a finished group's population."""
-    return any((run_dir / sub).glob("*.npz") for sub in ("checkpoints", "populations")
-               if (run_dir / sub).exists())
+    return any(
+        (run_dir / sub).glob("*.npz")
+        for sub in ("checkpoints", "populations")
+        if (run_dir / sub).exists()
+    )
 
 
 def checkpoint_times(run_dir):
@@ -114,15 +128,19 @@ def test_sigterm_in_the_source_stage_then_resume(tmp_path, uninterrupted):
     assert code == 0, err
     assert_same_result(uninterrupted, run_dir)
     for bag in (uninterrupted / "bags").iterdir():
-        np.testing.assert_array_equal(read_bag_poses(bag), read_bag_poses(run_dir / "bags" /
-                                                                          bag.name))
+        np.testing.assert_array_equal(
+            read_bag_poses(bag), read_bag_poses(run_dir / "bags" / bag.name)
+        )
 
 
 def test_sigint_while_recording_leaves_only_complete_bags(tmp_path, uninterrupted):
     run_dir = tmp_path / "run"
     process = evolve("--output", str(run_dir), *SMALL)
-    wait_for(lambda: (run_dir / "bags").exists() and any((run_dir / "bags").iterdir()), 180,
-             "the first bag")
+    wait_for(
+        lambda: (run_dir / "bags").exists() and any((run_dir / "bags").iterdir()),
+        180,
+        "the first bag",
+    )
     process.send_signal(signal.SIGINT)
     code, err = finish(process)
     # The signal lands while bags are being recorded (the first is there, five more follow):
@@ -134,19 +152,18 @@ def test_sigint_while_recording_leaves_only_complete_bags(tmp_path, uninterrupte
     code, err = finish(evolve("--resume", str(run_dir)))
     assert code == 0, err
     assert sorted(p.name for p in (run_dir / "bags").iterdir()) == sorted(
-        p.name for p in (uninterrupted / "bags").iterdir())
+        p.name for p in (uninterrupted / "bags").iterdir()
+    )
 
 
-def test_sigkill_at_a_random_moment_loses_only_the_generation_in_progress(tmp_path,
-                                                                          uninterrupted):
+def test_sigkill_at_a_random_moment_loses_only_the_generation_in_progress(tmp_path, uninterrupted):
     run_dir = tmp_path / "run"
     process = evolve("--output", str(run_dir), *SMALL)
     wait_for(lambda: started_evolving(run_dir), 120, "the first saved generation")
     # Killed just after a checkpoint has been replaced: mid-generation, with files being
     # written all the time (not after a sleep, whose moment would depend on the machine).
     first = checkpoint_times(run_dir)
-    wait_for(lambda: checkpoint_times(run_dir).items() - first.items(), 120,
-             "a later checkpoint")
+    wait_for(lambda: checkpoint_times(run_dir).items() - first.items(), 120, "a later checkpoint")
     process.kill()
     process.communicate(timeout=30)
     loadable(run_dir, killed=True)
@@ -155,7 +172,8 @@ def test_sigkill_at_a_random_moment_loses_only_the_generation_in_progress(tmp_pa
     assert code == 0, err
     assert_same_result(uninterrupted, run_dir)
     assert sorted(p.name for p in (run_dir / "bags").iterdir()) == sorted(
-        p.name for p in (uninterrupted / "bags").iterdir()), "stale partial bags"
+        p.name for p in (uninterrupted / "bags").iterdir()
+    ), "stale partial bags"
 
 
 def surviving_genome():
@@ -172,8 +190,9 @@ def drive_catching(driver, genome, errors):
 
 def test_a_node_that_stops_answering_mid_episode_fails_the_episode_clearly(tmp_path):
     sim = ChildProcess(python_module("fb_sim.nodes.sim"), tmp_path / "sim.log")
-    controller = ChildProcess(python_module("fb_controller.nodes.controller"),
-                              tmp_path / "controller.log")
+    controller = ChildProcess(
+        python_module("fb_controller.nodes.controller"), tmp_path / "controller.log"
+    )
     rclpy.init()
     node = rclpy.create_node("stall_test")
     try:
@@ -203,11 +222,13 @@ def test_a_node_that_stops_answering_mid_episode_fails_the_episode_clearly(tmp_p
 
 
 def test_a_worker_that_stops_answering_ends_evolve_with_a_clear_error(tmp_path):
-    worker = ChildProcess(python_module("fb_sim.nodes.sim", "--ros-args", "-r",
-                                        "__ns:=/stalled"), tmp_path / "w.log")
+    worker = ChildProcess(
+        python_module("fb_sim.nodes.sim", "--ros-args", "-r", "__ns:=/stalled"), tmp_path / "w.log"
+    )
     run_dir = tmp_path / "run"
-    process = evolve("--output", str(run_dir), "--external-workers", "/stalled",
-                     "--worker-timeout", "2", *SMALL)
+    process = evolve(
+        "--output", str(run_dir), "--external-workers", "/stalled", "--worker-timeout", "2", *SMALL
+    )
     try:
         wait_for(lambda: started_evolving(run_dir), 120, "the first saved generation")
         os.kill(worker.pid, signal.SIGSTOP)
@@ -231,5 +252,6 @@ def test_two_runs_at_once_use_separate_graphs(tmp_path, uninterrupted):
     for name in ("a", "b"):
         assert_same_result(uninterrupted, tmp_path / name)
         for bag in (uninterrupted / "bags").iterdir():
-            np.testing.assert_array_equal(read_bag_poses(bag),
-                                          read_bag_poses(tmp_path / name / "bags" / bag.name))
+            np.testing.assert_array_equal(
+                read_bag_poses(bag), read_bag_poses(tmp_path / name / "bags" / bag.name)
+            )

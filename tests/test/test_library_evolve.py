@@ -24,13 +24,21 @@ TASKS = ["T1", "T5"]
 
 
 def evolve(*args, timeout=300):
-    return subprocess.run([sys.executable, "-m", "fb_evolution.nodes.evolve", *args],
-                          capture_output=True, text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "fb_evolution.nodes.evolve", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
 
 
 def library_command(*args):
-    return subprocess.run([sys.executable, "-m", "fb_evolution.library", *args],
-                          capture_output=True, text=True, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "fb_evolution.library", *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
 
 
 def hand_set(arena):
@@ -40,12 +48,23 @@ def hand_set(arena):
     reached = evaluate_genomes_fast(arena, "T5", X).lights_reached
     X = np.vstack([X[reached == 2][:1], X[reached == 0][:11]])
     return AncestorSet(
-        name="hand/T5", ancestry="EMO", objectives=("f1_obstacle_avoidance",
-                                                    "f2_light_reaching"),
-        X=X, F=np.zeros((12, 2)), source_task="source",
-        source_lights=arena.task("source").lights, arena_name=arena.name,
-        arena_sha256=arena.sha256, maze_sha256=maze_sha256(arena), stage="source", seed=0,
-        commit="hand-made", run_dir="-", config={}, created="2026-01-01T00:00:00+00:00")
+        name="hand/T5",
+        ancestry="EMO",
+        objectives=("f1_obstacle_avoidance", "f2_light_reaching"),
+        X=X,
+        F=np.zeros((12, 2)),
+        source_task="source",
+        source_lights=arena.task("source").lights,
+        arena_name=arena.name,
+        arena_sha256=arena.sha256,
+        maze_sha256=maze_sha256(arena),
+        stage="source",
+        seed=0,
+        commit="hand-made",
+        run_dir="-",
+        config={},
+        created="2026-01-01T00:00:00+00:00",
+    )
 
 
 @pytest.fixture(scope="module")
@@ -54,9 +73,22 @@ def library(tmp_path_factory):
     (seed 12) added with `library add`, and a hand-made set."""
     root = tmp_path_factory.mktemp("library")
     db = root / "lib.sqlite"
-    done = evolve("--preset", "smoke", "--seed", "11", "--library", str(db), "--set",
-                  "target.tasks=[T1]", "--set", "target.ancestries=[EMO]", "--no-record",
-                  "--quiet", "--output", str(root / "fill"))
+    done = evolve(
+        "--preset",
+        "smoke",
+        "--seed",
+        "11",
+        "--library",
+        str(db),
+        "--set",
+        "target.tasks=[T1]",
+        "--set",
+        "target.ancestries=[EMO]",
+        "--no-record",
+        "--quiet",
+        "--output",
+        str(root / "fill"),
+    )
     assert done.returncode == 0, done.stderr
     arena = load_arena()
     config = load_experiment("smoke", seed=12)
@@ -73,8 +105,13 @@ def test_evolve_stored_its_ancestors_with_provenance(library):
     db, root = library
     done = library_command("list", str(db))
     assert done.returncode == 0, done.stderr
-    for name in ("fb-family-2/source/EMO/seed11", "fb-family-2/source/ESO/seed11",
-                 "fb-family-2/source/EMO/seed12", "fb-family-2/source/ESO/seed12", "hand/T5"):
+    for name in (
+        "fb-family-2/source/EMO/seed11",
+        "fb-family-2/source/ESO/seed11",
+        "fb-family-2/source/EMO/seed12",
+        "fb-family-2/source/ESO/seed12",
+        "hand/T5",
+    ):
         assert name in done.stdout
     provenance = json.loads((root / "fill" / "provenance.json").read_text())
     with AncestorLibrary(db) as lib:
@@ -91,8 +128,19 @@ def test_evolve_stored_its_ancestors_with_provenance(library):
 def auto_run(library):
     db, root = library
     run_dir = root / "auto"
-    done = evolve("--preset", "smoke", "--ancestors", "auto", "--library", str(db), "--set",
-                  f"target.tasks=[{', '.join(TASKS)}]", "--quiet", "--output", str(run_dir))
+    done = evolve(
+        "--preset",
+        "smoke",
+        "--ancestors",
+        "auto",
+        "--library",
+        str(db),
+        "--set",
+        f"target.tasks=[{', '.join(TASKS)}]",
+        "--quiet",
+        "--output",
+        str(run_dir),
+    )
     assert done.returncode == 0, done.stderr
     return run_dir
 
@@ -109,8 +157,9 @@ def test_auto_chooses_the_set_the_probe_numbers_say(auto_run, library):
         assert list(probes) == [s.name for s in sets]
         for s in sets:  # the numbers, recomputed with the numpy reference engine
             results = evaluate_genomes(arena, task, s.X)
-            assert probes[s.name]["at_least"] == [float(np.mean(results.lights_reached >= k))
-                                                  for k in (1, 2, 3, 4)]
+            assert probes[s.name]["at_least"] == [
+                float(np.mean(results.lights_reached >= k)) for k in (1, 2, 3, 4)
+            ]
             assert probes[s.name]["best_time"] == float(results.target_time.min())
         keys = [(*p["at_least"][::-1], -p["best_time"]) for p in probes.values()]
         first_best = list(probes)[keys.index(max(keys))]  # ties: the earlier set
@@ -139,18 +188,35 @@ def test_library_errors_exit_2_before_any_node_starts(library, tmp_path):
     db, _ = library
     done = evolve("--preset", "smoke", "--ancestors", "auto", "--output", str(tmp_path / "a"))
     assert done.returncode == 2 and "add --library FILE" in done.stderr
-    done = evolve("--preset", "smoke", "--ancestors", "auto", "--library",
-                  str(tmp_path / "none.sqlite"), "--output", str(tmp_path / "b"))
+    done = evolve(
+        "--preset",
+        "smoke",
+        "--ancestors",
+        "auto",
+        "--library",
+        str(tmp_path / "none.sqlite"),
+        "--output",
+        str(tmp_path / "b"),
+    )
     assert done.returncode == 2 and "no such file" in done.stderr
     elsewhere = tmp_path / "elsewhere.sqlite"
     arena = load_arena()
     with AncestorLibrary(elsewhere) as lib:
         lib.add(dataclasses.replace(hand_set(arena), maze_sha256="0" * 64))
-    done = evolve("--preset", "smoke", "--ancestors", "auto", "--library", str(elsewhere),
-                  "--output", str(tmp_path / "c"))
+    done = evolve(
+        "--preset",
+        "smoke",
+        "--ancestors",
+        "auto",
+        "--library",
+        str(elsewhere),
+        "--output",
+        str(tmp_path / "c"),
+    )
     assert done.returncode == 2 and "holds no ancestor set for the maze" in done.stderr
-    done = evolve("--preset", "smoke", "--seed", "11", "--library", str(db), "--output",
-                  str(tmp_path / "d"))
+    done = evolve(
+        "--preset", "smoke", "--seed", "11", "--library", str(db), "--output", str(tmp_path / "d")
+    )
     assert done.returncode == 2 and "is already stored" in done.stderr
     assert not (tmp_path / "d").exists()
     done = library_command("show", str(db), "nothing")
@@ -164,7 +230,6 @@ def test_a_library_path_given_by_set_is_made_absolute(tmp_path, monkeypatch):
     from fb_evolution.nodes.evolve import build_parser, library_config
 
     monkeypatch.chdir(tmp_path)
-    args = build_parser().parse_args(["--preset", "smoke", "--set",
-                                      "ancestors.library=lib.sqlite"])
+    args = build_parser().parse_args(["--preset", "smoke", "--set", "ancestors.library=lib.sqlite"])
     config = library_config(args)
     assert config.ancestor_library == str(tmp_path / "lib.sqlite")

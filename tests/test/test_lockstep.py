@@ -19,8 +19,9 @@ from fb_system_tests.ros_client import RosTestClient
 def graph(tmp_path_factory):
     logs = tmp_path_factory.mktemp("graph")
     sim = ChildProcess(python_module("fb_sim.nodes.sim"), logs / "sim.log")
-    controller = ChildProcess(python_module("fb_controller.nodes.controller"),
-                              logs / "controller.log")
+    controller = ChildProcess(
+        python_module("fb_controller.nodes.controller"), logs / "controller.log"
+    )
     yield sim, controller
     assert controller.stop() == 0, controller.output()
     assert sim.stop() == 0, sim.output()
@@ -33,13 +34,22 @@ def drive(ros, odom, task, genome, steps=200):
     odom.clear()
     reset = ros.call(ResetEpisode, "reset_episode", ResetEpisode.Request(task=task, seed=1))
     assert reset.success, reset.message
-    step = ros.call(StepSimulation, "step_simulation", StepSimulation.Request(steps=steps),
-                    timeout=120.0)
+    step = ros.call(
+        StepSimulation, "step_simulation", StepSimulation.Request(steps=steps), timeout=120.0
+    )
     assert step.success, step.message
     expected = step.steps_done + 1  # the reset's odometry, then one per step
     ros.spin_until(lambda: len(odom) >= expected, 10.0, f"{expected} odometry messages")
-    poses = np.array([[m.pose.pose.position.x, m.pose.pose.position.y,
-                       quaternion_yaw(m.pose.pose.orientation)] for m in odom[-expected:]])
+    poses = np.array(
+        [
+            [
+                m.pose.pose.position.x,
+                m.pose.pose.position.y,
+                quaternion_yaw(m.pose.pose.orientation),
+            ]
+            for m in odom[-expected:]
+        ]
+    )
     return poses, step
 
 
@@ -77,14 +87,17 @@ def test_a_bad_genome_is_refused_and_the_previous_one_keeps_driving(graph):
     genome, trajectory, _, _ = pick("source", False, np.random.default_rng(12))
     with RosTestClient() as ros:
         odom = ros.capture(Odometry, "odom")
-        for bad, reason in (([0.1] * 54, "55 genes"), ([float("nan")] * 55, "not finite"),
-                            ([], "")):
+        for bad, reason in (
+            ([0.1] * 54, "55 genes"),
+            ([float("nan")] * 55, "not finite"),
+            ([], ""),
+        ):
             ros.call(LoadGenome, "load_genome", LoadGenome.Request(genome=Genome(genes=genome)))
-            refused = ros.call(LoadGenome, "load_genome",
-                               LoadGenome.Request(genome=Genome(genes=bad)))
+            refused = ros.call(
+                LoadGenome, "load_genome", LoadGenome.Request(genome=Genome(genes=bad))
+            )
             assert refused.success is False and reason in refused.message
-        assert ros.call(ResetEpisode, "reset_episode",
-                        ResetEpisode.Request(task="source")).success
+        assert ros.call(ResetEpisode, "reset_episode", ResetEpisode.Request(task="source")).success
         # the reset's own odometry (the start pose) may arrive after the service's answer:
         # wait for it, so that it is not taken for the first step's
         ros.spin_until(lambda: len(odom) >= 1, 10.0, "the reset's odometry")

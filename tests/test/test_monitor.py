@@ -56,12 +56,20 @@ class FakeSimulator:
         self.ir.publish(scan_message(stamp, "base_link", ir_ranges, IR, 0.0, 0.1025, 5.0))
         self.light.publish(scan_message(stamp, "base_link", light_ranges, LIGHT, 0.0, 1.0, 5.0))
         self.cmd.publish(wheels_command(stamp, "base_link", *WHEELS, self.wheelbase))
-        self.odom.publish(odometry_message(stamp, "odom", "base_link", np.array(POSE),
-                                           0.003, 0.0))
-        state = EpisodeState(task="T1", step=STEP, max_steps=200, step_duration=STEP_DURATION,
-                             x=POSE[0], y=POSE[1], theta=POSE[2], lights_on=[False, True],
-                             lights_reached=1, left_wheel_speed=WHEELS[0],
-                             right_wheel_speed=WHEELS[1])
+        self.odom.publish(odometry_message(stamp, "odom", "base_link", np.array(POSE), 0.003, 0.0))
+        state = EpisodeState(
+            task="T1",
+            step=STEP,
+            max_steps=200,
+            step_duration=STEP_DURATION,
+            x=POSE[0],
+            y=POSE[1],
+            theta=POSE[2],
+            lights_on=[False, True],
+            lights_reached=1,
+            left_wheel_speed=WHEELS[0],
+            right_wheel_speed=WHEELS[1],
+        )
         state.header.stamp = stamp
         state.result.f1_obstacle_avoidance = 0.3125
         state.result.f2_light_reaching = 7.5
@@ -87,9 +95,18 @@ def spin_while(fake: FakeSimulator, process: ChildProcess, timeout: float) -> No
 def test_once_prints_a_snapshot_of_the_published_topics(simulator, tmp_path):
     started = time.monotonic()
     monitor = ChildProcess(
-        python_module("fb_controller.nodes.monitor", "--once", "--timeout", "10", "--plain",
-                      "--ros-args", "-r", f"__ns:={NAMESPACE}"),
-        tmp_path / "monitor.log")
+        python_module(
+            "fb_controller.nodes.monitor",
+            "--once",
+            "--timeout",
+            "10",
+            "--plain",
+            "--ros-args",
+            "-r",
+            f"__ns:={NAMESPACE}",
+        ),
+        tmp_path / "monitor.log",
+    )
     spin_while(simulator, monitor, timeout=12.0)
     alive = monitor.alive()
     code = monitor.stop()
@@ -106,9 +123,10 @@ def test_once_prints_a_snapshot_of_the_published_topics(simulator, tmp_path):
     rows = [line for line in text.splitlines() if "│" in line]
     assert rows[2].split("│")[0].count("█") == 6  # 0.625 of 10 blocks: 6 full and a partial
     rates = dict(re.findall(r"^\s+(/\S+)\s+(.*)$", text, flags=re.MULTILINE))
-    assert set(rates) == {f"{NAMESPACE}/{name}" for name in
-                          ("ir_scan", "light_scan", "cmd_vel", "odom", "episode_state")
-                          } | {"/clock"}, text
+    assert set(rates) == {
+        f"{NAMESPACE}/{name}"
+        for name in ("ir_scan", "light_scan", "cmd_vel", "odom", "episode_state")
+    } | {"/clock"}, text
     hz = re.match(r"([0-9.]+) Hz", rates[f"{NAMESPACE}/ir_scan"])
     assert hz is not None, text
     assert 10.0 < float(hz.group(1)) < 30.0, text
@@ -116,9 +134,17 @@ def test_once_prints_a_snapshot_of_the_published_topics(simulator, tmp_path):
 
 def test_once_without_publishers_times_out_with_exit_zero(tmp_path):
     monitor = ChildProcess(
-        python_module("fb_controller.nodes.monitor", "--once", "--timeout", "1",
-                      "--ros-args", "-r", "__ns:=/nobody_here"),
-        tmp_path / "monitor.log")
+        python_module(
+            "fb_controller.nodes.monitor",
+            "--once",
+            "--timeout",
+            "1",
+            "--ros-args",
+            "-r",
+            "__ns:=/nobody_here",
+        ),
+        tmp_path / "monitor.log",
+    )
     wait_for(lambda: not monitor.alive(), 10.0, "the monitor to give up")
     assert monitor.stop() == 0
     text = monitor.log_path.read_text()
@@ -128,9 +154,16 @@ def test_once_without_publishers_times_out_with_exit_zero(tmp_path):
 
 def test_ctrl_c_ends_a_running_monitor_cleanly(tmp_path):
     monitor = ChildProcess(
-        python_module("fb_controller.nodes.monitor", "--interval", "0.1",
-                      "--ros-args", "-r", "__ns:=/nobody_here"),
-        tmp_path / "monitor.log")
+        python_module(
+            "fb_controller.nodes.monitor",
+            "--interval",
+            "0.1",
+            "--ros-args",
+            "-r",
+            "__ns:=/nobody_here",
+        ),
+        tmp_path / "monitor.log",
+    )
     wait_for(lambda: "topics (rate" in monitor.output(), 10.0, "a first frame")
     monitor.popen.send_signal(signal.SIGINT)
     wait_for(lambda: not monitor.alive(), 5.0, "the monitor to exit on SIGINT")

@@ -34,8 +34,14 @@ def run(package: str, name: str, *args: str, debug: bool = False) -> subprocess.
     env = {key: value for key, value in os.environ.items() if key != DEBUG_VARIABLE}
     if debug:
         env[DEBUG_VARIABLE] = "1"
-    return subprocess.run([executable(package, name), *args], capture_output=True, text=True,
-                          timeout=RUN_LIMIT, env=env, stdin=subprocess.DEVNULL)
+    return subprocess.run(
+        [executable(package, name), *args],
+        capture_output=True,
+        text=True,
+        timeout=RUN_LIMIT,
+        env=env,
+        stdin=subprocess.DEVNULL,
+    )
 
 
 def ros_parameters(*assignments: str) -> list[str]:
@@ -81,57 +87,102 @@ def test_sim_with_an_arena_file_that_is_not_an_arena_exits_1(not_a_genome):
 
 def test_controller_with_a_file_that_is_not_a_genome_exits_1_with_one_line(not_a_genome):
     result = run("fb_controller", "controller", *ros_parameters(f"genome_file:={not_a_genome}"))
-    line = assert_one_line(result, 1, "controller: error: parameter genome_file:",
-                           str(not_a_genome), "not a genome file: not valid YAML (line 3")
+    line = assert_one_line(
+        result,
+        1,
+        "controller: error: parameter genome_file:",
+        str(not_a_genome),
+        "not a genome file: not valid YAML (line 3",
+    )
     # FB_DEBUG=1 asks for the traceback instead.
-    debug = run("fb_controller", "controller",
-                *ros_parameters(f"genome_file:={not_a_genome}"), debug=True)
+    debug = run(
+        "fb_controller", "controller", *ros_parameters(f"genome_file:={not_a_genome}"), debug=True
+    )
     assert debug.returncode != 0
     assert "Traceback" in debug.stderr and line.split("error: ", 1)[1] in debug.stderr
 
 
 def test_controller_with_a_bad_parameter_or_missing_file_exits_with_one_line(tmp_path):
-    assert_one_line(run("fb_controller", "controller", *ros_parameters("base_frame:=''")), 2,
-                    "parameter base_frame:='' is empty")
+    assert_one_line(
+        run("fb_controller", "controller", *ros_parameters("base_frame:=''")),
+        2,
+        "parameter base_frame:='' is empty",
+    )
     missing = tmp_path / "no_such_genome.json"
-    assert_one_line(run("fb_controller", "controller",
-                        *ros_parameters(f"genome_file:={missing}")),
-                    1, f"parameter genome_file: {missing}: cannot read")
+    assert_one_line(
+        run("fb_controller", "controller", *ros_parameters(f"genome_file:={missing}")),
+        1,
+        f"parameter genome_file: {missing}: cannot read",
+    )
 
 
 def test_monitor_with_a_bad_option_or_rover_file_exits_with_one_line(not_a_genome):
-    assert_one_line(run("fb_controller", "monitor", "--timeout", "-1"), 2,
-                    "monitor: error: argument --timeout:", "-1")
-    assert_one_line(run("fb_controller", "monitor", "--rover-file", str(not_a_genome)), 1,
-                    "monitor: error: --rover-file:", str(not_a_genome))
+    assert_one_line(
+        run("fb_controller", "monitor", "--timeout", "-1"),
+        2,
+        "monitor: error: argument --timeout:",
+        "-1",
+    )
+    assert_one_line(
+        run("fb_controller", "monitor", "--rover-file", str(not_a_genome)),
+        1,
+        "monitor: error: --rover-file:",
+        str(not_a_genome),
+    )
 
 
 def test_replay_with_a_bad_option_or_bag_exits_with_one_line(tmp_path):
     missing = tmp_path / "no_such_bag"
-    assert_one_line(run("fb_evolution", "replay", str(missing)), 1,
-                    f"replay: error: no rosbag2 bag at {missing}")
+    assert_one_line(
+        run("fb_evolution", "replay", str(missing)),
+        1,
+        f"replay: error: no rosbag2 bag at {missing}",
+    )
     broken = tmp_path / "broken_bag"
     broken.mkdir()
     (broken / "metadata.yaml").write_text("rosbag2_bagfile_information: [\n")
-    assert_one_line(run("fb_evolution", "replay", str(broken)), 1,
-                    f"replay: error: {broken} is not a readable rosbag2 bag")
-    assert_one_line(run("fb_evolution", "replay", str(missing), "--rate", "-2"), 2,
-                    "replay: error: argument --rate:", "-2")
+    assert_one_line(
+        run("fb_evolution", "replay", str(broken)),
+        1,
+        f"replay: error: {broken} is not a readable rosbag2 bag",
+    )
+    assert_one_line(
+        run("fb_evolution", "replay", str(missing), "--rate", "-2"),
+        2,
+        "replay: error: argument --rate:",
+        "-2",
+    )
 
 
 def test_malformed_ros_arguments_are_one_line():
-    assert_one_line(run("fb_sim", "sim", "--ros-args", "-p", "rate"), 2,
-                    "sim: error: bad ROS arguments:", "'-p rate'")
-    assert_one_line(run("fb_controller", "controller", "--ros-args", "--bogus"), 2,
-                    "controller: error: unknown ROS arguments:", "--bogus")
+    assert_one_line(
+        run("fb_sim", "sim", "--ros-args", "-p", "rate"),
+        2,
+        "sim: error: bad ROS arguments:",
+        "'-p rate'",
+    )
+    assert_one_line(
+        run("fb_controller", "controller", "--ros-args", "--bogus"),
+        2,
+        "controller: error: unknown ROS arguments:",
+        "--bogus",
+    )
 
 
 # --- valid parameters, as users type them --------------------------------------------------------
 
+
 def start(tmp_path, package, name, namespace, *assignments):
-    return ChildProcess([executable(package, name), "--ros-args", "-r", f"__ns:={namespace}",
-                         *[part for a in assignments for part in ("-p", a)]],
-                        tmp_path / f"{name}.log")
+    return ChildProcess(
+        [
+            executable(package, name),
+            "--ros-args",
+            "-r",
+            f"__ns:={namespace}",
+            *[part for a in assignments for part in ("-p", a)],
+        ],
+        tmp_path / f"{name}.log",
+    )
 
 
 def test_the_readme_free_running_command_steps_by_itself(tmp_path):
@@ -140,8 +191,11 @@ def test_the_readme_free_running_command_steps_by_itself(tmp_path):
     try:
         with RosTestClient("free_test_client") as ros:
             states = ros.capture(EpisodeState, "/free_test/episode_state")
-            ros.spin_until(lambda: len({s.step for s in states}) >= 3, 60.0,
-                           f"three steps of the free-running sim (log: {sim.output()})")
+            ros.spin_until(
+                lambda: len({s.step for s in states}) >= 3,
+                60.0,
+                f"three steps of the free-running sim (log: {sim.output()})",
+            )
             steps = [s.step for s in states]
             assert steps == sorted(steps) and steps[-1] >= 2
     finally:
@@ -157,27 +211,39 @@ def test_parameters_set_at_run_time_are_converted_validated_or_refused(tmp_path)
     genome = tmp_path / "genome.json"
     genome.write_text(json.dumps({"genes": [0.1] * 55}))
     sim = start(tmp_path, "fb_sim", "sim", "/param_test", "step_timeout:=2", "max_batch:=1e3")
-    controller = start(tmp_path, "fb_controller", "controller", "/param_test",
-                       f"genome_file:={genome}")
+    controller = start(
+        tmp_path, "fb_controller", "controller", "/param_test", f"genome_file:={genome}"
+    )
     try:
         with RosTestClient("param_test_client") as ros:
             client = AsyncParameterClient(ros.node, "/param_test/sim")
             assert client.wait_for_services(60.0), sim.output()
             values = parameter_call(ros, client.get_parameters(["step_timeout", "max_batch"]))
-            assert [v.type for v in values.values] == [Parameter.Type.DOUBLE,
-                                                       Parameter.Type.INTEGER]
+            assert [v.type for v in values.values] == [
+                Parameter.Type.DOUBLE,
+                Parameter.Type.INTEGER,
+            ]
             assert (values.values[0].double_value, values.values[1].integer_value) == (2.0, 1000)
             # `ros2 param set /param_test/sim step_timeout 3`: an integer for a double.
-            results = parameter_call(ros, client.set_parameters([
-                Parameter("step_timeout", value=3), Parameter("max_batch", value=0),
-                Parameter("mode", value="free"), Parameter("step_timeout", value="long")]))
+            results = parameter_call(
+                ros,
+                client.set_parameters(
+                    [
+                        Parameter("step_timeout", value=3),
+                        Parameter("max_batch", value=0),
+                        Parameter("mode", value="free"),
+                        Parameter("step_timeout", value="long"),
+                    ]
+                ),
+            )
             ok, out_of_range, read_only, wrong_type = results.results
             assert ok.successful, ok.reason
             assert not out_of_range.successful and "max_batch" in out_of_range.reason
             assert not read_only.successful and "read-only" in read_only.reason
             assert not wrong_type.successful
-            values = parameter_call(ros, client.get_parameters(["step_timeout", "max_batch",
-                                                                "mode"]))
+            values = parameter_call(
+                ros, client.get_parameters(["step_timeout", "max_batch", "mode"])
+            )
             assert values.values[0].double_value == 3.0 and values.values[1].integer_value == 1000
             assert values.values[2].string_value == "lockstep"
             described = parameter_call(ros, client.describe_parameters(["rate", "task"]))
@@ -188,8 +254,10 @@ def test_parameters_set_at_run_time_are_converted_validated_or_refused(tmp_path)
 
             controller_client = AsyncParameterClient(ros.node, "/param_test/controller")
             assert controller_client.wait_for_services(60.0), controller.output()
-            [refused] = parameter_call(ros, controller_client.set_parameters(
-                [Parameter("genome_file", value="other.json")])).results
+            [refused] = parameter_call(
+                ros,
+                controller_client.set_parameters([Parameter("genome_file", value="other.json")]),
+            ).results
             assert not refused.successful and "read-only" in refused.reason
     finally:
         assert controller.stop() == 0, controller.output()
@@ -204,11 +272,16 @@ def test_a_step_timeout_set_at_run_time_is_the_one_a_step_waits(tmp_path):
         with RosTestClient("timeout_test_client") as ros:
             client = AsyncParameterClient(ros.node, "/timeout_test/sim")
             assert client.wait_for_services(60.0), sim.output()
-            [result] = parameter_call(ros, client.set_parameters(
-                [Parameter("step_timeout", value=1)])).results
+            [result] = parameter_call(
+                ros, client.set_parameters([Parameter("step_timeout", value=1)])
+            ).results
             assert result.successful, result.reason
-            step = ros.call(StepSimulation, "/timeout_test/step_simulation",
-                            StepSimulation.Request(steps=1), timeout=60.0)
+            step = ros.call(
+                StepSimulation,
+                "/timeout_test/step_simulation",
+                StepSimulation.Request(steps=1),
+                timeout=60.0,
+            )
             assert not step.success and step.steps_done == 0
             assert "arrived within 1.0 s" in step.message, step.message
     finally:

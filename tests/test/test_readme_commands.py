@@ -75,6 +75,7 @@ def free_running_parameters() -> list[str]:
 
 # --- running them -------------------------------------------------------------------------------
 
+
 def argv_of(command: str, **placeholders: str) -> tuple[dict[str, str], list[str]]:
     """(environment assignments, argv) of a README command, placeholders replaced, `./run` as
     the repository's run script."""
@@ -97,10 +98,21 @@ def placeholder(word: str, values: dict[str, str]) -> str:
     return re.sub(names, lambda found: values[found.group(0)], word)
 
 
-def run(argv: list[str], env: dict[str, str] | None = None, stdin: str | None = None,
-        timeout: float = 300) -> subprocess.CompletedProcess:
-    return subprocess.run(argv, capture_output=True, text=True, timeout=timeout, input=stdin,
-                          env={**os.environ, **(env or {})}, cwd=REPO_ROOT)
+def run(
+    argv: list[str],
+    env: dict[str, str] | None = None,
+    stdin: str | None = None,
+    timeout: float = 300,
+) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        argv,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        input=stdin,
+        env={**os.environ, **(env or {})},
+        cwd=REPO_ROOT,
+    )
 
 
 class Running:
@@ -109,8 +121,14 @@ class Running:
     def __init__(self, argv: list[str], log: Path, env: dict[str, str] | None = None) -> None:
         self.log = log
         self.handle = open(log, "w")  # closed by interrupt()
-        self.popen = subprocess.Popen(argv, stdout=self.handle, stderr=subprocess.STDOUT,
-                                      text=True, cwd=REPO_ROOT, env={**os.environ, **(env or {})})
+        self.popen = subprocess.Popen(
+            argv,
+            stdout=self.handle,
+            stderr=subprocess.STDOUT,
+            text=True,
+            cwd=REPO_ROOT,
+            env={**os.environ, **(env or {})},
+        )
 
     def output(self) -> str:
         return self.log.read_text()
@@ -127,8 +145,9 @@ class Running:
         except subprocess.TimeoutExpired:
             self.popen.kill()
             self.popen.wait()
-            raise AssertionError(f"{self.popen.args} did not exit on SIGINT: "
-                                 f"{self.output()}") from None
+            raise AssertionError(
+                f"{self.popen.args} did not exit on SIGINT: {self.output()}"
+            ) from None
         finally:
             self.handle.close()
         return status
@@ -139,8 +158,11 @@ def canonical(command: str) -> str:
     to that path (checked by test_run_dispatches_the_readme_executables): one command, run
     once."""
     found = INSTALLED.search(command)
-    if found and found.group(2) in run_dispatch() and run_dispatch()[found.group(2)] == \
-            found.group(1):
+    if (
+        found
+        and found.group(2) in run_dispatch()
+        and run_dispatch()[found.group(2)] == found.group(1)
+    ):
         return command.replace(found.group(0), found.group(2), 1)
     return command
 
@@ -155,6 +177,7 @@ def run_dispatch() -> dict[str, str]:
 
 
 # --- fixtures: one smoke run, one generated family ----------------------------------------------
+
 
 @pytest.fixture(scope="module")
 def smoke_run(tmp_path_factory):
@@ -178,8 +201,9 @@ def run_dir(smoke_run):
 def family(tmp_path_factory):
     """A one-trail family from `families generate` (the README's FILE and F.yaml)."""
     path = tmp_path_factory.mktemp("readme") / "family.yaml"
-    done = run([str(RUN), "families", "generate", "--trails", "1", "--seed", "1", "--output",
-                str(path)])
+    done = run(
+        [str(RUN), "families", "generate", "--trails", "1", "--seed", "1", "--output", str(path)]
+    )
     assert done.returncode == 0, done.stderr
     return path
 
@@ -210,8 +234,9 @@ def check_evolve_help(command: str, request, tmp_path) -> None:
     done = run(argv, env)
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith("usage: evolve"), done.stdout
-    listing = re.search(r"`\./run evolve --help` — every option:(.*?)\n(?:- |\n)",
-                        readme_text(), re.S)
+    listing = re.search(
+        r"`\./run evolve --help` — every option:(.*?)\n(?:- |\n)", readme_text(), re.S
+    )
     assert listing, "README.md no longer lists evolve's options after `./run evolve --help`"
     options = re.findall(r"`(--[a-z][\w-]*)", listing.group(1))
     assert len(options) >= 5, options
@@ -223,8 +248,12 @@ def check_smoke(command: str, request, tmp_path) -> None:
     directory, done = request.getfixturevalue("smoke_run")
     assert done.returncode == 0, done.stdout + done.stderr
     assert "evolve: done; Table 2 in" in done.stderr
-    for name in ("table2.md", "figures/best_paths.png", "bags/T1-EMO/metadata.yaml",
-                 "best/T1-EMO.json"):
+    for name in (
+        "table2.md",
+        "figures/best_paths.png",
+        "bags/T1-EMO/metadata.yaml",
+        "best/T1-EMO.json",
+    ):
         assert (directory / name).is_file(), name
 
 
@@ -237,8 +266,9 @@ def check_setup(command: str, request, tmp_path) -> None:
 def check_shell(command: str, request, tmp_path) -> None:
     """The interactive shell, fed two lines: it is the environment's (the venv, the workspace)."""
     env, argv = argv_of(command)
-    done = run(argv, env, stdin='echo "VENV=$VIRTUAL_ENV PREFIX=$AMENT_PREFIX_PATH"\nexit\n',
-               timeout=60)
+    done = run(
+        argv, env, stdin='echo "VENV=$VIRTUAL_ENV PREFIX=$AMENT_PREFIX_PATH"\nexit\n', timeout=60
+    )
     assert done.returncode == 0, done.stderr
     assert f"VENV={REPO_ROOT / '.venv'}" in done.stdout, done.stdout
     assert str(REPO_ROOT / "install" / "fb_evolution") in done.stdout, done.stdout
@@ -248,8 +278,10 @@ def check_families_generate(command: str, request, tmp_path) -> None:
     """One trail instead of thirty (the same code path, seconds)."""
     out = tmp_path / "F.yaml"
     env, argv = argv_of(command, FILE=str(out), **{"F.yaml": str(out)})
-    argv = [("1" if prev == "--trails" else word) for prev, word in zip(["", *argv[:-1]], argv,
-                                                                         strict=True)]
+    argv = [
+        ("1" if prev == "--trails" else word)
+        for prev, word in zip(["", *argv[:-1]], argv, strict=True)
+    ]
     done = run(argv, env)
     assert done.returncode == 0, done.stderr
     assert f"wrote {out}: 1 trails" in done.stdout and out.is_file(), done.stdout
@@ -295,8 +327,10 @@ def check_replay(command: str, request, tmp_path) -> None:
     """As fast as possible (`--rate 0`): a smoke bag lasts 1000 s of simulated time."""
     directory = request.getfixturevalue("run_dir")
     env, argv = argv_of(command, RUN_DIR=str(directory))
-    argv = [("0" if prev == "--rate" else word) for prev, word in zip(["", *argv[:-1]], argv,
-                                                                       strict=True)]
+    argv = [
+        ("0" if prev == "--rate" else word)
+        for prev, word in zip(["", *argv[:-1]], argv, strict=True)
+    ]
     done = run(argv, env)
     assert done.returncode == 0, done.stderr
     assert re.search(r"^replay: played [1-9]\d* messages$", done.stdout, re.M), done.stdout
@@ -309,10 +343,14 @@ def check_replay_live(command: str, request, tmp_path) -> None:
     env, argv = argv_of(command, RUN_DIR=str(directory))
     replay = Running([*argv, "--live-port", "0"], tmp_path / "replay.log", env)
     try:
-        wait_for(lambda: "waiting for a Foxglove client" in replay.output() or not replay.alive(),
-                 DEADLINE, "replay --live to serve")
-        assert re.search(r"replay: live view on ws://127\.0\.0\.1:\d+", replay.output()), \
+        wait_for(
+            lambda: "waiting for a Foxglove client" in replay.output() or not replay.alive(),
+            DEADLINE,
+            "replay --live to serve",
+        )
+        assert re.search(r"replay: live view on ws://127\.0\.0\.1:\d+", replay.output()), (
             replay.output()
+        )
     finally:
         status = replay.interrupt()
     assert status == 0, replay.output()
@@ -325,10 +363,14 @@ def check_bridge(command: str, request, tmp_path) -> None:
     env, argv = argv_of(command)
     bridge = Running([*argv[:2], "--port", "0", *argv[2:]], tmp_path / "bridge.log", env)
     try:
-        wait_for(lambda: SERVING in bridge.output() or not bridge.alive(), DEADLINE,
-                 "the bridge to serve")
-        assert re.search(re.escape(SERVING) + r"ws://127\.0\.0\.1:\d+", bridge.output()), \
+        wait_for(
+            lambda: SERVING in bridge.output() or not bridge.alive(),
+            DEADLINE,
+            "the bridge to serve",
+        )
+        assert re.search(re.escape(SERVING) + r"ws://127\.0\.0\.1:\d+", bridge.output()), (
             bridge.output()
+        )
     finally:
         status = bridge.interrupt()
     assert status == 0, bridge.output()
@@ -340,11 +382,26 @@ def check_evolve_live(command: str, request, tmp_path) -> None:
     is printed, the run ends cleanly and the bridge with it (its log: served, then stopped)."""
     env, argv = argv_of(command)
     run_dir = tmp_path / "live"
-    done = run([*argv, "--preset", "smoke", "--set", "target.tasks=[T1]", "--live-port", "0",
-                "--quiet", "--output", str(run_dir)], env, timeout=600)
+    done = run(
+        [
+            *argv,
+            "--preset",
+            "smoke",
+            "--set",
+            "target.tasks=[T1]",
+            "--live-port",
+            "0",
+            "--quiet",
+            "--output",
+            str(run_dir),
+        ],
+        env,
+        timeout=600,
+    )
     assert done.returncode == 0, done.stderr
-    found = re.search(r"^evolve: live view on (ws://127\.0\.0\.1:\d+): in Foxglove",
-                      done.stderr, re.M)
+    found = re.search(
+        r"^evolve: live view on (ws://127\.0\.0\.1:\d+): in Foxglove", done.stderr, re.M
+    )
     assert found, done.stderr
     assert "evolve: done; Table 2 in" in done.stderr
     log = (run_dir / "logs" / "bridge.log").read_text()
@@ -359,8 +416,9 @@ def free_running(run_dir, tmp_path_factory):
     {README command: (exit status, output)}."""
     commands = {}
     for command in readme_commands():
-        found = re.match(r"\./run (?:install/fb_\w+/lib/fb_\w+/)?(sim|controller|monitor)\b",
-                         command)
+        found = re.match(
+            r"\./run (?:install/fb_\w+/lib/fb_\w+/)?(sim|controller|monitor)\b", command
+        )
         if found and "__ns:=" not in command:
             commands.setdefault(found.group(1), command)
     assert set(commands) == {"sim", "controller", "monitor"}, commands
@@ -374,9 +432,13 @@ def free_running(run_dir, tmp_path_factory):
             started[name] = Running(argv, logs / f"{name}.log", env)
         monitor = started["monitor"]
         # a frame with the simulator's scans and odometry and the controller's commands
-        wait_for(lambda: showing_the_graph(monitor.output())
-                 or not all(p.alive() for p in started.values()), DEADLINE,
-                 "the monitor to show the simulator's and the controller's topics")
+        wait_for(
+            lambda: (
+                showing_the_graph(monitor.output()) or not all(p.alive() for p in started.values())
+            ),
+            DEADLINE,
+            "the monitor to show the simulator's and the controller's topics",
+        )
     finally:
         results = {}
         for name in ("monitor", "controller", "sim"):
@@ -416,19 +478,26 @@ class Rule:
 ROS = "needs a full ROS 2 install (ros2, colcon, /opt/ros): the pip set-up has none"
 RULES = [
     Rule(r"(?:ros2|colcon|source|python3 -m pip) .*", skip=ROS),
-    Rule(r"ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET \./run .*",
-         skip="needs other hosts (discovery across the subnet); test_workers runs external "
-              "workers on this host"),
-    Rule(r"\./run (?:evolve|study) .*--scheduler tcp://SCHEDULER_HOST:\d+.*",
-         skip="needs a Dask cluster on other hosts; test_dask runs evolve and study on a local "
-              "one"),
+    Rule(
+        r"ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET \./run .*",
+        skip="needs other hosts (discovery across the subnet); test_workers runs external "
+        "workers on this host",
+    ),
+    Rule(
+        r"\./run (?:evolve|study) .*--scheduler tcp://SCHEDULER_HOST:\d+.*",
+        skip="needs a Dask cluster on other hosts; test_dask runs evolve and study on a local one",
+    ),
     Rule(r"\./run test\b.*", skip="the whole suite, which this test is part of"),
-    Rule(r"\./run python benchmarks/\w+\.py.*",
-         skip="a benchmark: minutes of measuring, figures and no assertions (README: "
-              "Benchmarks); the suite has the reduced ZDT comparison"),
-    Rule(r"FB_DEBUG=1 \./run \.\.\.",
-         skip="a pattern (any command with FB_DEBUG=1), not a command; test_parameters checks "
-              "the traceback it asks for"),
+    Rule(
+        r"\./run python benchmarks/\w+\.py.*",
+        skip="a benchmark: minutes of measuring, figures and no assertions (README: "
+        "Benchmarks); the suite has the reduced ZDT comparison",
+    ),
+    Rule(
+        r"FB_DEBUG=1 \./run \.\.\.",
+        skip="a pattern (any command with FB_DEBUG=1), not a command; test_parameters checks "
+        "the traceback it asks for",
+    ),
     Rule(r"\./run evolve --help", check_evolve_help),
     Rule(r"\./run evolve --preset smoke", check_smoke),
     Rule(r"\./run evolve --live(?: --live-port \d+)?", check_evolve_live),
@@ -446,8 +515,10 @@ RULES = [
     Rule(r"\./run replay RUN_DIR/bags/[\w-]+ --rate \d+(?:\.\d*)? --live", check_replay_live),
     Rule(r"\./run replay RUN_DIR/bags/[\w-]+(?: --rate \d+(?:\.\d*)?)?", check_replay),
     Rule(r"\./run bridge(?: --ros-args .*)?", check_bridge),
-    Rule(r"\./run (?:install/fb_\w+/lib/fb_\w+/)?(?:sim|controller|monitor)(?: --ros-args .*)?",
-         check_free_running),
+    Rule(
+        r"\./run (?:install/fb_\w+/lib/fb_\w+/)?(?:sim|controller|monitor)(?: --ros-args .*)?",
+        check_free_running,
+    ),
 ]
 
 
@@ -455,11 +526,14 @@ def rule_for(command: str) -> Rule:
     for rule in RULES:
         if re.fullmatch(rule.pattern, canonical(command)):
             return rule
-    pytest.fail(f"README.md shows `{command}`, which no rule of {__name__}.RULES matches: add "
-                "a rule that runs it in a short form, or one that skips it with the reason")
+    pytest.fail(
+        f"README.md shows `{command}`, which no rule of {__name__}.RULES matches: add "
+        "a rule that runs it in a short form, or one that skips it with the reason"
+    )
 
 
 # --- the tests ----------------------------------------------------------------------------------
+
 
 def test_the_readme_shows_commands_of_every_kind():
     commands = readme_commands()
@@ -471,8 +545,12 @@ def test_the_readme_shows_commands_of_every_kind():
 def test_run_dispatches_the_readme_executables():
     """`./run EXE` is the installed EXE for the executables the README shows by both names."""
     table = run_dispatch()
-    for name, package in (("evolve", "fb_evolution"), ("report", "fb_evolution"),
-                          ("families", "fb_sim"), ("acceptance", "fb_sim")):
+    for name, package in (
+        ("evolve", "fb_evolution"),
+        ("report", "fb_evolution"),
+        ("families", "fb_sim"),
+        ("acceptance", "fb_sim"),
+    ):
         assert table.get(name) == package, table
     # sim, controller and monitor have no short name: ./run runs their path as given
     assert "sim" not in table and "monitor" not in table
@@ -484,8 +562,7 @@ def test_every_rule_matches_a_readme_command():
     assert [r.pattern for r in RULES if r.pattern not in used] == []
 
 
-@pytest.mark.parametrize("command", list(dict.fromkeys(map(canonical, readme_commands()))),
-                         ids=str)
+@pytest.mark.parametrize("command", list(dict.fromkeys(map(canonical, readme_commands()))), ids=str)
 def test_readme_command(command, request, tmp_path):
     """Each README command once (`./run install/PKG/lib/PKG/EXE` and `./run EXE` are one)."""
     rule = rule_for(command)

@@ -38,22 +38,31 @@ def episode_bag(tmp_path_factory):
     times = [START_NS + STEP_NS * k for k in range(STEPS)]
     messages = []
     for k, t in enumerate(times):
-        messages.append(RecordedMessage("/clock", "rosgraph_msgs/msg/Clock",
-                                        serialize_message(Clock(clock=stamp_of(t))), t))
+        messages.append(
+            RecordedMessage(
+                "/clock", "rosgraph_msgs/msg/Clock", serialize_message(Clock(clock=stamp_of(t))), t
+            )
+        )
         scan = LaserScan(ranges=[math.inf] * 8, intensities=[0.0] * 8)
         scan.header.stamp, scan.header.frame_id = stamp_of(t), "base_link"
-        messages.append(RecordedMessage("/ir_scan", "sensor_msgs/msg/LaserScan",
-                                        serialize_message(scan), t))
+        messages.append(
+            RecordedMessage("/ir_scan", "sensor_msgs/msg/LaserScan", serialize_message(scan), t)
+        )
         odom = Odometry(child_frame_id="base_link")
         odom.header.stamp, odom.header.frame_id = stamp_of(t), "odom"
         odom.pose.pose.position.x, odom.pose.pose.position.y = poses[k, :2]
         odom.pose.pose.orientation.z = math.sin(poses[k, 2] / 2)
         odom.pose.pose.orientation.w = math.cos(poses[k, 2] / 2)
-        messages.append(RecordedMessage("/odom", "nav_msgs/msg/Odometry",
-                                        serialize_message(odom), t))
+        messages.append(
+            RecordedMessage("/odom", "nav_msgs/msg/Odometry", serialize_message(odom), t)
+        )
     qos = {topic: TopicQos(depth=50) for topic in ("/clock", "/ir_scan", "/odom")}
-    bag = write_bag(tmp_path_factory.mktemp("replay") / "best_T1_EMO", messages, qos,
-                    {"task": "T1", "ancestry": "EMO", "seed": "3"})
+    bag = write_bag(
+        tmp_path_factory.mktemp("replay") / "best_T1_EMO",
+        messages,
+        qos,
+        {"task": "T1", "ancestry": "EMO", "seed": "3"},
+    )
     return bag, poses, times
 
 
@@ -70,14 +79,28 @@ def test_replay_publishes_the_recorded_odometry_and_clock(episode_bag, tmp_path)
     spinner = threading.Thread(target=executor.spin, daemon=True)
     spinner.start()
     # 95 s of recording at rate 200: about half a second of playing.
-    replay = ChildProcess(python_module(REPLAY, str(bag), "--rate", "200", "--topics", "/odom",
-                                        "clock", "--wait-for-subscribers", "15"),
-                          tmp_path / "replay.log")
+    replay = ChildProcess(
+        python_module(
+            REPLAY,
+            str(bag),
+            "--rate",
+            "200",
+            "--topics",
+            "/odom",
+            "clock",
+            "--wait-for-subscribers",
+            "15",
+        ),
+        tmp_path / "replay.log",
+    )
     try:
         wait_for(lambda: not replay.alive(), 30.0, f"replay to finish (log: {replay.output()})")
-        wait_for(lambda: len(received["/odom"]) == STEPS and len(received["/clock"]) == STEPS,
-                 5.0, f"{STEPS} odom and clock messages (got {len(received['/odom'])}, "
-                 f"{len(received['/clock'])})")
+        wait_for(
+            lambda: len(received["/odom"]) == STEPS and len(received["/clock"]) == STEPS,
+            5.0,
+            f"{STEPS} odom and clock messages (got {len(received['/odom'])}, "
+            f"{len(received['/clock'])})",
+        )
     finally:
         code = replay.stop()
         executor.shutdown()
@@ -87,9 +110,16 @@ def test_replay_publishes_the_recorded_odometry_and_clock(episode_bag, tmp_path)
     assert code == 0, replay.output()
     assert f"played {2 * STEPS} messages" in replay.output()
     odom = received["/odom"]
-    got = np.array([(m.pose.pose.position.x, m.pose.pose.position.y,
-                     2 * math.atan2(m.pose.pose.orientation.z, m.pose.pose.orientation.w))
-                    for m in odom])
+    got = np.array(
+        [
+            (
+                m.pose.pose.position.x,
+                m.pose.pose.position.y,
+                2 * math.atan2(m.pose.pose.orientation.z, m.pose.pose.orientation.w),
+            )
+            for m in odom
+        ]
+    )
     np.testing.assert_array_equal(got[:, :2], poses[:, :2])
     np.testing.assert_allclose(got[:, 2], poses[:, 2], atol=1e-12)
     assert [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in odom] == times
@@ -98,11 +128,13 @@ def test_replay_publishes_the_recorded_odometry_and_clock(episode_bag, tmp_path)
 
 def test_replay_plays_every_topic_and_skips_types_not_installed(episode_bag, tmp_path):
     bag, _, _ = episode_bag
-    run = subprocess.run(python_module(REPLAY, str(bag), "--rate", "0"), capture_output=True,
-                         text=True, timeout=30)
+    run = subprocess.run(
+        python_module(REPLAY, str(bag), "--rate", "0"), capture_output=True, text=True, timeout=30
+    )
     assert run.returncode == 0, run.stdout + run.stderr
     try:
         import tf2_msgs.msg  # noqa: F401  (a full ROS 2 install)
+
         played = 3 * STEPS + STEPS + 1
     except ImportError:
         assert "skipping /tf: tf2_msgs/msg/TFMessage is not installed" in run.stderr
@@ -113,16 +145,24 @@ def test_replay_plays_every_topic_and_skips_types_not_installed(episode_bag, tmp
 def test_replay_draws_the_path_without_playing(episode_bag, tmp_path):
     bag, _, _ = episode_bag
     png = tmp_path / "path.png"
-    run = subprocess.run(python_module(REPLAY, str(bag), "--png", str(png), "--no-play"),
-                         capture_output=True, text=True, timeout=60)
+    run = subprocess.run(
+        python_module(REPLAY, str(bag), "--png", str(png), "--no-play"),
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert run.returncode == 0, run.stdout + run.stderr
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "played" not in run.stdout
 
 
 def test_replay_refuses_a_missing_bag(tmp_path):
-    run = subprocess.run(python_module(REPLAY, str(tmp_path / "no_such_bag")),
-                         capture_output=True, text=True, timeout=30)
+    run = subprocess.run(
+        python_module(REPLAY, str(tmp_path / "no_such_bag")),
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
     assert run.returncode != 0
     assert f"replay: error: no rosbag2 bag at {tmp_path / 'no_such_bag'}" in run.stderr
     assert "Traceback" not in run.stderr
@@ -131,8 +171,11 @@ def test_replay_refuses_a_missing_bag(tmp_path):
 def test_ctrl_c_stops_playing_cleanly(episode_bag, tmp_path):
     bag, _, _ = episode_bag
     replay = ChildProcess(python_module(REPLAY, str(bag), "--rate", "1"), tmp_path / "replay.log")
-    wait_for(lambda: "playing" in replay.output() or not replay.alive(), 20.0,
-             f"replay to start playing (log: {replay.output()})")
+    wait_for(
+        lambda: "playing" in replay.output() or not replay.alive(),
+        20.0,
+        f"replay to start playing (log: {replay.output()})",
+    )
     code = replay.stop()
     assert code == 0, replay.output()
     assert "interrupted, played" in replay.output() and "Traceback" not in replay.output()

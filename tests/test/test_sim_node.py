@@ -15,16 +15,23 @@ from fb_system_tests.ros_client import RosTestClient
 @pytest.fixture(scope="module")
 def sim(tmp_path_factory):
     log = tmp_path_factory.mktemp("sim") / "sim.log"
-    process = ChildProcess(python_module("fb_sim.nodes.sim", "--ros-args", "-p",
-                                         "max_batch:=1000", "-p", "step_timeout:=0.5"), log)
+    process = ChildProcess(
+        python_module(
+            "fb_sim.nodes.sim", "--ros-args", "-p", "max_batch:=1000", "-p", "step_timeout:=0.5"
+        ),
+        log,
+    )
     yield process
     assert process.stop() == 0, process.output()
 
 
 def evaluate(ros, task, genomes, length=55, trajectories=False):
-    request = EvaluateBatch.Request(task=task, genome_length=length,
-                                    genomes=np.asarray(genomes, dtype=float).reshape(-1),
-                                    return_trajectories=trajectories)
+    request = EvaluateBatch.Request(
+        task=task,
+        genome_length=length,
+        genomes=np.asarray(genomes, dtype=float).reshape(-1),
+        return_trajectories=trajectories,
+    )
     return ros.call(EvaluateBatch, "evaluate_batch", request)
 
 
@@ -45,7 +52,8 @@ def test_evaluate_batch_over_dds_equals_the_engine(sim):
             assert response.trajectory_steps == arena.max_steps + 1
             np.testing.assert_array_equal(
                 np.reshape(response.trajectories, expected.trajectories.shape),
-                expected.trajectories)
+                expected.trajectories,
+            )
 
 
 BAD_BATCHES = [
@@ -63,8 +71,9 @@ def test_bad_requests_are_refused_and_the_node_goes_on(sim):
     good = random_genomes(3, np.random.default_rng(4))
     with RosTestClient() as ros:
         for what, bad, reason in BAD_BATCHES:
-            response = evaluate(ros, bad.get("task", "T1"), bad.get("genes", good),
-                                length=bad.get("length", 55))
+            response = evaluate(
+                ros, bad.get("task", "T1"), bad.get("genes", good), length=bad.get("length", 55)
+            )
             assert response.success is False, what
             assert reason in response.message, (what, response.message)
             assert len(response.f1_obstacle_avoidance) == 0

@@ -33,9 +33,20 @@ experiment:
 
 
 def study(*args):
-    return subprocess.Popen([sys.executable, "-m", "fb_evolution.nodes.study", "--preset",
-                             "study-quick", "--quiet", *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "fb_evolution.nodes.study",
+            "--preset",
+            "study-quick",
+            "--quiet",
+            *args,
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def finish(process, timeout=600):
@@ -59,11 +70,21 @@ def test_the_study_directory_is_complete(tiny):
     sessions = json.loads((out / "timing.json").read_text())
     assert [x["outcome"] for x in sessions] == ["done"]
     assert list(sessions[0]["seconds"]) == ["set-up", "experiments", "rules", "analysis"]
-    assert sessions[0]["total_seconds"] == pytest.approx(sum(sessions[0]["seconds"].values()),
-                                                         abs=0.2)
-    for name in ("study.yaml", "provenance.json", "family.yaml", "experiment/config.yaml",
-                 "library.sqlite", "summary.json", "summary.md", "relatedness.csv",
-                 "figures/outcomes.png", "figures/relatedness.png"):
+    assert sessions[0]["total_seconds"] == pytest.approx(
+        sum(sessions[0]["seconds"].values()), abs=0.2
+    )
+    for name in (
+        "study.yaml",
+        "provenance.json",
+        "family.yaml",
+        "experiment/config.yaml",
+        "library.sqlite",
+        "summary.json",
+        "summary.md",
+        "relatedness.csv",
+        "figures/outcomes.png",
+        "figures/relatedness.png",
+    ):
         assert (out / name).is_file(), name
     family = load_arena(out / "family.yaml")
     trails = family.target_task_names
@@ -89,16 +110,22 @@ def test_the_summary_agrees_with_the_experiments_results(tiny):
         for trail in summary["per_trail"]:
             ancestry, _, source = start.partition("@")
             run = f"experiment-{source}" if source else "experiment"
-            result = json.loads((out / run / "results" /
-                                 f"target-{trail}-{ancestry}.json").read_text())
+            result = json.loads(
+                (out / run / "results" / f"target-{trail}-{ancestry}.json").read_text()
+            )
             solved = np.array(result["solved_fraction_per_run"])
             rates.append(float((solved > 0).mean()))
             o = summary["per_trail"][trail][start]
             assert o["mean_P"] == pytest.approx(100 * solved.mean())
             assert o["best_time"] == min(result["best_per_run"])
         assert s["success_rate"] == pytest.approx(np.mean(rates))
-    assert list(summary["starts"]) == ["EMO", "ESO", "random", "EMO@source-sparse",
-                                       "ESO@source-sparse"]
+    assert list(summary["starts"]) == [
+        "EMO",
+        "ESO",
+        "random",
+        "EMO@source-sparse",
+        "ESO@source-sparse",
+    ]
     tests = {(r["a"], r["b"], r["metric"]) for r in summary["paired_tests"]}
     assert ("EMO", "ESO", "success_rate") in tests and ("ESO", "random", "best_time") in tests
     assert ("EMO", "EMO@source-sparse", "mean_P") in tests
@@ -110,7 +137,11 @@ def test_the_library_holds_the_studys_ancestors_and_auto_follows_the_probe(tiny)
         sets = library.load_all()
     # the preset's source task and the further generated one (study-quick: source-sparse)
     assert sorted((s.source_task, s.ancestry) for s in sets) == [
-        ("source", "EMO"), ("source", "ESO"), ("source-sparse", "EMO"), ("source-sparse", "ESO")]
+        ("source", "EMO"),
+        ("source", "ESO"),
+        ("source-sparse", "EMO"),
+        ("source-sparse", "ESO"),
+    ]
     family = load_arena(out / "family.yaml")
     assert family.source_task_names == ("source", "source-sparse")
     assert len(family.task("source-sparse").lights) == 5
@@ -122,8 +153,9 @@ def test_the_library_holds_the_studys_ancestors_and_auto_follows_the_probe(tiny)
     auto = json.loads((out / "summary.json").read_text())["auto_choice"]
     assert auto["decided"] + auto["ties"] == 3 and 0 <= auto["agreed"] <= auto["decided"]
     for trail, entry in auto["per_trail"].items():
-        keys = {name: (*p["at_least"][::-1], -p["best_time"])
-                for name, p in entry["probes"].items()}
+        keys = {
+            name: (*p["at_least"][::-1], -p["best_time"]) for name, p in entry["probes"].items()
+        }
         assert entry["picked"] == max(keys, key=keys.get), trail
 
 
@@ -131,18 +163,27 @@ def test_sigint_and_resume_give_the_uninterrupted_study(tiny):
     config, whole = tiny
     out = whole.parent / "interrupted"
     process = study("--config", str(config), "--output", str(out))
-    wait_for(lambda: any((out / "experiment" / "populations").glob("target-*.npz"))
-             if (out / "experiment" / "populations").exists() else False, 300,
-             "a finished target group")
+    wait_for(
+        lambda: (
+            any((out / "experiment" / "populations").glob("target-*.npz"))
+            if (out / "experiment" / "populations").exists()
+            else False
+        ),
+        300,
+        "a finished target group",
+    )
     process.send_signal(signal.SIGINT)
     code, err = finish(process)
     assert code in (0, 130), err  # 0: it finished before the signal landed
     if code == 130:
         assert "study --resume" in err
         assert not (out / "summary.json").exists()
-        resumed = subprocess.run([sys.executable, "-m", "fb_evolution.nodes.study", "--resume",
-                                  str(out), "--quiet"], capture_output=True, text=True,
-                                 timeout=600)
+        resumed = subprocess.run(
+            [sys.executable, "-m", "fb_evolution.nodes.study", "--resume", str(out), "--quiet"],
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
         assert resumed.returncode == 0, resumed.stderr
     assert (out / "family.yaml").read_bytes() == (whole / "family.yaml").read_bytes()
     for run in ("experiment", "experiment-source-sparse"):
@@ -155,10 +196,25 @@ def test_sigint_and_resume_give_the_uninterrupted_study(tiny):
 def test_bad_input_is_refused_with_a_clear_message(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("family: {trails: 0}\n")
-    done = subprocess.run([sys.executable, "-m", "fb_evolution.nodes.study", "--config",
-                           str(bad), "--output", str(tmp_path / "x")], capture_output=True,
-                          text=True, timeout=60)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "fb_evolution.nodes.study",
+            "--config",
+            str(bad),
+            "--output",
+            str(tmp_path / "x"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert done.returncode == 2 and "family.trails" in done.stderr
-    done = subprocess.run([sys.executable, "-m", "fb_evolution.nodes.study", "--resume",
-                           str(tmp_path)], capture_output=True, text=True, timeout=60)
+    done = subprocess.run(
+        [sys.executable, "-m", "fb_evolution.nodes.study", "--resume", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert done.returncode == 2 and "not a study directory" in done.stderr

@@ -22,7 +22,8 @@ def test_interfaces_import_with_documented_fields():
     state = EpisodeState(task="T1", step=3, result=result)
     assert state.result.crashed and state.result.f1_obstacle_avoidance == 0.25
     assert GenerationStats(objective_names=["f2_light_reaching"]).objective_names == [
-        "f2_light_reaching"]
+        "f2_light_reaching"
+    ]
     for service in (EvaluateBatch, LoadGenome, ResetEpisode, StepSimulation):
         response = service.Response()
         assert response.success is False and response.message == ""
@@ -34,14 +35,18 @@ def test_service_between_two_processes_over_dds(tmp_path):
     from fb_msgs.msg import Genome
     from fb_msgs.srv import LoadGenome
 
-    server = ChildProcess(python_module("fb_system_tests.genome_echo_server"),
-                          tmp_path / "server.log")
+    server = ChildProcess(
+        python_module("fb_system_tests.genome_echo_server"), tmp_path / "server.log"
+    )
     rclpy.init()
     node = rclpy.create_node("workspace_test_client")
     try:
         client = node.create_client(LoadGenome, "load_genome")
-        wait_for(lambda: client.wait_for_service(timeout_sec=0.1), 20.0,
-                 f"the echo server's service (log: {server.output()})")
+        wait_for(
+            lambda: client.wait_for_service(timeout_sec=0.1),
+            20.0,
+            f"the echo server's service (log: {server.output()})",
+        )
         genes = [0.1 * i for i in range(55)]
         future = client.call_async(LoadGenome.Request(genome=Genome(genes=genes)))
         rclpy.spin_until_future_complete(node, future, timeout_sec=10.0)
@@ -74,18 +79,39 @@ def test_fb_msgs_builds_from_a_clean_build_directory(tmp_path):
     """Fails without the CMake repair: rosidl's Python generator would look for the build
     machine's Python headers."""
     build = subprocess.run(
-        ["colcon", "--log-base", str(tmp_path / "log"), "build", "--packages-select", "fb_msgs",
-         "--base-paths", str(REPO_ROOT / "src" / "fb_msgs"),
-         "--build-base", str(tmp_path / "build"), "--install-base", str(tmp_path / "install"),
-         "--event-handlers", "console_cohesion+"],
-        capture_output=True, text=True, timeout=300,
+        [
+            "colcon",
+            "--log-base",
+            str(tmp_path / "log"),
+            "build",
+            "--packages-select",
+            "fb_msgs",
+            "--base-paths",
+            str(REPO_ROOT / "src" / "fb_msgs"),
+            "--build-base",
+            str(tmp_path / "build"),
+            "--install-base",
+            str(tmp_path / "install"),
+            "--event-handlers",
+            "console_cohesion+",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
     assert build.returncode == 0, build.stdout[-3000:] + build.stderr[-3000:]
     site = next((tmp_path / "install").glob("fb_msgs/lib/python3*/site-packages"))
     probe = subprocess.run(
-        [sys.executable, "-c", "import fb_msgs.srv, fb_msgs.msg; print(fb_msgs.msg.__file__); "
-         "print(fb_msgs.srv.EvaluateBatch.Request(genome_length=55).genome_length)"],
-        capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(site)}, timeout=60,
+        [
+            sys.executable,
+            "-c",
+            "import fb_msgs.srv, fb_msgs.msg; print(fb_msgs.msg.__file__); "
+            "print(fb_msgs.srv.EvaluateBatch.Request(genome_length=55).genome_length)",
+        ],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(site)},
+        timeout=60,
     )
     assert probe.returncode == 0, probe.stderr
     module_file, length = probe.stdout.split()

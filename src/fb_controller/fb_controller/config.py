@@ -62,8 +62,14 @@ def yaml_problem(error: yaml.YAMLError, text: str) -> tuple[str, str]:
     mark = getattr(error, "problem_mark", None)
     problem = getattr(error, "problem", None)
     if isinstance(error, yaml.reader.ReaderError):  # a character YAML does not allow
-        mark = yaml.Mark("", error.position, text.count("\n", 0, error.position),
-                         error.position - (text.rfind("\n", 0, error.position) + 1), None, None)
+        mark = yaml.Mark(
+            "",
+            error.position,
+            text.count("\n", 0, error.position),
+            error.position - (text.rfind("\n", 0, error.position) + 1),
+            None,
+            None,
+        )
         problem = f"unacceptable character #x{error.character:04x}: {error.reason}"
     where = "" if mark is None else f"line {mark.line + 1}, column {mark.column + 1}"
     return where, " ".join(str(problem or error).split())

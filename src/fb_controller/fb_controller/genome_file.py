@@ -36,7 +36,8 @@ def _held(data: Any) -> str:
     if data is None:
         return "nothing"
     return {str: "a text", bool: "a boolean", int: "a number", float: "a number"}.get(
-        type(data), f"a {type(data).__name__}")
+        type(data), f"a {type(data).__name__}"
+    )
 
 
 def load_genome_file(path: Path) -> np.ndarray:
@@ -45,8 +46,9 @@ def load_genome_file(path: Path) -> np.ndarray:
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as error:
-        raise GenomeError(f"{path}: cannot read the genome file "
-                          f"({error.strerror or error})") from error
+        raise GenomeError(
+            f"{path}: cannot read the genome file ({error.strerror or error})"
+        ) from error
     except UnicodeDecodeError as error:
         raise GenomeError(f"{path}: not a genome file: not a text file") from error
     try:
@@ -55,22 +57,27 @@ def load_genome_file(path: Path) -> np.ndarray:
         else:
             data = yaml.safe_load(text)
     except json.JSONDecodeError as error:
-        raise GenomeError(f"{path}: not a genome file: not valid JSON (line {error.lineno}, "
-                          f"column {error.colno}: {error.msg})") from error
+        raise GenomeError(
+            f"{path}: not a genome file: not valid JSON (line {error.lineno}, "
+            f"column {error.colno}: {error.msg})"
+        ) from error
     except yaml.YAMLError as error:
-        raise GenomeError(f"{path}: not a genome file: not valid YAML "
-                          f"({_yaml_problem(error)})") from error
+        raise GenomeError(
+            f"{path}: not a genome file: not valid YAML ({_yaml_problem(error)})"
+        ) from error
     genes = data.get("genes") if isinstance(data, dict) else data
     if not isinstance(genes, list):
         raise GenomeError(f"{path}: not a genome file: it holds {_held(data)}; {EXPECTED}")
     try:
         array = np.asarray(genes, dtype=np.float64)
     except (ValueError, TypeError):
-        raise GenomeError(f"{path}: not a genome file: the genes are not all numbers; "
-                          f"{EXPECTED}") from None
+        raise GenomeError(
+            f"{path}: not a genome file: the genes are not all numbers; {EXPECTED}"
+        ) from None
     if array.ndim != 1:
-        raise GenomeError(f"{path}: not a genome file: the genes are not a flat list of "
-                          f"numbers; {EXPECTED}")
+        raise GenomeError(
+            f"{path}: not a genome file: the genes are not a flat list of numbers; {EXPECTED}"
+        )
     try:
         return validate_genomes(array)[0]
     except GenomeError as error:
@@ -79,5 +86,6 @@ def load_genome_file(path: Path) -> np.ndarray:
 
 def write_genome_file(path: Path, genome: np.ndarray, **metadata: Any) -> None:
     """Write one genome as JSON (`genes` plus any metadata), atomically."""
-    atomic_write_text(Path(path), json.dumps({**metadata, "genes": [float(g) for g in genome]},
-                                             indent=1))
+    atomic_write_text(
+        Path(path), json.dumps({**metadata, "genes": [float(g) for g in genome]}, indent=1)
+    )

@@ -170,10 +170,13 @@ def _scan_cells(scan: ScanView | None, count: int) -> list[str]:
     if scan is None:
         return [NO_MESSAGES.ljust(cell_width)] + [" " * cell_width] * (count - 1)
     cells = []
-    for angle, activation, distance in zip(scan.angles, scan.activations, scan.ranges,
-                                           strict=False):
-        cells.append(f"{math.degrees(angle):4.0f}° {activation_bar(activation)} "
-                     f"{activation:5.3f} {format_range(distance):>8}")
+    for angle, activation, distance in zip(
+        scan.angles, scan.activations, scan.ranges, strict=False
+    ):
+        cells.append(
+            f"{math.degrees(angle):4.0f}° {activation_bar(activation)} "
+            f"{activation:5.3f} {format_range(distance):>8}"
+        )
     return cells + [" " * cell_width] * (count - len(cells))
 
 
@@ -206,8 +209,10 @@ def _pose_line(snapshot: Snapshot) -> str:
         pose, source = Pose(episode.x, episode.y, episode.theta), "episode_state"
     if pose is None:
         return f"pose  ({NO_MESSAGES})"
-    return (f"pose  x {pose.x:+.4f} m   y {pose.y:+.4f} m   "
-            f"heading {heading_degrees(pose.theta):+6.1f}°   ({source})")
+    return (
+        f"pose  x {pose.x:+.4f} m   y {pose.y:+.4f} m   "
+        f"heading {heading_degrees(pose.theta):+6.1f}°   ({source})"
+    )
 
 
 def _wheel_line(snapshot: Snapshot) -> str:

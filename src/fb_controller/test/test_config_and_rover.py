@@ -47,10 +47,14 @@ def test_load_yaml_errors(tmp_path):
         load_yaml(bad)
     # one line: file, line and column, PyYAML's problem (its own text spans several lines)
     for content, where, problem in (
-            ("a: 1\nb:\n  c: d: e\n", "line 3, column 7", "mapping values are not allowed here"),
-            ("a: 1\n- b\n", "line 2, column 1", "expected <block end>, but found '-'"),
-            ("x: 1\n\x00y\n", "line 2, column 1",
-             "unacceptable character #x0000: special characters are not allowed")):
+        ("a: 1\nb:\n  c: d: e\n", "line 3, column 7", "mapping values are not allowed here"),
+        ("a: 1\n- b\n", "line 2, column 1", "expected <block end>, but found '-'"),
+        (
+            "x: 1\n\x00y\n",
+            "line 2, column 1",
+            "unacceptable character #x0000: special characters are not allowed",
+        ),
+    ):
         bad.write_text(content)
         with pytest.raises(ConfigError) as error:
             load_yaml(bad)

@@ -84,19 +84,44 @@ def test_heading_is_wrapped_to_half_open_degrees():
 
 
 def _snapshot() -> Snapshot:
-    ir = ScanView(ANGLES, (0.0, 0.5, 1.0, 0.0, 0.0, 0.0, 0.0, 0.25),
-                  (math.inf, 0.0652, 0.028, math.inf, math.inf, math.inf, math.inf, 0.08))
-    light = ScanView(ANGLES, (0.0, 0.0, 0.75, 0.0, 0.0, 0.0, 0.0, 0.0),
-                     (math.inf, math.inf, 0.25) + (math.inf,) * 5)
+    ir = ScanView(
+        ANGLES,
+        (0.0, 0.5, 1.0, 0.0, 0.0, 0.0, 0.0, 0.25),
+        (math.inf, 0.0652, 0.028, math.inf, math.inf, math.inf, math.inf, 0.08),
+    )
+    light = ScanView(
+        ANGLES,
+        (0.0, 0.0, 0.75, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (math.inf, math.inf, 0.25) + (math.inf,) * 5,
+    )
     episode = EpisodeView(
-        task="T1", step=42, max_steps=200, x=0.9, y=0.1, theta=math.pi,
-        left_wheel_speed=0.004, right_wheel_speed=-0.001, lights_on=(False, True, False, False),
-        lights_reached=1, crashed=False, done=False, f1_obstacle_avoidance=0.1234,
-        f2_light_reaching=2.5, target_time=1.0)
+        task="T1",
+        step=42,
+        max_steps=200,
+        x=0.9,
+        y=0.1,
+        theta=math.pi,
+        left_wheel_speed=0.004,
+        right_wheel_speed=-0.001,
+        lights_on=(False, True, False, False),
+        lights_reached=1,
+        crashed=False,
+        done=False,
+        f1_obstacle_avoidance=0.1234,
+        f2_light_reaching=2.5,
+        target_time=1.0,
+    )
     topics = (TopicStatus("/x/ir_scan", 40, 20.0, 0.01), TopicStatus("/x/cmd_vel"))
-    return Snapshot(sim_time=210.0, episode=episode, pose=Pose(1.25, -0.5, math.pi / 2),
-                    ir=ir, light=light, command_wheels=(0.005, -0.0025), topics=topics,
-                    elapsed=3.0)
+    return Snapshot(
+        sim_time=210.0,
+        episode=episode,
+        pose=Pose(1.25, -0.5, math.pi / 2),
+        ir=ir,
+        light=light,
+        command_wheels=(0.005, -0.0025),
+        topics=topics,
+        elapsed=3.0,
+    )
 
 
 def test_a_rendered_snapshot_shows_its_numbers_and_bars():
@@ -120,8 +145,7 @@ def test_a_rendered_snapshot_shows_its_numbers_and_bars():
     assert ir_cells[2].count("█") == 10 and "1.000" in ir_cells[2] and "2.8 cm" in ir_cells[2]
     assert light_cells[2].count("█") == 7 and "0.750" in light_cells[2]
     assert "25.0 cm" in light_cells[2]
-    assert [cell.split("°")[0].strip() for cell in ir_cells] == [
-        str(45 * k) for k in range(8)]
+    assert [cell.split("°")[0].strip() for cell in ir_cells] == [str(45 * k) for k in range(8)]
     assert "/x/ir_scan  20.0 Hz (40 msgs)" in text
     assert f"/x/cmd_vel  {NO_MESSAGES}" in text
 

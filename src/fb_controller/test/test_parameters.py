@@ -20,10 +20,12 @@ from fb_controller.nodes.parameters import (
 )
 
 RATE = ParameterSpec("rate", 10.0, "steps per second", minimum=0.01, maximum=1000.0, unit="Hz")
-BATCH = ParameterSpec("max_batch", 100_000, "most genomes", minimum=1, maximum=10_000_000,
-                      dynamic=True)
-TIMEOUT = ParameterSpec("step_timeout", 5.0, "seconds to wait", minimum=0.001, maximum=3600.0,
-                        dynamic=True)
+BATCH = ParameterSpec(
+    "max_batch", 100_000, "most genomes", minimum=1, maximum=10_000_000, dynamic=True
+)
+TIMEOUT = ParameterSpec(
+    "step_timeout", 5.0, "seconds to wait", minimum=0.001, maximum=3600.0, dynamic=True
+)
 MODE = ParameterSpec("mode", "lockstep", "how steps happen", choices=("lockstep", "free"))
 SPEED = ParameterSpec("speed", "slow", "how fast", choices=("slow", "fast"), dynamic=True)
 FRAME = ParameterSpec("frame", "odom", "a frame id", check=parameters.non_empty, rule="not empty")
@@ -32,22 +34,41 @@ SPECS = (RATE, BATCH, TIMEOUT, MODE, SPEED, FRAME)
 
 # --- ParameterSpec.validate ----------------------------------------------------------------------
 
-@pytest.mark.parametrize(("spec", "given", "taken"), [
-    (RATE, 20, 20.0), (RATE, 0.5, 0.5), (RATE, 1000, 1000.0), (BATCH, 1e5, 100_000),
-    (BATCH, 1, 1), (MODE, "free", "free"), (FRAME, "map", "map"),
-])
+
+@pytest.mark.parametrize(
+    ("spec", "given", "taken"),
+    [
+        (RATE, 20, 20.0),
+        (RATE, 0.5, 0.5),
+        (RATE, 1000, 1000.0),
+        (BATCH, 1e5, 100_000),
+        (BATCH, 1, 1),
+        (MODE, "free", "free"),
+        (FRAME, "map", "map"),
+    ],
+)
 def test_what_users_type_is_taken_as_the_declared_type(spec, given, taken):
     value = spec.validate(given)
     assert value == taken and type(value) is type(spec.default)
 
 
-@pytest.mark.parametrize(("spec", "given", "problem"), [
-    (RATE, 0, "is out of range"), (RATE, 1000.5, "is out of range"),
-    (RATE, "fast", "is a string"), (RATE, True, "is a boolean"), (RATE, math.nan, "is not finite"),
-    (RATE, [1, 2], "is a list of integers"), (BATCH, 2.5, "is not a whole number"),
-    (BATCH, 0, "is out of range"), (BATCH, "10", "is a string"), (MODE, "fre", "is not allowed"),
-    (MODE, 3, "is an integer"), (FRAME, "", "is empty"),
-])
+@pytest.mark.parametrize(
+    ("spec", "given", "problem"),
+    [
+        (RATE, 0, "is out of range"),
+        (RATE, 1000.5, "is out of range"),
+        (RATE, "fast", "is a string"),
+        (RATE, True, "is a boolean"),
+        (RATE, math.nan, "is not finite"),
+        (RATE, [1, 2], "is a list of integers"),
+        (BATCH, 2.5, "is not a whole number"),
+        (BATCH, 0, "is out of range"),
+        (BATCH, "10", "is a string"),
+        (MODE, "fre", "is not allowed"),
+        (MODE, 3, "is an integer"),
+        (FRAME, "", "is empty"),
+    ],
+)
 def test_a_value_not_allowed_is_one_line_naming_parameter_value_and_rule(spec, given, problem):
     with pytest.raises(ParameterError) as caught:
         spec.validate(given)
@@ -76,6 +97,7 @@ def test_a_spec_that_cannot_work_is_refused_when_written():
 
 # --- on a node ------------------------------------------------------------------------------------
 
+
 @pytest.fixture
 def context():
     context = Context()
@@ -86,8 +108,9 @@ def context():
 
 def make_node(context, *overrides):
     args = ["--ros-args", *[part for o in overrides for part in ("-p", o)]] if overrides else []
-    node = rclpy.create_node("parameters_test", context=context, cli_args=args,
-                             start_parameter_services=False)
+    node = rclpy.create_node(
+        "parameters_test", context=context, cli_args=args, start_parameter_services=False
+    )
     return node, NodeParameters(node)
 
 
@@ -112,25 +135,34 @@ def test_declared_descriptors_carry_type_range_description_and_read_only(context
         assert rate.type == ParameterType.PARAMETER_DOUBLE and rate.dynamic_typing is False
         assert rate.read_only is True
         assert rate.description == "steps per second (Hz)"
-        assert (rate.floating_point_range[0].from_value,
-                rate.floating_point_range[0].to_value) == (0.01, 1000.0)
+        assert (rate.floating_point_range[0].from_value, rate.floating_point_range[0].to_value) == (
+            0.01,
+            1000.0,
+        )
         batch = node.describe_parameter("max_batch")
         assert batch.type == ParameterType.PARAMETER_INTEGER and batch.read_only is False
         assert (batch.integer_range[0].from_value, batch.integer_range[0].to_value) == (
-            1, 10_000_000)
-        assert node.describe_parameter("mode").additional_constraints == (
-            "one of: lockstep, free")
+            1,
+            10_000_000,
+        )
+        assert node.describe_parameter("mode").additional_constraints == ("one of: lockstep, free")
     finally:
         node.destroy_node()
 
 
-@pytest.mark.parametrize(("override", "expected"), [
-    ("rate:=0", "parameter rate:=0 is out of range; allowed: a number from 0.01 to 1000 Hz"),
-    ("rate:=abc", "parameter rate:='abc' is a string; allowed: a number from 0.01 to 1000 Hz"),
-    ("mode:=fre", "parameter mode:='fre' is not allowed; allowed: one of lockstep, free"),
-    ("max_batch:=2.5", "parameter max_batch:=2.5 is not a whole number; allowed: an integer "
-                       "from 1 to 10000000"),
-])
+@pytest.mark.parametrize(
+    ("override", "expected"),
+    [
+        ("rate:=0", "parameter rate:=0 is out of range; allowed: a number from 0.01 to 1000 Hz"),
+        ("rate:=abc", "parameter rate:='abc' is a string; allowed: a number from 0.01 to 1000 Hz"),
+        ("mode:=fre", "parameter mode:='fre' is not allowed; allowed: one of lockstep, free"),
+        (
+            "max_batch:=2.5",
+            "parameter max_batch:=2.5 is not a whole number; allowed: an integer "
+            "from 1 to 10000000",
+        ),
+    ],
+)
 def test_a_bad_override_is_refused_at_declaration(context, override, expected):
     node, params = make_node(context, override)
     try:
@@ -158,8 +190,9 @@ def test_run_time_sets_are_converted_validated_or_refused_as_read_only(context):
         assert not result.successful and params["step_timeout"] == 3.0
         [result] = node.set_parameters([Parameter("speed", value="warp")])
         assert not result.successful
-        assert result.reason == ("parameter speed:='warp' is not allowed; allowed: one of "
-                                 "slow, fast")
+        assert result.reason == (
+            "parameter speed:='warp' is not allowed; allowed: one of slow, fast"
+        )
         assert params["speed"] == "slow" and params["max_batch"] == 500
         # Read at start only: read-only.
         [result] = node.set_parameters([Parameter("rate", value=5.0)])
@@ -169,8 +202,7 @@ def test_run_time_sets_are_converted_validated_or_refused_as_read_only(context):
         node.destroy_node()
 
 
-def test_a_parameter_the_node_does_not_declare_is_refused_with_the_closest_name(context,
-                                                                                tmp_path):
+def test_a_parameter_the_node_does_not_declare_is_refused_with_the_closest_name(context, tmp_path):
     node, params = make_node(context, "rate:=20", "mdoe:=free")
     try:
         params.declare_all(SPECS)
@@ -179,18 +211,25 @@ def test_a_parameter_the_node_does_not_declare_is_refused_with_the_closest_name(
         assert str(caught.value) == (
             "parameter mdoe:='free' is not a parameter of node /parameters_test (did you mean "
             "mode?); allowed: frame, max_batch, mode, rate, speed, "
-            "start_type_description_service, step_timeout, use_sim_time")
+            "start_type_description_service, step_timeout, use_sim_time"
+        )
     finally:
         node.destroy_node()
     params_file = tmp_path / "params.yaml"  # a params file: the same
-    params_file.write_text("parameters_test:\n  ros__parameters:\n    frame: map\n"
-                           "    xyz: 3\n")
-    node = rclpy.create_node("parameters_test", context=context, start_parameter_services=False,
-                             cli_args=["--ros-args", "--params-file", str(params_file)])
+    params_file.write_text("parameters_test:\n  ros__parameters:\n    frame: map\n    xyz: 3\n")
+    node = rclpy.create_node(
+        "parameters_test",
+        context=context,
+        start_parameter_services=False,
+        cli_args=["--ros-args", "--params-file", str(params_file)],
+    )
     try:
         NodeParameters(node).declare_all(SPECS)
-        with pytest.raises(ParameterError, match=r"^parameter xyz:=3 is not a parameter of node "
-                                                 r"/parameters_test; allowed: frame, "):
+        with pytest.raises(
+            ParameterError,
+            match=r"^parameter xyz:=3 is not a parameter of node "
+            r"/parameters_test; allowed: frame, ",
+        ):
             parameters.refuse_undeclared(node)
     finally:
         node.destroy_node()
@@ -212,10 +251,12 @@ def test_the_controller_exits_2_with_one_line_for_a_misspelled_parameter(capsys,
     assert capsys.readouterr().err == (
         "controller: error: parameter genome_fle:='g.yaml' is not a parameter of node "
         "/controller (did you mean genome_file?); allowed: base_frame, genome_file, rover_file, "
-        "start_type_description_service, use_sim_time\n")
+        "start_type_description_service, use_sim_time\n"
+    )
 
 
 # --- one line instead of a traceback -----------------------------------------------------------
+
 
 def exit_status(capsys, error, input_errors=()):
     with pytest.raises(SystemExit) as caught, parameters.exit_on_user_error("prog", input_errors):
@@ -232,10 +273,10 @@ def test_a_parameter_error_exits_2_with_one_line(capsys, monkeypatch):
 
 def test_a_bad_input_file_exits_1_with_one_line(capsys, monkeypatch):
     monkeypatch.delenv(parameters.DEBUG_VARIABLE, raising=False)
-    status, err = exit_status(capsys, InputFileError("parameter genome_file",
-                                                     "x.yaml: not valid\n  at line 3"))
-    assert (status, err) == (1, "prog: error: parameter genome_file: x.yaml: not valid at "
-                                "line 3\n")
+    status, err = exit_status(
+        capsys, InputFileError("parameter genome_file", "x.yaml: not valid\n  at line 3")
+    )
+    assert (status, err) == (1, "prog: error: parameter genome_file: x.yaml: not valid at line 3\n")
     status, err = exit_status(capsys, KeyError("no such bag"), (KeyError,))
     assert (status, err) == (1, "prog: error: 'no such bag'\n")
 
@@ -269,4 +310,5 @@ def test_argument_parser_errors_are_one_line(capsys):
         parser.parse_args(["--rate", "fast"])
     assert caught.value.code == 2
     assert capsys.readouterr().err == (
-        "tool: error: argument --rate: invalid float value: 'fast' (see --help)\n")
+        "tool: error: argument --rate: invalid float value: 'fast' (see --help)\n"
+    )

@@ -46,8 +46,9 @@ def _stack(
     X_runs: Sequence[ArrayLike], F_runs: Sequence[ArrayLike]
 ) -> tuple[list[NDArray[np.float64]], list[NDArray[np.float64]]]:
     if len(X_runs) == 0 or len(X_runs) != len(F_runs):
-        raise ValueError(f"need one F per X and at least one run ({len(X_runs)} X, "
-                         f"{len(F_runs)} F)")
+        raise ValueError(
+            f"need one F per X and at least one run ({len(X_runs)} X, {len(F_runs)} F)"
+        )
     xs: list[NDArray[np.float64]] = []
     fs: list[NDArray[np.float64]] = []
     for i, (X, F) in enumerate(zip(X_runs, F_runs, strict=True)):

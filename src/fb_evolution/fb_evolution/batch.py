@@ -27,8 +27,7 @@ from fb_evolution.nsga2 import NSGA2Config, NSGA2Error, NSGA2State, _generator
 from fb_evolution.operators import polynomial_mutation_from_draws, sbx_from_draws
 from fb_evolution.survival import check_ties
 
-__all__ = ["RunStack", "ask_stack", "rank_and_crowding_stack", "ranked_order_stack",
-           "tell_stack"]
+__all__ = ["RunStack", "ask_stack", "rank_and_crowding_stack", "ranked_order_stack", "tell_stack"]
 
 
 @dataclass
@@ -67,16 +66,23 @@ class RunStack:
             crowding = np.stack([s.crowding for s in states])
         else:
             F = rank = crowding = None
-        return cls(states[0].generation, X, F, rank, crowding,
-                   [_generator(s.rng_state) for s in states])
+        return cls(
+            states[0].generation, X, F, rank, crowding, [_generator(s.rng_state) for s in states]
+        )
 
     def to_states(self) -> list[NSGA2State]:
         """One NSGA2State per run (copies; the generators' current states)."""
-        return [NSGA2State(self.generation, self.X[r],
-                           None if self.F is None else self.F[r],
-                           None if self.rank is None else self.rank[r],
-                           None if self.crowding is None else self.crowding[r],
-                           rng.bit_generator.state) for r, rng in enumerate(self.rngs)]
+        return [
+            NSGA2State(
+                self.generation,
+                self.X[r],
+                None if self.F is None else self.F[r],
+                None if self.rank is None else self.rank[r],
+                None if self.crowding is None else self.crowding[r],
+                rng.bit_generator.state,
+            )
+            for r, rng in enumerate(self.rngs)
+        ]
 
 
 def _take(a: NDArray, index: NDArray) -> NDArray:
@@ -136,15 +142,27 @@ def ask_stack(stack: RunStack, config: NSGA2Config) -> NDArray[np.float64]:
     parents_a = _take(stack.X, winners[:, 0::2]).reshape(-1, n_var)
     parents_b = _take(stack.X, winners[:, 1::2]).reshape(-1, n_var)
     cross = (pair[:, :, None] & var).reshape(-1, n_var)
-    child_a, child_b = sbx_from_draws(parents_a, parents_b, config.lower, config.upper,
-                                      config.eta_c, cross, u_sbx.reshape(-1, n_var),
-                                      swap.reshape(-1, n_var))
+    child_a, child_b = sbx_from_draws(
+        parents_a,
+        parents_b,
+        config.lower,
+        config.upper,
+        config.eta_c,
+        cross,
+        u_sbx.reshape(-1, n_var),
+        swap.reshape(-1, n_var),
+    )
     children = np.empty((r, n_winners, n_var))
     children[:, 0::2] = child_a.reshape(r, n_pairs, n_var)
     children[:, 1::2] = child_b.reshape(r, n_pairs, n_var)
-    mutated = polynomial_mutation_from_draws(children[:, :n_children].reshape(-1, n_var),
-                                             config.lower, config.upper, config.eta_m,
-                                             mutate.reshape(-1, n_var), u_pm.reshape(-1, n_var))
+    mutated = polynomial_mutation_from_draws(
+        children[:, :n_children].reshape(-1, n_var),
+        config.lower,
+        config.upper,
+        config.eta_m,
+        mutate.reshape(-1, n_var),
+        u_pm.reshape(-1, n_var),
+    )
     return mutated.reshape(r, n_children, n_var)
 
 
@@ -217,7 +235,9 @@ def rank_and_crowding_stack(
 
 
 def ranked_order_stack(
-    F: NDArray[np.float64], ties: str, rngs: Sequence[np.random.Generator],
+    F: NDArray[np.float64],
+    ties: str,
+    rngs: Sequence[np.random.Generator],
 ) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.float64]]:
     """survival.ranked_order of every run: F (r, N, m) -> (order (r, N) best first, rank (r, N),
     crowding (r, N) indexed like F). ``ties="random"`` draws one ``rng.permutation(N)`` from each
@@ -238,8 +258,9 @@ def ranked_order_stack(
     return order, rank, crowding
 
 
-def tell_stack(stack: RunStack, config: NSGA2Config, X: NDArray[np.float64],
-               F: NDArray[np.float64]) -> RunStack:
+def tell_stack(
+    stack: RunStack, config: NSGA2Config, X: NDArray[np.float64], F: NDArray[np.float64]
+) -> RunStack:
     """The next stack given every run's minimised objectives F (r, n, n_obj) of X (r, n, n_var):
     per run :func:`fb_evolution.nsga2.tell` (the first tell ranks the initial population; later
     ones merge parents first and keep the best pop_size by rank, crowding and the tie rule).
@@ -257,15 +278,20 @@ def tell_stack(stack: RunStack, config: NSGA2Config, X: NDArray[np.float64],
         raise NSGA2Error("X has genes outside the bounds [xl, xu]")
     if stack.F is None:
         if X.shape[1] != config.pop_size:
-            raise NSGA2Error(f"the initial population has {config.pop_size} genomes, "
-                             f"got {X.shape[1]}")
+            raise NSGA2Error(
+                f"the initial population has {config.pop_size} genomes, got {X.shape[1]}"
+            )
         _, rank, crowding = ranked_order_stack(F, config.ties, stack.rngs)
         return RunStack(stack.generation + 1, X.copy(), F.copy(), rank, crowding, stack.rngs)
     merged_X = np.concatenate([stack.X, X], axis=1)
     merged_F = np.concatenate([stack.F, F], axis=1)
     order, rank, crowding = ranked_order_stack(merged_F, config.ties, stack.rngs)
-    keep = order[:, :config.pop_size]
-    return RunStack(stack.generation + 1, _take(merged_X, keep),
-                    _take(merged_F, keep),
-                    _take(rank, keep), _take(crowding, keep),
-                    stack.rngs)
+    keep = order[:, : config.pop_size]
+    return RunStack(
+        stack.generation + 1,
+        _take(merged_X, keep),
+        _take(merged_F, keep),
+        _take(rank, keep),
+        _take(crowding, keep),
+        stack.rngs,
+    )

@@ -42,9 +42,11 @@ class RandomStartOutcome:
 
     def line(self) -> str:
         verdict = "PASS" if self.passed else "FAIL"
-        return (f"{self.task:>6}  random starts ({self.ties:>7} ties)  {verdict}  "
-                f"{self.runs_with_a_solver} of {self.runs} runs find a solver "
-                f"({self.seconds:.0f} s)")
+        return (
+            f"{self.task:>6}  random starts ({self.ties:>7} ties)  {verdict}  "
+            f"{self.runs_with_a_solver} of {self.runs} runs find a solver "
+            f"({self.seconds:.0f} s)"
+        )
 
 
 def random_start_runs(
@@ -62,33 +64,49 @@ def random_start_runs(
     they stopped). -> one outcome per task and tie rule, in that order."""
     outcomes = []
     for rule in ties:
-        assignments = [f"target.runs={runs}", f"target.population={population}",
-                       f"target.generations={generations}", "target.ancestries=[random]",
-                       f"nsga2.ties={rule}", "record.best_paths=false"]
+        assignments = [
+            f"target.runs={runs}",
+            f"target.population={population}",
+            f"target.generations={generations}",
+            "target.ancestries=[random]",
+            f"nsga2.ties={rule}",
+            "record.best_paths=false",
+        ]
         if arena_file is not None:
             assignments.append(f"arena_file={arena_file}")
         config = load_experiment("paper", assignments=assignments, seed=seed)
         arena = load_config_arena(config)
         names = list(tasks) if tasks is not None else list(arena.target_task_names)
         # every task of the check: written into the run's config, so a resume sees them
-        config = load_experiment("paper", assignments=[*assignments,
-                                                       f"target.tasks=[{', '.join(names)}]"],
-                                 seed=seed)
+        config = load_experiment(
+            "paper", assignments=[*assignments, f"target.tasks=[{', '.join(names)}]"], seed=seed
+        )
         directory = Path(run_dir) / rule
         if not (directory / "config.yaml").exists():
             write_config(config, directory, {"purpose": "bootstrap check: random starts"})
         recorded = json.loads((directory / "provenance.json").read_text())["arena_sha256"]
         if recorded != arena.sha256:
-            raise ValueError(f"{directory} holds runs of another arena (sha256 {recorded[:12]}, "
-                             f"this one {arena.sha256[:12]}): choose another directory")
+            raise ValueError(
+                f"{directory} holds runs of another arena (sha256 {recorded[:12]}, "
+                f"this one {arena.sha256[:12]}): choose another directory"
+            )
         pipeline = Pipeline(config, directory, LocalEvaluator(arena))
         for task in names:
-            group = Group(f"target-{task}-random", "target", task, "random", runs, population,
-                          generations)
+            group = Group(
+                f"target-{task}-random", "target", task, "random", runs, population, generations
+            )
             started = time.perf_counter()
             pipeline.run_group(group)
             result: dict[str, Any] = json.loads(pipeline.files.results(group.name).read_text())
             solved = tuple(float(x) for x in result["solved_fraction_per_run"])
-            outcomes.append(RandomStartOutcome(task, rule, runs, sum(x > 0 for x in solved),
-                                               solved, time.perf_counter() - started))
+            outcomes.append(
+                RandomStartOutcome(
+                    task,
+                    rule,
+                    runs,
+                    sum(x > 0 for x in solved),
+                    solved,
+                    time.perf_counter() - started,
+                )
+            )
     return outcomes

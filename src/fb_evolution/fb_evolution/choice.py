@@ -75,8 +75,7 @@ def rule_evaluations(rule: str, sizes: Sequence[int], population: int) -> int:
     if rule in ("probe", "portfolio"):
         return int(sum(sizes))
     if rule == "racing":
-        return sum(sets * generations * population for sets, generations in
-                   race_rounds(len(sizes)))
+        return sum(sets * generations * population for sets, generations in race_rounds(len(sizes)))
     raise ValueError(f"unknown rule {rule!r}; rules: {', '.join(RULES)}")
 
 
@@ -85,8 +84,9 @@ def charged_generations(rule: str, sizes: Sequence[int], population: int) -> int
     return math.ceil(rule_evaluations(rule, sizes, population) / population)
 
 
-def probes_of(results: EpisodeResults, names: Sequence[str], sizes: Sequence[int], task: str
-              ) -> list[Probe]:
+def probes_of(
+    results: EpisodeResults, names: Sequence[str], sizes: Sequence[int], task: str
+) -> list[Probe]:
     """One Probe per part of a batch's results (the parts' sizes in order), as
     fb_evolution.library.probe_sets makes them."""
     reached = np.asarray(results.lights_reached)
@@ -95,29 +95,52 @@ def probes_of(results: EpisodeResults, names: Sequence[str], sizes: Sequence[int
         raise ValueError(f"the evaluator gave {reached.shape[0]} results for {sum(sizes)} genomes")
     probes, start = [], 0
     for name, size in zip(names, sizes, strict=True):
-        r, t = reached[start:start + size], times[start:start + size]
-        probes.append(Probe(name, task, tuple(float(np.mean(r >= k))
-                                              for k in range(1, TRAIL_LENGTH + 1)),
-                            float(t.min())))
+        r, t = reached[start : start + size], times[start : start + size]
+        probes.append(
+            Probe(
+                name,
+                task,
+                tuple(float(np.mean(r >= k)) for k in range(1, TRAIL_LENGTH + 1)),
+                float(t.min()),
+            )
+        )
         start += size
     return probes
 
 
 def _probe_record(probes: Sequence[Probe], sets: Sequence[AncestorSet]) -> list[dict[str, Any]]:
-    return [{"name": p.name, "ancestry": s.ancestry, "size": len(s), "at_least": list(p.at_least),
-             "best_time": p.best_time, "score": list(p.score)}
-            for p, s in zip(probes, sets, strict=True)]
+    return [
+        {
+            "name": p.name,
+            "ancestry": s.ancestry,
+            "size": len(s),
+            "at_least": list(p.at_least),
+            "best_time": p.best_time,
+            "score": list(p.score),
+        }
+        for p, s in zip(probes, sets, strict=True)
+    ]
 
 
-def choose_probe(sets: Sequence[AncestorSet], task: str, evaluate: Evaluate,
-                 population: int) -> Choice:
+def choose_probe(
+    sets: Sequence[AncestorSet], task: str, evaluate: Evaluate, population: int
+) -> Choice:
     """The generation-0 probe's most related set."""
-    probes = probes_of(evaluate(task, np.vstack([s.X for s in sets])), [s.name for s in sets],
-                       [len(s) for s in sets], task)
+    probes = probes_of(
+        evaluate(task, np.vstack([s.X for s in sets])),
+        [s.name for s in sets],
+        [len(s) for s in sets],
+        task,
+    )
     chosen = choose(probes)
     chosen_set = sets[probes.index(chosen)]
-    return Choice("probe", chosen_set.X, chosen_set.name, sum(len(s) for s in sets),
-                  {"probes": _probe_record(probes, sets)})
+    return Choice(
+        "probe",
+        chosen_set.X,
+        chosen_set.name,
+        sum(len(s) for s in sets),
+        {"probes": _probe_record(probes, sets)},
+    )
 
 
 def portfolio_counts(best_counts: Sequence[int], sizes: Sequence[int], slots: int) -> list[int]:
@@ -150,8 +173,9 @@ def portfolio_counts(best_counts: Sequence[int], sizes: Sequence[int], slots: in
     return counts.tolist()
 
 
-def choose_portfolio(sets: Sequence[AncestorSet], task: str, evaluate: Evaluate,
-                     population: int) -> Choice:
+def choose_portfolio(
+    sets: Sequence[AncestorSet], task: str, evaluate: Evaluate, population: int
+) -> Choice:
     """Seeds from every set in proportion to its genomes at the best level the probe saw."""
     batch = np.vstack([s.X for s in sets])
     results = evaluate(task, batch)
@@ -160,7 +184,7 @@ def choose_portfolio(sets: Sequence[AncestorSet], task: str, evaluate: Evaluate,
     best = int(reached.max())
     parts, start = [], 0
     for s in sets:
-        parts.append((reached[start:start + len(s)], times[start:start + len(s)]))
+        parts.append((reached[start : start + len(s)], times[start : start + len(s)]))
         start += len(s)
     best_counts = [int((r == best).sum()) if best > 0 else 0 for r, _ in parts]
     counts = portfolio_counts(best_counts, [len(s) for s in sets], population)
@@ -170,9 +194,18 @@ def choose_portfolio(sets: Sequence[AncestorSet], task: str, evaluate: Evaluate,
         seeds.append(s.X[order[:count]])
     mix = ", ".join(f"{s.name} {c}" for s, c in zip(sets, counts, strict=True) if c)
     probes = probes_of(results, [s.name for s in sets], [len(s) for s in sets], task)
-    return Choice("portfolio", np.vstack(seeds), mix, len(batch),
-                  {"best_level": best, "best_counts": best_counts, "counts": counts,
-                   "probes": _probe_record(probes, sets)})
+    return Choice(
+        "portfolio",
+        np.vstack(seeds),
+        mix,
+        len(batch),
+        {
+            "best_level": best,
+            "best_counts": best_counts,
+            "counts": counts,
+            "probes": _probe_record(probes, sets),
+        },
+    )
 
 
 def race_seed(seed: int, task: str, index: int) -> np.random.SeedSequence:
@@ -180,12 +213,14 @@ def race_seed(seed: int, task: str, index: int) -> np.random.SeedSequence:
     return np.random.SeedSequence([seed, zlib.crc32(f"race-{task}".encode()), index])
 
 
-def choose_racing(sets: Sequence[AncestorSet], task: str, evaluate: Evaluate,
-                  config: NSGA2Config, seed: int) -> Choice:
+def choose_racing(
+    sets: Sequence[AncestorSet], task: str, evaluate: Evaluate, config: NSGA2Config, seed: int
+) -> Choice:
     """Successive halving of short seeded NSGA-II runs (see the module); the runs of a round are
     evaluated in one batch. Needs the target time as NSGA-II's one objective (config.n_obj 1)."""
     states: dict[int, NSGA2State] = {
-        i: initialize(config, race_seed(seed, task, i), X0=s.X) for i, s in enumerate(sets)}
+        i: initialize(config, race_seed(seed, task, i), X0=s.X) for i, s in enumerate(sets)
+    }
     alive = list(range(len(sets)))
     rounds_record, spent = [], 0
     for _, generations in race_rounds(len(sets)):
@@ -202,22 +237,33 @@ def choose_racing(sets: Sequence[AncestorSet], task: str, evaluate: Evaluate,
                 stop = start + len(X)
                 states[i] = tell(pending, config, X, times[start:stop, None])
                 start = stop
-            probes = probes_of(results, [sets[i].name for i in alive],
-                               [len(asked[i][0]) for i in alive], task)
+            probes = probes_of(
+                results, [sets[i].name for i in alive], [len(asked[i][0]) for i in alive], task
+            )
             scores = {i: p.score for i, p in zip(alive, probes, strict=True)}
         ranked = sorted(alive, key=lambda i: (*(-v for v in scores[i]), i))
-        keep = ranked[:max(1, len(alive) // 2)]
-        rounds_record.append({"generations": generations,
-                              "sets": [sets[i].name for i in alive],
-                              "scores": {sets[i].name: list(scores[i]) for i in alive},
-                              "kept": [sets[i].name for i in keep]})
+        keep = ranked[: max(1, len(alive) // 2)]
+        rounds_record.append(
+            {
+                "generations": generations,
+                "sets": [sets[i].name for i in alive],
+                "scores": {sets[i].name: list(scores[i]) for i in alive},
+                "kept": [sets[i].name for i in keep],
+            }
+        )
         alive = sorted(keep)
     winner = sets[alive[0]]
     return Choice("racing", winner.X, winner.name, spent, {"rounds": rounds_record})
 
 
-def choose_by_rule(rule: str, sets: Sequence[AncestorSet], task: str, evaluate: Evaluate,
-                   config: NSGA2Config, seed: int) -> Choice:
+def choose_by_rule(
+    rule: str,
+    sets: Sequence[AncestorSet],
+    task: str,
+    evaluate: Evaluate,
+    config: NSGA2Config,
+    seed: int,
+) -> Choice:
     """The rule's choice of seeds for `task` (ValueError for an unknown rule or no sets)."""
     if not sets:
         raise ValueError("no ancestor sets to choose from")
@@ -232,6 +278,18 @@ def choose_by_rule(rule: str, sets: Sequence[AncestorSet], task: str, evaluate: 
     raise ValueError(f"unknown rule {rule!r}; rules: {', '.join(RULES)}")
 
 
-__all__ = ["RACE_GENERATIONS", "RULES", "Choice", "charged_generations", "choose_by_rule",
-           "choose_portfolio", "choose_probe", "choose_racing", "portfolio_counts",
-           "probes_of", "race_rounds", "race_seed", "rule_evaluations"]
+__all__ = [
+    "RACE_GENERATIONS",
+    "RULES",
+    "Choice",
+    "charged_generations",
+    "choose_by_rule",
+    "choose_portfolio",
+    "choose_probe",
+    "choose_racing",
+    "portfolio_counts",
+    "probes_of",
+    "race_rounds",
+    "race_seed",
+    "rule_evaluations",
+]

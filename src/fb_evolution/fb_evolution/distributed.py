@@ -58,9 +58,21 @@ from fb_sim.engine import EpisodeResults
 if TYPE_CHECKING:
     from fb_evolution.mocma import MOCMAConfig, MOCMAState
 
-__all__ = ["SEGMENT_SECONDS", "ClusterRunner", "DaskEvaluator", "LocalDaskCluster",
-           "SchedulerLost", "TaskFailed", "close_client", "connect", "evaluate_task",
-           "evolve_segment", "free_port", "local_workers", "open_scheduler"]
+__all__ = [
+    "SEGMENT_SECONDS",
+    "ClusterRunner",
+    "DaskEvaluator",
+    "LocalDaskCluster",
+    "SchedulerLost",
+    "TaskFailed",
+    "close_client",
+    "connect",
+    "evaluate_task",
+    "evolve_segment",
+    "free_port",
+    "local_workers",
+    "open_scheduler",
+]
 
 SEGMENT_SECONDS = 5.0
 """A task evolves its group for about this long (whole generations): the client checkpoints at
@@ -122,7 +134,8 @@ def quiet_logging() -> None:
     14 MB at the paper's sizes, sent once per segment."""
     warnings.filterwarnings("ignore", message="Sending large graph", category=UserWarning)
     for name in [n for n in logging.root.manager.loggerDict if n.startswith("distributed")] + [
-            "distributed"]:
+        "distributed"
+    ]:
         logging.getLogger(name).setLevel(logging.CRITICAL + 1)
 
 
@@ -135,8 +148,9 @@ def connect(address: str, timeout: float = 10.0) -> Any:
     try:
         return Client(address, timeout=timeout)
     except (OSError, TimeoutError) as error:
-        raise SchedulerLost(f"no Dask scheduler answers at {address} "
-                            f"({type(error).__name__})") from error
+        raise SchedulerLost(
+            f"no Dask scheduler answers at {address} ({type(error).__name__})"
+        ) from error
 
 
 def close_client(client: Any) -> None:
@@ -155,8 +169,9 @@ class DaskEvaluator:
         self.arena = arena
 
     def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
-        future = self.client.submit(evaluate_task, self.arena, task, np.asarray(genomes),
-                                    pure=False, retries=2)
+        future = self.client.submit(
+            evaluate_task, self.arena, task, np.asarray(genomes), pure=False, retries=2
+        )
         return future.result()
 
 
@@ -174,10 +189,15 @@ class _Chain:
 class ClusterRunner:
     """Runs every unfinished group of some pipelines on a Dask cluster (see the module)."""
 
-    def __init__(self, client: Any, address: str, segment_seconds: float = SEGMENT_SECONDS,
-                 should_stop: Callable[[], bool] | None = None,
-                 after_source: Callable[[Pipeline], None] | None = None,
-                 poll_seconds: float = 0.5) -> None:
+    def __init__(
+        self,
+        client: Any,
+        address: str,
+        segment_seconds: float = SEGMENT_SECONDS,
+        should_stop: Callable[[], bool] | None = None,
+        after_source: Callable[[Pipeline], None] | None = None,
+        poll_seconds: float = 0.5,
+    ) -> None:
         """`should_stop` is asked at least every `poll_seconds`: True cancels the tasks in flight
         and raises StopRequested (every returned segment is checkpointed). `after_source(p)`
         runs once a pipeline's source stage and ancestors are done (evolve stores them in its
@@ -202,16 +222,16 @@ class ClusterRunner:
             for pipeline in pipelines:
                 self.arenas[id(pipeline)] = load_config_arena(pipeline.config)
                 source = [g for g in pipeline.groups if g.stage == "source"]
-                self.source_left[id(pipeline)] = {g.name for g in source
-                                                  if not pipeline.done(g)}
+                self.source_left[id(pipeline)] = {g.name for g in source if not pipeline.done(g)}
                 self.launched[id(pipeline)] = set()
                 for group in source:
                     self.launch(pipeline, group)
                 self.release(pipeline)
             while self.chains:
                 try:
-                    done = wait(list(self.chains), timeout=self.poll_seconds,
-                                return_when="FIRST_COMPLETED").done
+                    done = wait(
+                        list(self.chains), timeout=self.poll_seconds, return_when="FIRST_COMPLETED"
+                    ).done
                 except TimeoutError:
                     done = set()
                 for future in done:
@@ -221,8 +241,9 @@ class ClusterRunner:
                 self.check_scheduler()
         except (CancelledError, OSError) as error:
             self.check_scheduler()
-            raise SchedulerLost(f"lost the Dask scheduler at {self.address} "
-                                f"({type(error).__name__})") from error
+            raise SchedulerLost(
+                f"lost the Dask scheduler at {self.address} ({type(error).__name__})"
+            ) from error
         finally:
             for future in list(self.chains):
                 future.cancel()
@@ -230,8 +251,9 @@ class ClusterRunner:
 
     def check_scheduler(self) -> None:
         if self.client.status not in ("running", "newly-created"):
-            raise SchedulerLost(f"lost the Dask scheduler at {self.address} (client "
-                                f"{self.client.status})")
+            raise SchedulerLost(
+                f"lost the Dask scheduler at {self.address} (client {self.client.status})"
+            )
 
     def release(self, pipeline: Pipeline) -> None:
         """Launch the target groups whose ancestors can be made now (Pipeline.ancestries_ready:
@@ -240,8 +262,11 @@ class ClusterRunner:
         stage is done, the hook `after_source`."""
         source = {g.name for g in pipeline.groups if g.stage == "source"}
         left = self.source_left[id(pipeline)]
-        ready = pipeline.ancestries_ready(source - left) if source else set(
-            pipeline.config.target.ancestries)  # no source stage: nothing to wait for
+        ready = (
+            pipeline.ancestries_ready(source - left)
+            if source
+            else set(pipeline.config.target.ancestries)
+        )  # no source stage: nothing to wait for
         launched = self.launched[id(pipeline)]
         if not ready - launched:
             return
@@ -264,22 +289,30 @@ class ClusterRunner:
         if evolution.finished:
             pipeline.finish(evolution)
             return
-        chain = _Chain(pipeline, group, evolution.config, time.perf_counter(),
-                       evolution.generation)
+        chain = _Chain(pipeline, group, evolution.config, time.perf_counter(), evolution.generation)
         self.submit(chain, evolution.states(), evolution.history())
 
-    def submit(self, chain: _Chain, states: list[NSGA2State],
-               history: dict[str, np.ndarray]) -> None:
+    def submit(
+        self, chain: _Chain, states: list[NSGA2State], history: dict[str, np.ndarray]
+    ) -> None:
         """The group's next segment, source groups at a higher Dask priority than target
         groups; its key: group|run directory|g<generation>|<unique>."""
         # Source groups first: every target group of a run waits for them, and with many
         # chains on few workers a chain's next segment otherwise waits behind all the others'.
         future = self.client.submit(
-            evolve_segment, chain.group, chain.config, states, history,
-            self.arenas[id(chain.pipeline)], self.segment_seconds, pure=False, retries=2,
+            evolve_segment,
+            chain.group,
+            chain.config,
+            states,
+            history,
+            self.arenas[id(chain.pipeline)],
+            self.segment_seconds,
+            pure=False,
+            retries=2,
             priority=1 if chain.group.stage == "source" else 0,
             key=f"{chain.group.name}|{chain.pipeline.files.root.name}|g{states[0].generation}"
-                f"|{time.monotonic_ns()}")
+            f"|{time.monotonic_ns()}",
+        )
         self.chains[future] = chain
 
     def completed(self, future: Any) -> None:
@@ -291,16 +324,20 @@ class ClusterRunner:
             raise
         except Exception as error:
             first = str(error).strip().splitlines()[0] if str(error).strip() else ""
-            raise TaskFailed(f"the task of group {group.name} ({pipeline.files.root}) failed: "
-                             f"{type(error).__name__}: {first}") from error
+            raise TaskFailed(
+                f"the task of group {group.name} ({pipeline.files.root}) failed: "
+                f"{type(error).__name__}: {first}"
+            ) from error
         for report in reports:
             pipeline.on_generation(report)
         if states[0].generation < group.generations:
             pipeline.checkpoint([evolution_for(group, chain.config, states, history)])
             self.submit(chain, states, history)
             return
-        timing = {"seconds": time.perf_counter() - chain.started,
-                  "generations_timed": group.generations - chain.first_generation}
+        timing = {
+            "seconds": time.perf_counter() - chain.started,
+            "generations_timed": group.generations - chain.first_generation,
+        }
         pipeline.finish_group(group, states, history, timing)
         pipeline.files.checkpoint(group.name).unlink(missing_ok=True)
         if group.stage == "source":
@@ -318,8 +355,9 @@ def local_workers(spec: str) -> int | None:
         return max(1, os.cpu_count() or 1)
     count = spec.removeprefix("local:")
     if not count.isdigit() or int(count) < 1:
-        raise ValueError(f"--scheduler {spec}: expected local, local:N (N >= 1 workers) or "
-                         f"tcp://HOST:PORT")
+        raise ValueError(
+            f"--scheduler {spec}: expected local, local:N (N >= 1 workers) or tcp://HOST:PORT"
+        )
     return int(count)
 
 
@@ -361,8 +399,13 @@ class LocalDaskCluster:
 
     HOST = "127.0.0.1"
 
-    def __init__(self, workers: int, log_dir: Path | None = None,
-                 env: dict[str, str] | None = None, timeout: float = 60.0) -> None:
+    def __init__(
+        self,
+        workers: int,
+        log_dir: Path | None = None,
+        env: dict[str, str] | None = None,
+        timeout: float = 60.0,
+    ) -> None:
         self.n_workers = workers
         self.log_dir = log_dir
         self.env = {**os.environ, **(env or {})}
@@ -373,26 +416,54 @@ class LocalDaskCluster:
         self.workers: list[subprocess.Popen] = []
 
     def _start(self, name: str, *args: str) -> subprocess.Popen:
-        log = subprocess.DEVNULL if self.log_dir is None else open(
-            Path(self.log_dir) / f"{name}.log", "ab")
+        log = (
+            subprocess.DEVNULL
+            if self.log_dir is None
+            else open(Path(self.log_dir) / f"{name}.log", "ab")
+        )
         try:
-            return subprocess.Popen([sys.executable, "-m", "dask", *args], stdout=log,
-                                    stderr=log, env=self.env, start_new_session=True)
+            return subprocess.Popen(
+                [sys.executable, "-m", "dask", *args],
+                stdout=log,
+                stderr=log,
+                env=self.env,
+                start_new_session=True,
+            )
         finally:
             if log is not subprocess.DEVNULL:
                 log.close()
 
     def start_scheduler(self) -> None:
-        self.scheduler = self._start("scheduler", "scheduler", "--host", self.HOST, "--port",
-                                     str(self.port), "--no-dashboard", "--dashboard-address",
-                                     f"{self.HOST}:0")
+        self.scheduler = self._start(
+            "scheduler",
+            "scheduler",
+            "--host",
+            self.HOST,
+            "--port",
+            str(self.port),
+            "--no-dashboard",
+            "--dashboard-address",
+            f"{self.HOST}:0",
+        )
 
     def add_worker(self) -> subprocess.Popen:
         """One more worker process (one thread, no dashboard server)."""
-        worker = self._start(f"worker{len(self.workers)}", "worker", self.address, "--host",
-                             self.HOST, "--no-dashboard", "--dashboard-address",
-                             f"{self.HOST}:0", "--nthreads", "1", "--death-timeout", "30",
-                             "--name", f"fb-test-{len(self.workers)}")
+        worker = self._start(
+            f"worker{len(self.workers)}",
+            "worker",
+            self.address,
+            "--host",
+            self.HOST,
+            "--no-dashboard",
+            "--dashboard-address",
+            f"{self.HOST}:0",
+            "--nthreads",
+            "1",
+            "--death-timeout",
+            "30",
+            "--name",
+            f"fb-test-{len(self.workers)}",
+        )
         self.workers.append(worker)
         return worker
 

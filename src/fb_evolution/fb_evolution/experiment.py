@@ -122,9 +122,11 @@ class ExperimentConfig:
         data["target"]["ancestries"] = list(self.target.ancestries)
         data["source"]["algorithms"] = list(self.source.algorithms)
         data["record"] = {"best_paths": data.pop("record_best_paths")}
-        data["ancestors"] = {"library": data.pop("ancestor_library"),
-                             "rule": data.pop("ancestor_rule"),
-                             "charge": data.pop("charge_choice")}
+        data["ancestors"] = {
+            "library": data.pop("ancestor_library"),
+            "rule": data.pop("ancestor_rule"),
+            "charge": data.pop("charge_choice"),
+        }
         return data
 
 
@@ -164,8 +166,7 @@ def load_experiment(
     seed: int | None = None,
 ) -> ExperimentConfig:
     """The preset, then the config file, then each `key=value`, then `seed` if given."""
-    data, source = layered(preset_path(preset), f"preset {preset}", config_file, assignments,
-                           seed)
+    data, source = layered(preset_path(preset), f"preset {preset}", config_file, assignments, seed)
     return parse_experiment(data, source)
 
 
@@ -203,43 +204,61 @@ def _ancestors_rule(check: ConfigReader, value: Any) -> int | str:
     if value == NONDOMINATED:
         return NONDOMINATED
     if isinstance(value, str):
-        raise check.error("source.ancestors", f"must be {NONDOMINATED} or an integer, got "
-                                              f"{value!r}")
+        raise check.error(
+            "source.ancestors", f"must be {NONDOMINATED} or an integer, got {value!r}"
+        )
     return check.integer(value, "source.ancestors", 1, 100_000)
 
 
 def _algorithms(check: ConfigReader, value: Any) -> tuple[str, ...]:
-    names = tuple(check.string(a, f"source.algorithms[{i}]", ALGORITHMS)
-                  for i, a in enumerate(check.sequence(value, "source.algorithms",
-                                                       min_length=1)))
+    names = tuple(
+        check.string(a, f"source.algorithms[{i}]", ALGORITHMS)
+        for i, a in enumerate(check.sequence(value, "source.algorithms", min_length=1))
+    )
     if len(set(names)) != len(names):
         raise check.error("source.algorithms", "must not name an algorithm twice")
     if "nsga2" not in names:
-        raise check.error("source.algorithms",
-                          "must hold nsga2 (the paper's ESO and EMO source groups, whose EMO set "
-                          "sizes the target population); mo-cma-es adds a further EMO group")
+        raise check.error(
+            "source.algorithms",
+            "must hold nsga2 (the paper's ESO and EMO source groups, whose EMO set "
+            "sizes the target population); mo-cma-es adds a further EMO group",
+        )
     return names
 
 
 def parse_experiment(data: Any, source: str) -> ExperimentConfig:
     """Validate plain data into an ExperimentConfig; ConfigError names `source` and the field."""
     check = ConfigReader(source)
-    top = check.mapping(data, "", required=("seed", "source", "target", "nsga2", "record"),
-                        optional=("arena_file", "ancestors"))
-    src = check.mapping(top["source"], "source",
-                        required=("task", "runs", "population", "generations", "ancestors"),
-                        optional=("algorithms",))
-    tgt = check.mapping(top["target"], "target",
-                        required=("tasks", "ancestries", "runs", "population", "generations"))
-    ops = check.mapping(top["nsga2"], "nsga2",
-                        required=("eta_c", "eta_m", "p_crossover", "p_mutation"),
-                        optional=("ties",))
+    top = check.mapping(
+        data,
+        "",
+        required=("seed", "source", "target", "nsga2", "record"),
+        optional=("arena_file", "ancestors"),
+    )
+    src = check.mapping(
+        top["source"],
+        "source",
+        required=("task", "runs", "population", "generations", "ancestors"),
+        optional=("algorithms",),
+    )
+    tgt = check.mapping(
+        top["target"],
+        "target",
+        required=("tasks", "ancestries", "runs", "population", "generations"),
+    )
+    ops = check.mapping(
+        top["nsga2"],
+        "nsga2",
+        required=("eta_c", "eta_m", "p_crossover", "p_mutation"),
+        optional=("ties",),
+    )
     rec = check.mapping(top["record"], "record", required=("best_paths",))
     arena_file = top.get("arena_file")
     if arena_file is not None:
         arena_file = check.string(arena_file, "arena_file")
-    anc = check.mapping(top.get("ancestors") or {}, "ancestors",
-                        optional=("library", "rule", "charge"))
+    anc = check.mapping(
+        top.get("ancestors") or {}, "ancestors", optional=("library", "rule", "charge")
+    )
     library = anc.get("library")
     if library is not None:
         library = check.string(library, "ancestors.library")
@@ -255,25 +274,31 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
         ancestors=_ancestors_rule(check, src["ancestors"]),
         algorithms=_algorithms(check, src.get("algorithms", ["nsga2"])),
     )
-    tasks = tuple(check.string(t, f"target.tasks[{i}]")
-                  for i, t in enumerate(check.sequence(tgt["tasks"], "target.tasks", min_length=1)))
+    tasks = tuple(
+        check.string(t, f"target.tasks[{i}]")
+        for i, t in enumerate(check.sequence(tgt["tasks"], "target.tasks", min_length=1))
+    )
     ancestries = tuple(
         check.string(a, f"target.ancestries[{i}]", ANCESTRIES)
-        for i, a in enumerate(check.sequence(tgt["ancestries"], "target.ancestries",
-                                             min_length=1)))
+        for i, a in enumerate(check.sequence(tgt["ancestries"], "target.ancestries", min_length=1))
+    )
     if CMA_ANCESTRY in ancestries and not source_stage.mocma:
-        raise check.error(f"target.ancestries[{ancestries.index(CMA_ANCESTRY)}]",
-                          f"{CMA_ANCESTRY} needs the MO-CMA-ES source group: add mo-cma-es to "
-                          f"source.algorithms (e.g. --set source.algorithms=[nsga2,mo-cma-es])")
+        raise check.error(
+            f"target.ancestries[{ancestries.index(CMA_ANCESTRY)}]",
+            f"{CMA_ANCESTRY} needs the MO-CMA-ES source group: add mo-cma-es to "
+            f"source.algorithms (e.g. --set source.algorithms=[nsga2,mo-cma-es])",
+        )
     if source_stage.mocma and CMA_ANCESTRY not in ancestries:
         # mo-cma-es on: its ancestors seed every task, listed after the run's other seeded starts
         after = max((i + 1 for i, a in enumerate(ancestries) if a in ("EMO", "ESO")), default=0)
         ancestries = (*ancestries[:after], CMA_ANCESTRY, *ancestries[after:])
     target_stage = TargetStage(
-        tasks=tasks, ancestries=ancestries,
+        tasks=tasks,
+        ancestries=ancestries,
         runs=check.integer(tgt["runs"], "target.runs", 1, 1000),
-        population=None if tgt["population"] is None else check.integer(
-            tgt["population"], "target.population", 4, 100_000),
+        population=None
+        if tgt["population"] is None
+        else check.integer(tgt["population"], "target.population", 4, 100_000),
         generations=check.integer(tgt["generations"], "target.generations", 1, 1_000_000),
     )
     if len(set(tasks)) != len(tasks):
@@ -281,47 +306,77 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
     if len(set(ancestries)) != len(ancestries):
         raise check.error("target.ancestries", "must not name an ancestry twice")
     if "auto" in ancestries and library is None:
-        raise check.error("ancestors.library",
-                          "target.ancestries holds auto: name the ancestor library (an SQLite "
-                          "file of fb_evolution.library) that auto seeds from")
+        raise check.error(
+            "ancestors.library",
+            "target.ancestries holds auto: name the ancestor library (an SQLite "
+            "file of fb_evolution.library) that auto seeds from",
+        )
     seeded = set(SOURCE_SEEDED) & set(ancestries)
     k = source_stage.fixed_ancestors
     if target_stage.population is None and k is None and not seeded and "auto" in ancestries:
-        raise check.error("target.population",
-                          "is null (the size of the run's ancestor set), but this run has no "
-                          "source stage: set it, e.g. --set target.population=86")
+        raise check.error(
+            "target.population",
+            "is null (the size of the run's ancestor set), but this run has no "
+            "source stage: set it, e.g. --set target.population=86",
+        )
     if target_stage.population is None and k is not None:
-        target_stage = TargetStage(tasks, ancestries, target_stage.runs, k,
-                                   target_stage.generations)
-    if (seeded and k is not None and target_stage.population is not None
-            and k > target_stage.population):
-        raise check.error("source.ancestors",
-                          f"must be <= target.population ({target_stage.population}): the "
-                          f"ancestors seed the target population, got {source_stage.ancestors}")
+        target_stage = TargetStage(
+            tasks, ancestries, target_stage.runs, k, target_stage.generations
+        )
+    if (
+        seeded
+        and k is not None
+        and target_stage.population is not None
+        and k > target_stage.population
+    ):
+        raise check.error(
+            "source.ancestors",
+            f"must be <= target.population ({target_stage.population}): the "
+            f"ancestors seed the target population, got {source_stage.ancestors}",
+        )
     if seeded and k is not None and k > source_stage.runs * source_stage.population:
-        raise check.error("source.ancestors",
-                          f"must be <= source.runs x source.population "
-                          f"({source_stage.runs * source_stage.population}), "
-                          f"got {source_stage.ancestors}")
+        raise check.error(
+            "source.ancestors",
+            f"must be <= source.runs x source.population "
+            f"({source_stage.runs * source_stage.population}), "
+            f"got {source_stage.ancestors}",
+        )
     p_mutation = ops["p_mutation"]
     operators = OperatorSettings(
         eta_c=check.number(ops["eta_c"], "nsga2.eta_c", 0.0, 1000.0),
         eta_m=check.number(ops["eta_m"], "nsga2.eta_m", 0.0, 1000.0),
         p_crossover=check.number(ops["p_crossover"], "nsga2.p_crossover", 0.0, 1.0),
-        p_mutation=None if p_mutation is None else check.number(p_mutation, "nsga2.p_mutation",
-                                                                0.0, 1.0),
+        p_mutation=None
+        if p_mutation is None
+        else check.number(p_mutation, "nsga2.p_mutation", 0.0, 1.0),
         ties=check.string(ops.get("ties", LEGACY_TIES), "nsga2.ties", TIE_RULES),
     )
     seed = check.integer(top["seed"], "seed", 0, 2**63 - 1)
-    return ExperimentConfig(seed=seed, arena_file=arena_file, source=source_stage,
-                            target=target_stage, nsga2=operators,
-                            record_best_paths=check.boolean(rec["best_paths"],
-                                                            "record.best_paths"),
-                            ancestor_library=library, ancestor_rule=rule,
-                            charge_choice=charge)
+    return ExperimentConfig(
+        seed=seed,
+        arena_file=arena_file,
+        source=source_stage,
+        target=target_stage,
+        nsga2=operators,
+        record_best_paths=check.boolean(rec["best_paths"], "record.best_paths"),
+        ancestor_library=library,
+        ancestor_rule=rule,
+        charge_choice=charge,
+    )
 
 
-__all__ = ["ALGORITHMS", "ANCESTRIES", "CMA_ANCESTRY", "LEGACY_TIES", "NONDOMINATED", "PRESETS",
-           "SOURCE_SEEDED", "ConfigError",
-           "ExperimentConfig", "load_experiment", "load_run_config", "parse_experiment",
-           "preset_path"]
+__all__ = [
+    "ALGORITHMS",
+    "ANCESTRIES",
+    "CMA_ANCESTRY",
+    "LEGACY_TIES",
+    "NONDOMINATED",
+    "PRESETS",
+    "SOURCE_SEEDED",
+    "ConfigError",
+    "ExperimentConfig",
+    "load_experiment",
+    "load_run_config",
+    "parse_experiment",
+    "preset_path",
+]

@@ -78,9 +78,24 @@ CREATE TABLE genomes (
 );
 """
 
-_COLUMNS = ("name", "ancestry", "objectives", "size", "genome_length", "source_task",
-            "source_lights", "arena_name", "arena_sha256", "maze_sha256", "stage", "seed",
-            "git_commit", "run_dir", "config", "created")
+_COLUMNS = (
+    "name",
+    "ancestry",
+    "objectives",
+    "size",
+    "genome_length",
+    "source_task",
+    "source_lights",
+    "arena_name",
+    "arena_sha256",
+    "maze_sha256",
+    "stage",
+    "seed",
+    "git_commit",
+    "run_dir",
+    "config",
+    "created",
+)
 
 
 class LibraryError(Exception):
@@ -143,15 +158,19 @@ class AncestorSet:
         object.__setattr__(self, "objectives", tuple(str(o) for o in self.objectives))
         X = _frozen_array(self.X, f"set {self.name!r}: X", 2)
         F = _frozen_array(self.F, f"set {self.name!r}: F", 2)
-        lights = _frozen_array(np.reshape(self.source_lights, (-1, 2)),
-                               f"set {self.name!r}: source_lights", 2)
+        lights = _frozen_array(
+            np.reshape(self.source_lights, (-1, 2)), f"set {self.name!r}: source_lights", 2
+        )
         if X.shape[0] < 1 or X.shape[1] != GENOME_LENGTH:
-            raise LibraryError(f"set {self.name!r}: X must be (n >= 1, {GENOME_LENGTH}), got "
-                               f"{X.shape}")
+            raise LibraryError(
+                f"set {self.name!r}: X must be (n >= 1, {GENOME_LENGTH}), got {X.shape}"
+            )
         if F.shape != (X.shape[0], len(self.objectives)):
-            raise LibraryError(f"set {self.name!r}: F must be (n, m) = ({X.shape[0]}, "
-                               f"{len(self.objectives)}) for objectives {self.objectives}, got "
-                               f"{F.shape}")
+            raise LibraryError(
+                f"set {self.name!r}: F must be (n, m) = ({X.shape[0]}, "
+                f"{len(self.objectives)}) for objectives {self.objectives}, got "
+                f"{F.shape}"
+            )
         if not np.all(np.isfinite(X)):
             raise LibraryError(f"set {self.name!r}: X holds a NaN or infinity")
         object.__setattr__(self, "X", X)
@@ -164,8 +183,9 @@ class AncestorSet:
         return int(self.X.shape[0])
 
 
-def set_name(arena_name: str, source_task: str, ancestry: str, seed: int,
-             prefix: str | None = None) -> str:
+def set_name(
+    arena_name: str, source_task: str, ancestry: str, seed: int, prefix: str | None = None
+) -> str:
     """The library name of a run's set: "<prefix>/<ancestry>/seed<seed>", the prefix being
     "<arena name>/<source task>" unless given (e.g. "fb-family-1/source/EMO/seed2015")."""
     prefix = f"{arena_name}/{source_task}" if prefix is None else prefix.rstrip("/")
@@ -220,8 +240,10 @@ class AncestorLibrary:
             yield self._db
 
     def _tables(self) -> set[str]:
-        return {row[0] for row in self._db.execute(
-            "SELECT name FROM sqlite_master WHERE type = 'table'")}
+        return {
+            row[0]
+            for row in self._db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")
+        }
 
     def _check_or_create(self) -> None:
         if not self._tables():
@@ -230,25 +252,35 @@ class AncestorLibrary:
                     for statement in _SCHEMA.split(";"):
                         if statement.strip():
                             db.execute(statement)
-                    db.executemany("INSERT INTO meta (key, value) VALUES (?, ?)",
-                                   [("application", APPLICATION),
-                                    ("schema_version", str(SCHEMA_VERSION)),
-                                    ("created", datetime.now(UTC).isoformat())])
+                    db.executemany(
+                        "INSERT INTO meta (key, value) VALUES (?, ?)",
+                        [
+                            ("application", APPLICATION),
+                            ("schema_version", str(SCHEMA_VERSION)),
+                            ("created", datetime.now(UTC).isoformat()),
+                        ],
+                    )
         if "meta" not in self._tables():
-            raise LibraryError(f"{self.path}: an SQLite file but not an ancestor library (no "
-                               f"meta table)")
+            raise LibraryError(
+                f"{self.path}: an SQLite file but not an ancestor library (no meta table)"
+            )
         meta = dict(self._db.execute("SELECT key, value FROM meta"))
         if meta.get("application") != APPLICATION:
-            raise LibraryError(f"{self.path}: an SQLite file but not an ancestor library "
-                               f"(application {meta.get('application')!r})")
+            raise LibraryError(
+                f"{self.path}: an SQLite file but not an ancestor library "
+                f"(application {meta.get('application')!r})"
+            )
         try:
             version = int(meta.get("schema_version", ""))
         except ValueError:
-            raise LibraryError(f"{self.path}: unreadable schema version "
-                               f"{meta.get('schema_version')!r}") from None
+            raise LibraryError(
+                f"{self.path}: unreadable schema version {meta.get('schema_version')!r}"
+            ) from None
         if version > SCHEMA_VERSION:
-            raise LibraryError(f"{self.path}: library schema version {version} is newer than "
-                               f"this fb_evolution's ({SCHEMA_VERSION}): update fb to read it")
+            raise LibraryError(
+                f"{self.path}: library schema version {version} is newer than "
+                f"this fb_evolution's ({SCHEMA_VERSION}): update fb to read it"
+            )
         if version < 1:
             raise LibraryError(f"{self.path}: invalid schema version {version}")
 
@@ -267,25 +299,46 @@ class AncestorLibrary:
         """Store a set; -> its row id. A name already stored is a LibraryError unless
         `replace` (the old set is then removed in the same transaction)."""
         s = ancestor_set
-        row = (s.name, s.ancestry, json.dumps(list(s.objectives)), len(s), s.X.shape[1],
-               s.source_task, json.dumps(s.source_lights.tolist()), s.arena_name,
-               s.arena_sha256, s.maze_sha256, s.stage, s.seed, s.commit, s.run_dir,
-               json.dumps(s.config, sort_keys=False, default=str),
-               s.created or datetime.now(UTC).isoformat())
+        row = (
+            s.name,
+            s.ancestry,
+            json.dumps(list(s.objectives)),
+            len(s),
+            s.X.shape[1],
+            s.source_task,
+            json.dumps(s.source_lights.tolist()),
+            s.arena_name,
+            s.arena_sha256,
+            s.maze_sha256,
+            s.stage,
+            s.seed,
+            s.commit,
+            s.run_dir,
+            json.dumps(s.config, sort_keys=False, default=str),
+            s.created or datetime.now(UTC).isoformat(),
+        )
         with self._transaction() as db:
             old = db.execute("SELECT id FROM ancestor_sets WHERE name = ?", (s.name,)).fetchone()
             if old is not None:
                 if not replace:
-                    raise LibraryError(f"{self.path}: a set named {s.name!r} is already stored; "
-                                       f"remove it first or replace it")
+                    raise LibraryError(
+                        f"{self.path}: a set named {s.name!r} is already stored; "
+                        f"remove it first or replace it"
+                    )
                 db.execute("DELETE FROM ancestor_sets WHERE id = ?", (old[0],))
             cursor = db.execute(
                 f"INSERT INTO ancestor_sets ({', '.join(_COLUMNS)}) "
-                f"VALUES ({', '.join('?' * len(_COLUMNS))})", row)
+                f"VALUES ({', '.join('?' * len(_COLUMNS))})",
+                row,
+            )
             set_id = int(cursor.lastrowid)
-            db.executemany("INSERT INTO genomes (set_id, idx, x, f) VALUES (?, ?, ?, ?)",
-                           ((set_id, i, _blob(x), _blob(f))
-                            for i, (x, f) in enumerate(zip(s.X, s.F, strict=True))))
+            db.executemany(
+                "INSERT INTO genomes (set_id, idx, x, f) VALUES (?, ?, ?, ?)",
+                (
+                    (set_id, i, _blob(x), _blob(f))
+                    for i, (x, f) in enumerate(zip(s.X, s.F, strict=True))
+                ),
+            )
         return set_id
 
     def names(self, maze: str | None = None) -> list[str]:
@@ -293,8 +346,9 @@ class AncestorLibrary:
         if maze is None:
             rows = self._db.execute("SELECT name FROM ancestor_sets ORDER BY id")
         else:
-            rows = self._db.execute("SELECT name FROM ancestor_sets WHERE maze_sha256 = ? "
-                                    "ORDER BY id", (maze,))
+            rows = self._db.execute(
+                "SELECT name FROM ancestor_sets WHERE maze_sha256 = ? ORDER BY id", (maze,)
+            )
         return [row[0] for row in rows]
 
     def info(self) -> list[dict[str, Any]]:
@@ -303,8 +357,9 @@ class AncestorLibrary:
         arena_name, arena_sha256, maze_sha256, stage, seed, commit, run_dir, created."""
         columns = [c for c in _COLUMNS if c != "config"]
         out = []
-        for row in self._db.execute(f"SELECT id, {', '.join(columns)} FROM ancestor_sets "
-                                    f"ORDER BY id"):
+        for row in self._db.execute(
+            f"SELECT id, {', '.join(columns)} FROM ancestor_sets ORDER BY id"
+        ):
             record = dict(zip(["id", *columns], row, strict=True))
             record["objectives"] = json.loads(record["objectives"])
             record["source_lights"] = json.loads(record["source_lights"])
@@ -320,8 +375,9 @@ class AncestorLibrary:
 
     def load(self, name: str) -> AncestorSet:
         """The set called `name`; LibraryError listing the known names if there is none."""
-        row = self._db.execute(f"SELECT id, {', '.join(_COLUMNS)} FROM ancestor_sets "
-                               f"WHERE name = ?", (name,)).fetchone()
+        row = self._db.execute(
+            f"SELECT id, {', '.join(_COLUMNS)} FROM ancestor_sets WHERE name = ?", (name,)
+        ).fetchone()
         if row is None:
             raise self._unknown(name)
         return self._from_row(row)
@@ -332,29 +388,41 @@ class AncestorLibrary:
         if maze is None:
             rows = self._db.execute(query + " ORDER BY id").fetchall()
         else:
-            rows = self._db.execute(query + " WHERE maze_sha256 = ? ORDER BY id",
-                                    (maze,)).fetchall()
+            rows = self._db.execute(
+                query + " WHERE maze_sha256 = ? ORDER BY id", (maze,)
+            ).fetchall()
         return [self._from_row(row) for row in rows]
 
     def _from_row(self, row: tuple) -> AncestorSet:
         set_id, *values = row
         r = dict(zip(_COLUMNS, values, strict=True))
         objectives = tuple(json.loads(r["objectives"]))
-        genomes = self._db.execute("SELECT idx, x, f FROM genomes WHERE set_id = ? ORDER BY idx",
-                                   (set_id,)).fetchall()
+        genomes = self._db.execute(
+            "SELECT idx, x, f FROM genomes WHERE set_id = ? ORDER BY idx", (set_id,)
+        ).fetchall()
         what = f"{self.path}: set {r['name']!r}"
         if [g[0] for g in genomes] != list(range(r["size"])):
             raise LibraryError(f"{what}: {len(genomes)} genome rows, expected {r['size']}")
         X = np.stack([_unblob(g[1], r["genome_length"], what) for g in genomes])
         F = np.stack([_unblob(g[2], len(objectives), what) for g in genomes])
         return AncestorSet(
-            name=r["name"], ancestry=r["ancestry"], objectives=objectives, X=X, F=F,
-            source_task=r["source_task"], source_lights=np.array(json.loads(r["source_lights"]),
-                                                                 dtype=np.float64),
-            arena_name=r["arena_name"], arena_sha256=r["arena_sha256"],
-            maze_sha256=r["maze_sha256"], stage=r["stage"], seed=int(r["seed"]),
-            commit=r["git_commit"], run_dir=r["run_dir"], config=json.loads(r["config"]),
-            created=r["created"])
+            name=r["name"],
+            ancestry=r["ancestry"],
+            objectives=objectives,
+            X=X,
+            F=F,
+            source_task=r["source_task"],
+            source_lights=np.array(json.loads(r["source_lights"]), dtype=np.float64),
+            arena_name=r["arena_name"],
+            arena_sha256=r["arena_sha256"],
+            maze_sha256=r["maze_sha256"],
+            stage=r["stage"],
+            seed=int(r["seed"]),
+            commit=r["git_commit"],
+            run_dir=r["run_dir"],
+            config=json.loads(r["config"]),
+            created=r["created"],
+        )
 
     def remove(self, name: str) -> None:
         """Delete the set called `name` and its genomes; LibraryError if there is none."""
@@ -364,6 +432,7 @@ class AncestorLibrary:
 
 
 # --- from a run directory ------------------------------------------------------------------
+
 
 def sets_from_run(run_dir: Path, prefix: str | None = None) -> list[AncestorSet]:
     """The EMO and ESO sets of a finished source stage: run_dir/ancestors/{EMO,ESO}.npz with
@@ -391,8 +460,10 @@ def sets_from_run(run_dir: Path, prefix: str | None = None) -> list[AncestorSet]
         raise LibraryError(f"{run_dir}: cannot load the run's arena: {error}") from error
     recorded = provenance.get("arena_sha256")
     if recorded and recorded != arena.sha256:
-        raise LibraryError(f"{run_dir}: the arena file {arena.source_file} changed since the run "
-                           f"(sha256 {arena.sha256[:12]}..., the run recorded {recorded[:12]}...)")
+        raise LibraryError(
+            f"{run_dir}: the arena file {arena.source_file} changed since the run "
+            f"(sha256 {arena.sha256[:12]}..., the run recorded {recorded[:12]}...)"
+        )
     lights = arena.task(config.source.task).lights
     found = []
     for ancestry in ANCESTRIES:
@@ -403,20 +474,36 @@ def sets_from_run(run_dir: Path, prefix: str | None = None) -> list[AncestorSet]
             X, F = np.array(data["X"]), np.array(data["F"])
             objectives = tuple(str(o) for o in data["objectives"])
         created = datetime.fromtimestamp(path.stat().st_mtime, UTC).isoformat()
-        found.append(AncestorSet(
-            name=set_name(arena.name, config.source.task, ancestry, config.seed, prefix),
-            ancestry=ancestry, objectives=objectives, X=X, F=F,
-            source_task=config.source.task, source_lights=lights, arena_name=arena.name,
-            arena_sha256=arena.sha256, maze_sha256=maze_sha256(arena), stage="source",
-            seed=config.seed, commit=str(provenance.get("commit", "unknown")),
-            run_dir=str(run_dir.resolve()), config=config_data, created=created))
+        found.append(
+            AncestorSet(
+                name=set_name(arena.name, config.source.task, ancestry, config.seed, prefix),
+                ancestry=ancestry,
+                objectives=objectives,
+                X=X,
+                F=F,
+                source_task=config.source.task,
+                source_lights=lights,
+                arena_name=arena.name,
+                arena_sha256=arena.sha256,
+                maze_sha256=maze_sha256(arena),
+                stage="source",
+                seed=config.seed,
+                commit=str(provenance.get("commit", "unknown")),
+                run_dir=str(run_dir.resolve()),
+                config=config_data,
+                created=created,
+            )
+        )
     if not found:
-        raise LibraryError(f"{run_dir}: no family ancestors yet (ancestors/EMO.npz, "
-                           f"ancestors/ESO.npz): the run's source stage has not finished")
+        raise LibraryError(
+            f"{run_dir}: no family ancestors yet (ancestors/EMO.npz, "
+            f"ancestors/ESO.npz): the run's source stage has not finished"
+        )
     return found
 
 
 # --- probing: which stored set is most related to a task -----------------------------------
+
 
 @dataclass(frozen=True)
 class Probe:
@@ -439,8 +526,9 @@ class Probe:
         return (a[3], a[2], a[1], a[0], -self.best_time)
 
 
-def probe_sets(sets: Sequence[AncestorSet], task: str,
-               evaluate: Callable[[str, np.ndarray], EpisodeResults]) -> list[Probe]:
+def probe_sets(
+    sets: Sequence[AncestorSet], task: str, evaluate: Callable[[str, np.ndarray], EpisodeResults]
+) -> list[Probe]:
     """Probe every set on `task` with one batch evaluation of all their genomes (sum of n_i,
     55); `evaluate(task, genomes)` -> EpisodeResults (lights_reached, target_time used).
     -> one Probe per set, in the sets' order."""
@@ -451,16 +539,20 @@ def probe_sets(sets: Sequence[AncestorSet], task: str,
     reached = np.asarray(results.lights_reached)
     times = np.asarray(results.target_time, dtype=np.float64)
     if reached.shape != (len(batch),) or times.shape != (len(batch),):
-        raise ValueError(f"the evaluator gave {reached.shape[0]} results for {len(batch)} "
-                         f"genomes")
+        raise ValueError(f"the evaluator gave {reached.shape[0]} results for {len(batch)} genomes")
     probes = []
     start = 0
     for s in sets:
         stop = start + len(s)
         r = reached[start:stop]
-        probes.append(Probe(s.name, task,
-                            tuple(float(np.mean(r >= k)) for k in range(1, TRAIL_LENGTH + 1)),
-                            float(times[start:stop].min())))
+        probes.append(
+            Probe(
+                s.name,
+                task,
+                tuple(float(np.mean(r >= k)) for k in range(1, TRAIL_LENGTH + 1)),
+                float(times[start:stop].min()),
+            )
+        )
         start = stop
     return probes
 
@@ -480,16 +572,23 @@ def choose(probes: Sequence[Probe]) -> Probe:
 def probe_table(probes: Sequence[Probe], sizes: Sequence[int] | None = None) -> str:
     """The probes as an aligned text table (name, n, shares >= 1..4 lights, best time)."""
     width = max([len("set"), *(len(p.name) for p in probes)])
-    lines = [f"{'set':<{width}}  {'n':>4}  " + "  ".join(f"{f'>={k}':>6}" for k in range(1, 5))
-             + "  best time"]
+    lines = [
+        f"{'set':<{width}}  {'n':>4}  "
+        + "  ".join(f"{f'>={k}':>6}" for k in range(1, 5))
+        + "  best time"
+    ]
     for i, p in enumerate(probes):
         n = "" if sizes is None else str(sizes[i])
-        lines.append(f"{p.name:<{width}}  {n:>4}  " + "  ".join(f"{v:6.3f}" for v in p.at_least)
-                     + f"  {p.best_time:9.3f}")
+        lines.append(
+            f"{p.name:<{width}}  {n:>4}  "
+            + "  ".join(f"{v:6.3f}" for v in p.at_least)
+            + f"  {p.best_time:9.3f}"
+        )
     return "\n".join(lines)
 
 
 # --- the `library` executable --------------------------------------------------------------
+
 
 class _Parser(argparse.ArgumentParser):
     """Errors of every subcommand as one line, `library: error: ... (see `library show
@@ -507,37 +606,49 @@ def _parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="library",
         description="The ancestor library: family ancestors (EMO and ESO sets of finished "
-                    "source stages) stored in one SQLite file with their provenance, for "
-                    "`evolve --ancestors auto --library DB` to seed a new target task from the "
-                    "most related set.",
+        "source stages) stored in one SQLite file with their provenance, for "
+        "`evolve --ancestors auto --library DB` to seed a new target task from the "
+        "most related set.",
         epilog="Examples:\n"
-               "  library add lib.sqlite runs/paper-seed2015-...   store a run's EMO and ESO sets\n"
-               "  library list lib.sqlite\n"
-               "  library show lib.sqlite fb-family-1/source/EMO/seed2015\n"
-               "  library probe lib.sqlite --task T3               which set auto would choose\n"
-               "  library remove lib.sqlite fb-family-1/source/ESO/seed2015\n"
-               "Set names: <arena name>/<source task>/<ancestry>/seed<seed>; --prefix replaces\n"
-               "the '<arena name>/<source task>' part.",
-        formatter_class=argparse.RawDescriptionHelpFormatter)
+        "  library add lib.sqlite runs/paper-seed2015-...   store a run's EMO and ESO sets\n"
+        "  library list lib.sqlite\n"
+        "  library show lib.sqlite fb-family-1/source/EMO/seed2015\n"
+        "  library probe lib.sqlite --task T3               which set auto would choose\n"
+        "  library remove lib.sqlite fb-family-1/source/ESO/seed2015\n"
+        "Set names: <arena name>/<source task>/<ancestry>/seed<seed>; --prefix replaces\n"
+        "the '<arena name>/<source task>' part.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     p = commands.add_parser("list", help="the stored sets and their provenance")
     p.add_argument("db", type=Path, metavar="DB", help="the library file")
-    p = commands.add_parser("add", help="store the EMO and ESO sets of a finished source stage "
-                                        "(creates DB if missing)")
+    p = commands.add_parser(
+        "add", help="store the EMO and ESO sets of a finished source stage (creates DB if missing)"
+    )
     p.add_argument("db", type=Path, metavar="DB", help="the library file")
     p.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run directory of evolve")
-    p.add_argument("--prefix", metavar="P",
-                   help="names P/<ancestry>/seed<seed> (default: <arena name>/<source task>)")
+    p.add_argument(
+        "--prefix",
+        metavar="P",
+        help="names P/<ancestry>/seed<seed> (default: <arena name>/<source task>)",
+    )
     p.add_argument("--replace", action="store_true", help="replace sets of the same name")
     p = commands.add_parser("show", help="one set: provenance, fitness summary, config")
     p.add_argument("db", type=Path, metavar="DB", help="the library file")
     p.add_argument("name", metavar="NAME", help="the set's name (see `library list`)")
-    p = commands.add_parser("probe", help="probe every set of the arena's maze on a task "
-                                          "(generation 0, fast engine) and print the choice")
+    p = commands.add_parser(
+        "probe",
+        help="probe every set of the arena's maze on a task "
+        "(generation 0, fast engine) and print the choice",
+    )
     p.add_argument("db", type=Path, metavar="DB", help="the library file")
     p.add_argument("--task", required=True, metavar="T", help="the target task, e.g. T3")
-    p.add_argument("--arena", type=Path, metavar="FILE",
-                   help="the arena (family) file defining the task (default: the shipped one)")
+    p.add_argument(
+        "--arena",
+        type=Path,
+        metavar="FILE",
+        help="the arena (family) file defining the task (default: the shipped one)",
+    )
     p = commands.add_parser("remove", help="delete one set")
     p.add_argument("db", type=Path, metavar="DB", help="the library file")
     p.add_argument("name", metavar="NAME", help="the set's name")
@@ -550,26 +661,42 @@ def _list(library: AncestorLibrary) -> None:
         print(f"{library.path}: no ancestor sets")
         return
     width = max(len(r["name"]) for r in records)
-    print(f"{'name':<{width}}  ancestry  {'n':>4}  source  maze          seed        created"
-          "                    run_dir")
+    print(
+        f"{'name':<{width}}  ancestry  {'n':>4}  source  maze          seed        created"
+        "                    run_dir"
+    )
     for r in records:
-        print(f"{r['name']:<{width}}  {r['ancestry']:<8}  {r['count']:>4}  "
-              f"{r['source_task']:<6}  {r['maze_sha256'][:12]}  {r['seed']:<10}  "
-              f"{r['created'][:25]:<25}  {r['run_dir']}")
+        print(
+            f"{r['name']:<{width}}  {r['ancestry']:<8}  {r['count']:>4}  "
+            f"{r['source_task']:<6}  {r['maze_sha256'][:12]}  {r['seed']:<10}  "
+            f"{r['created'][:25]:<25}  {r['run_dir']}"
+        )
 
 
 def _show(library: AncestorLibrary, name: str) -> None:
     s = library.load(name)
     print(f"name:          {s.name}")
-    for key in ("ancestry", "stage", "source_task", "arena_name", "arena_sha256", "maze_sha256",
-                "seed", "commit", "run_dir", "created"):
+    for key in (
+        "ancestry",
+        "stage",
+        "source_task",
+        "arena_name",
+        "arena_sha256",
+        "maze_sha256",
+        "seed",
+        "commit",
+        "run_dir",
+        "created",
+    ):
         print(f"{key + ':':<15}{getattr(s, key)}")
     print(f"{'genomes:':<15}{len(s)} x {s.X.shape[1]}")
     print(f"{'source lights:':<15}{len(s.source_lights)}")
     for j, objective in enumerate(s.objectives):
         column = s.F[:, j]
-        print(f"  {objective}: min {column.min():.4f}  median {np.median(column):.4f}  "
-              f"max {column.max():.4f}")
+        print(
+            f"  {objective}: min {column.min():.4f}  median {np.median(column):.4f}  "
+            f"max {column.max():.4f}"
+        )
     print("config:")
     print("  " + yaml.safe_dump(s.config, sort_keys=False).rstrip().replace("\n", "\n  "))
 
@@ -584,8 +711,10 @@ def _probe(library: AncestorLibrary, task: str, arena_file: Path | None) -> None
     if not sets:
         raise LibraryError(no_sets_message(library, arena))
     probes = probe_sets(sets, task, lambda t, X: evaluate_genomes_fast(arena, t, X))
-    print(f"probe of {len(sets)} sets on task {task} of {arena.name} (maze {maze[:12]}), "
-          f"generation 0: share reaching >= k lights, best target time")
+    print(
+        f"probe of {len(sets)} sets on task {task} of {arena.name} (maze {maze[:12]}), "
+        f"generation 0: share reaching >= k lights, best target time"
+    )
     print(probe_table(probes, [len(s) for s in sets]))
     print(f"choice: {choose(probes).name}")
 
@@ -596,9 +725,11 @@ def no_sets_message(library: AncestorLibrary, arena: Arena) -> str:
     for record in library.info():
         mazes[record["maze_sha256"]] = mazes.get(record["maze_sha256"], 0) + 1
     held = ", ".join(f"{m[:12]} ({k} sets)" for m, k in mazes.items()) or "none (empty)"
-    return (f"{library.path} holds no ancestor set for the maze of arena {arena.name!r} "
-            f"(maze sha256 {maze_sha256(arena)[:12]}); mazes in the library: {held}. Fill it "
-            f"with `evolve --library FILE` or `library add FILE RUN_DIR` on this maze")
+    return (
+        f"{library.path} holds no ancestor set for the maze of arena {arena.name!r} "
+        f"(maze sha256 {maze_sha256(arena)[:12]}); mazes in the library: {held}. Fill it "
+        f"with `evolve --library FILE` or `library add FILE RUN_DIR` on this maze"
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -632,9 +763,20 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
-__all__ = ["SCHEMA_VERSION", "AncestorLibrary", "AncestorSet", "LibraryError", "Probe",
-           "choose", "maze_sha256", "no_sets_message", "probe_sets", "probe_table",
-           "set_name", "sets_from_run"]
+__all__ = [
+    "SCHEMA_VERSION",
+    "AncestorLibrary",
+    "AncestorSet",
+    "LibraryError",
+    "Probe",
+    "choose",
+    "maze_sha256",
+    "no_sets_message",
+    "probe_sets",
+    "probe_table",
+    "set_name",
+    "sets_from_run",
+]
 
 
 if __name__ == "__main__":

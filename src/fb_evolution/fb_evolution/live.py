@@ -81,24 +81,30 @@ class LiveFeed:
     `timeline`). Messages are logged at their stamp; one without a stamp at the latest /clock.
     """
 
-    def __init__(self, topics: Sequence[LiveTopic], tf_topic: str = "/tf",
-                 path_topic: str = "/path") -> None:
+    def __init__(
+        self, topics: Sequence[LiveTopic], tf_topic: str = "/tf", path_topic: str = "/path"
+    ) -> None:
         self.typestore = fb_typestore()
         self.topics = {topic.name: topic for topic in topics}
         for topic in topics:
             if topic.msgtype not in self.typestore.types:
-                raise LiveViewError(f"unknown message type {topic.msgtype} on {topic.name} "
-                                    "(neither ROS 2 Kilted's nor fb_msgs')")
+                raise LiveViewError(
+                    f"unknown message type {topic.msgtype} on {topic.name} "
+                    "(neither ROS 2 Kilted's nor fb_msgs')"
+                )
         odometry = [t.name for t in topics if t.msgtype == ODOM_MSGTYPE]
         if len(odometry) > 1:
             raise LiveViewError(f"several odometry topics ({', '.join(odometry)}): give one")
         self.odom_topic = odometry[0] if odometry else None
         if self.odom_topic is not None:
-            for name, msgtype, latched in ((tf_topic, TF_MSGTYPE, False),
-                                           (path_topic, PATH_MSGTYPE, True)):
+            for name, msgtype, latched in (
+                (tf_topic, TF_MSGTYPE, False),
+                (path_topic, PATH_MSGTYPE, True),
+            ):
                 if name in self.topics:
-                    raise LiveViewError(f"{name} is derived from {self.odom_topic}; do not "
-                                        "subscribe to it too")
+                    raise LiveViewError(
+                        f"{name} is derived from {self.odom_topic}; do not subscribe to it too"
+                    )
                 self.topics[name] = LiveTopic(name, msgtype, latched)
         self.tf_topic, self.path_topic = tf_topic, path_topic
         self.clock_ns = 0
@@ -147,13 +153,22 @@ class LiveFeed:
         self.timeline += 1
         self.episode_start_ns = -1
         self.path_poses = []
-        self.latest = {t: m for t, m in self.latest.items()
-                       if m.log_time_ns <= clock_ns and t != self.path_topic}
+        self.latest = {
+            t: m
+            for t, m in self.latest.items()
+            if m.log_time_ns <= clock_ns and t != self.path_topic
+        }
 
     def _odometry(self, odom: object, log_time: int) -> list[RecordedMessage]:
         tf, pose = odometry_tf_and_pose(self.typestore, odom)
-        derived = [RecordedMessage(self.tf_topic, TF_MSGTYPE,
-                                   bytes(self.typestore.serialize_cdr(tf, TF_MSGTYPE)), log_time)]
+        derived = [
+            RecordedMessage(
+                self.tf_topic,
+                TF_MSGTYPE,
+                bytes(self.typestore.serialize_cdr(tf, TF_MSGTYPE)),
+                log_time,
+            )
+        ]
         if log_time >= self.episode_start_ns:
             self.path_poses.append((log_time, pose))
             del self.path_poses[:-MAX_PATH_POSES]
@@ -164,8 +179,12 @@ class LiveFeed:
         """The path so far, stamped as its last pose."""
         poses = [pose for _, pose in self.path_poses]
         path = odometry_path(self.typestore, poses, poses[-1])
-        return RecordedMessage(self.path_topic, PATH_MSGTYPE,
-                               bytes(self.typestore.serialize_cdr(path, PATH_MSGTYPE)), log_time)
+        return RecordedMessage(
+            self.path_topic,
+            PATH_MSGTYPE,
+            bytes(self.typestore.serialize_cdr(path, PATH_MSGTYPE)),
+            log_time,
+        )
 
 
 def layout_path() -> Path:
@@ -201,26 +220,43 @@ class LiveView:
     unsubscribes (from the server's thread). LiveViewError if the server cannot start.
     """
 
-    def __init__(self, feed: LiveFeed, host: str = DEFAULT_HOST, port: int = DEFAULT_PORT,
-                 name: str = "fb", on_client: Callable[[int, str, bool], None] | None = None,
-                 ) -> None:
+    def __init__(
+        self,
+        feed: LiveFeed,
+        host: str = DEFAULT_HOST,
+        port: int = DEFAULT_PORT,
+        name: str = "fb",
+        on_client: Callable[[int, str, bool], None] | None = None,
+    ) -> None:
         self.feed = feed
         self.lock = threading.Lock()
         self.on_client = on_client
         self.context = foxglove.Context()
         self.channels = {
-            topic: foxglove.Channel(topic, message_encoding="cdr", context=self.context,
-                                    schema=foxglove.Schema(name=info.msgtype, encoding="ros2msg",
-                                                           data=feed.schema(topic).encode()))
+            topic: foxglove.Channel(
+                topic,
+                message_encoding="cdr",
+                context=self.context,
+                schema=foxglove.Schema(
+                    name=info.msgtype, encoding="ros2msg", data=feed.schema(topic).encode()
+                ),
+            )
             for topic, info in feed.topics.items()
         }
         try:
             self.server = foxglove.start_server(
-                name=name, host=host, port=port, capabilities=[Capability.Time],
-                server_listener=_Listener(self), context=self.context)
+                name=name,
+                host=host,
+                port=port,
+                capabilities=[Capability.Time],
+                server_listener=_Listener(self),
+                context=self.context,
+            )
         except RuntimeError as error:
-            raise LiveViewError(f"cannot serve the live view on {host}:{port}: "
-                                f"{str(error).removeprefix('FoxgloveError: ')}") from error
+            raise LiveViewError(
+                f"cannot serve the live view on {host}:{port}: "
+                f"{str(error).removeprefix('FoxgloveError: ')}"
+            ) from error
         self.host = host
 
     @property

@@ -75,8 +75,9 @@ class MOCMAConfig:
         if len(self.xl) == 0 or len(self.xl) != len(self.xu):
             raise ValueError("xl and xu must be non-empty and of equal length")
         if self.n_obj != 2:
-            raise ValueError(f"MO-CMA-ES here evolves the two EMO objectives, got n_obj "
-                             f"{self.n_obj}")
+            raise ValueError(
+                f"MO-CMA-ES here evolves the two EMO objectives, got n_obj {self.n_obj}"
+            )
         if not self.sigma > 0 or not self.penalty >= 0:
             raise ValueError("sigma must be > 0 and penalty >= 0")
 
@@ -109,21 +110,21 @@ class MOCMAState:
     rng_state: dict[str, Any]
 
 
-def initialize(config: MOCMAConfig,
-               rng_or_seed: int | np.random.Generator | np.random.SeedSequence | None
-               ) -> MOCMAState:
+def initialize(
+    config: MOCMAConfig, rng_or_seed: int | np.random.Generator | np.random.SeedSequence | None
+) -> MOCMAState:
     """A new run: pop_size genomes uniform in the bounds (one ``rng.random((n, n_var))``)."""
     rng = _make_rng(rng_or_seed)
     span = config.upper - config.lower
     X = config.lower + rng.random((config.pop_size, len(config.xl))) * span
-    return MOCMAState(0, np.clip(X, config.lower, config.upper), None, None, None,
-                      rng.bit_generator.state)
+    return MOCMAState(
+        0, np.clip(X, config.lower, config.upper), None, None, None, rng.bit_generator.state
+    )
 
 
-def _penalised(config: MOCMAConfig, raw: NDArray[np.float64], F: ArrayLike
-               ) -> NDArray[np.float64]:
+def _penalised(config: MOCMAConfig, raw: NDArray[np.float64], F: ArrayLike) -> NDArray[np.float64]:
     outside = raw - np.clip(raw, config.lower, config.upper)
-    return np.asarray(F, dtype=np.float64) + config.penalty * (outside ** 2).sum(axis=1)[:, None]
+    return np.asarray(F, dtype=np.float64) + config.penalty * (outside**2).sum(axis=1)[:, None]
 
 
 def ask(state: MOCMAState, config: MOCMAConfig) -> tuple[NDArray[np.float64], MOCMAState]:
@@ -143,8 +144,10 @@ def ask(state: MOCMAState, config: MOCMAConfig) -> tuple[NDArray[np.float64], MO
         np.random.set_state(saved)  # noqa: NPY002
     raw = np.array([list(ind) for ind in offspring], dtype=np.float64)
     asked = pickle.dumps((strategy, offspring))
-    return (np.clip(raw, config.lower, config.upper),
-            dataclasses.replace(state, asked=asked, rng_state=rng.bit_generator.state))
+    return (
+        np.clip(raw, config.lower, config.upper),
+        dataclasses.replace(state, asked=asked, rng_state=rng.bit_generator.state),
+    )
 
 
 def tell(state: MOCMAState, config: MOCMAConfig, X: ArrayLike, F: ArrayLike) -> MOCMAState:
@@ -152,16 +155,20 @@ def tell(state: MOCMAState, config: MOCMAConfig, X: ArrayLike, F: ArrayLike) -> 
     objectives = np.asarray(F, dtype=np.float64)
     genomes = np.asarray(X, dtype=np.float64)
     if objectives.shape != (genomes.shape[0], 2) or not np.all(np.isfinite(objectives)):
-        raise ValueError(f"F must be finite of shape ({genomes.shape[0]}, 2), got "
-                         f"{objectives.shape}")
+        raise ValueError(
+            f"F must be finite of shape ({genomes.shape[0]}, 2), got {objectives.shape}"
+        )
     if state.strategy is None:
         parents = [_Individual(x) for x in genomes]
         for ind, f in zip(parents, objectives, strict=True):
             ind.fitness.values = tuple(float(v) for v in f)
             ind.objectives = tuple(float(v) for v in f)
         strategy = cma.StrategyMultiObjective(
-            parents, sigma=config.sigma * float(np.mean(config.upper - config.lower)),
-            mu=config.pop_size, lambda_=config.pop_size)
+            parents,
+            sigma=config.sigma * float(np.mean(config.upper - config.lower)),
+            mu=config.pop_size,
+            lambda_=config.pop_size,
+        )
     else:
         if state.asked is None:
             raise ValueError("tell without an ask: no offspring to tell")
@@ -176,5 +183,11 @@ def tell(state: MOCMAState, config: MOCMAConfig, X: ArrayLike, F: ArrayLike) -> 
         strategy.update(offspring)
     parents_raw = np.array([list(ind) for ind in strategy.parents], dtype=np.float64)
     parents_F = np.array([ind.objectives for ind in strategy.parents], dtype=np.float64)
-    return MOCMAState(state.generation + 1, np.clip(parents_raw, config.lower, config.upper),
-                      parents_F, pickle.dumps(strategy), None, state.rng_state)
+    return MOCMAState(
+        state.generation + 1,
+        np.clip(parents_raw, config.lower, config.upper),
+        parents_F,
+        pickle.dumps(strategy),
+        None,
+        state.rng_state,
+    )

@@ -105,8 +105,9 @@ class NSGA2Config:
         if self.pop_size < 2:
             raise NSGA2Error(f"pop_size must be >= 2, got {self.pop_size}")
         if len(xl) == 0 or len(xl) != len(xu):
-            raise NSGA2Error(f"xl and xu must be non-empty and of equal length ({len(xl)}, "
-                             f"{len(xu)})")
+            raise NSGA2Error(
+                f"xl and xu must be non-empty and of equal length ({len(xl)}, {len(xu)})"
+            )
         if not all(np.isfinite(xl + xu)):
             raise NSGA2Error("gene bounds must be finite")
         if any(lo > hi for lo, hi in zip(xl, xu, strict=True)):
@@ -193,8 +194,10 @@ def _generator(rng_state: Mapping[str, Any]) -> np.random.Generator:
     """A fresh Generator positioned at a (plain or encoded) bit-generator state."""
     name = rng_state.get("bit_generator")
     bit_generator_cls = getattr(np.random, str(name), None)
-    if bit_generator_cls is None or not isinstance(bit_generator_cls, type) or not issubclass(
-        bit_generator_cls, np.random.BitGenerator
+    if (
+        bit_generator_cls is None
+        or not isinstance(bit_generator_cls, type)
+        or not issubclass(bit_generator_cls, np.random.BitGenerator)
     ):
         raise NSGA2Error(f"unknown bit generator {name!r} in the state")
     bit_generator = bit_generator_cls()
@@ -261,8 +264,9 @@ class NSGA2State:
     def from_dict(cls, data: Mapping[str, Any]) -> NSGA2State:
         """Inverse of :meth:`to_dict` (also accepts numpy arrays in place of lists)."""
         if data.get("format") != STATE_FORMAT:
-            raise NSGA2Error(f"not an NSGA-II state: format {data.get('format')!r}, "
-                             f"expected {STATE_FORMAT!r}")
+            raise NSGA2Error(
+                f"not an NSGA-II state: format {data.get('format')!r}, expected {STATE_FORMAT!r}"
+            )
         X = np.asarray(data["X"], dtype=np.float64)
         F = None if data["F"] is None else np.asarray(data["F"], dtype=np.float64)
         rank = None if data["rank"] is None else np.asarray(data["rank"], dtype=np.intp)
@@ -276,15 +280,17 @@ class NSGA2State:
             n < 0
             or (F is not None and (F.ndim != 2 or F.shape[0] != n))
             or any(a is not None and a.shape != (n,) for a in (rank, crowding))
-            or (F is None) != (rank is None) or (F is None) != (crowding is None)
+            or (F is None) != (rank is None)
+            or (F is None) != (crowding is None)
         ):
             raise NSGA2Error("state arrays X, F, rank and crowding have inconsistent shapes")
         _generator(data["rng_state"])  # validate now, not at the next ask
         return cls(int(data["generation"]), X, F, rank, crowding, data["rng_state"])
 
 
-def _make_rng(rng_or_seed: int | np.random.Generator | np.random.SeedSequence | None,
-              ) -> np.random.Generator:
+def _make_rng(
+    rng_or_seed: int | np.random.Generator | np.random.SeedSequence | None,
+) -> np.random.Generator:
     if isinstance(rng_or_seed, np.random.Generator):
         # Copy, so the state is a value: the caller's generator is neither used nor advanced.
         return _generator(rng_or_seed.bit_generator.state)
@@ -321,8 +327,9 @@ def initialize(
     else:
         seeds = _check_population(X0, config, "X0")
         if seeds.shape[0] > config.pop_size:
-            raise NSGA2Error(f"X0 has {seeds.shape[0]} genomes, more than pop_size "
-                             f"{config.pop_size}")
+            raise NSGA2Error(
+                f"X0 has {seeds.shape[0]} genomes, more than pop_size {config.pop_size}"
+            )
     n_random = config.pop_size - seeds.shape[0]
     if n_random > 0:
         span = config.upper - config.lower
@@ -353,14 +360,25 @@ def make_offspring(
     n_pairs = -(-n_children // 2)
     winners = binary_tournament(rank, crowding, 2 * n_pairs, rng)
     child_a, child_b = sbx(
-        pop[winners[0::2]], pop[winners[1::2]], config.lower, config.upper, config.eta_c, rng,
-        p_crossover=config.p_crossover, p_var=config.p_var, p_swap=config.p_swap,
+        pop[winners[0::2]],
+        pop[winners[1::2]],
+        config.lower,
+        config.upper,
+        config.eta_c,
+        rng,
+        p_crossover=config.p_crossover,
+        p_var=config.p_var,
+        p_swap=config.p_swap,
     )
     children = np.empty((2 * n_pairs, config.n_var))
     children[0::2] = child_a
     children[1::2] = child_b
     return polynomial_mutation(
-        children[:n_children], config.lower, config.upper, config.eta_m, rng,
+        children[:n_children],
+        config.lower,
+        config.upper,
+        config.eta_m,
+        rng,
         p_gene=config.mutation_rate,
     )
 
@@ -403,18 +421,31 @@ def tell(state: NSGA2State, config: NSGA2Config, X: ArrayLike, F: ArrayLike) -> 
     rng = _generator(state.rng_state)
     if state.F is None:
         if genomes.shape[0] != config.pop_size:
-            raise NSGA2Error(f"the initial population has {config.pop_size} genomes, "
-                             f"got {genomes.shape[0]}")
+            raise NSGA2Error(
+                f"the initial population has {config.pop_size} genomes, got {genomes.shape[0]}"
+            )
         _, rank, crowding = ranked_order(objectives, config.ties, rng)
-        return dataclasses.replace(state, generation=state.generation + 1, X=genomes,
-                                   F=objectives, rank=rank, crowding=crowding,
-                                   rng_state=rng.bit_generator.state)
+        return dataclasses.replace(
+            state,
+            generation=state.generation + 1,
+            X=genomes,
+            F=objectives,
+            rank=rank,
+            crowding=crowding,
+            rng_state=rng.bit_generator.state,
+        )
     merged_X = np.vstack([state.X, genomes])
     merged_F = np.vstack([state.F, objectives])
     order, rank, crowding = survivors(merged_F, config.pop_size, config.ties, rng)
-    return dataclasses.replace(state, generation=state.generation + 1, X=merged_X[order],
-                               F=merged_F[order], rank=rank[order], crowding=crowding[order],
-                               rng_state=rng.bit_generator.state)
+    return dataclasses.replace(
+        state,
+        generation=state.generation + 1,
+        X=merged_X[order],
+        F=merged_F[order],
+        rank=rank[order],
+        crowding=crowding[order],
+        rng_state=rng.bit_generator.state,
+    )
 
 
 def non_dominated(state: NSGA2State) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -447,4 +478,3 @@ def minimize(
         if callback is not None:
             callback(state)
     return state
-

@@ -200,8 +200,9 @@ def polynomial_mutation_from_draws(
     low_val = 2.0 * uu + (1.0 - 2.0 * uu) * np.power(1.0 - d1, eta + 1.0)
     high_val = 2.0 * (1.0 - uu) + 2.0 * (uu - 0.5) * np.power(1.0 - d2, eta + 1.0)
     with np.errstate(invalid="ignore"):
-        deltaq = np.where(uu <= 0.5, np.power(low_val, power) - 1.0,
-                          1.0 - np.power(high_val, power))
+        deltaq = np.where(
+            uu <= 0.5, np.power(low_val, power) - 1.0, 1.0 - np.power(high_val, power)
+        )
     out = np.array(arr)
     out.ravel()[at] = np.clip(x + deltaq * span, low, high)
     return out

@@ -138,10 +138,9 @@ class Group:
 
     @property
     def algorithm(self) -> str:
-        """"mo-cma-es" for the MO-CMA-ES source group (source-EMO-CMA), else "nsga2" (every
+        """ "mo-cma-es" for the MO-CMA-ES source group (source-EMO-CMA), else "nsga2" (every
         target group too: EMO-CMA target groups are NSGA-II seeded with its ancestors)."""
-        return "mo-cma-es" if self.stage == "source" and self.ancestry == CMA_ANCESTRY \
-            else "nsga2"
+        return "mo-cma-es" if self.stage == "source" and self.ancestry == CMA_ANCESTRY else "nsga2"
 
 
 def plan(config: ExperimentConfig, target_population: int | None = None) -> list[Group]:
@@ -153,11 +152,20 @@ def plan(config: ExperimentConfig, target_population: int | None = None) -> list
     ancestor set) `target_population`; None while neither is known (before the source stage)."""
     src, tgt = config.source, config.target
     population = tgt.population if tgt.population is not None else target_population
-    groups = [Group(f"source-{a}", "source", src.task, a, src.runs, src.population,
-                    src.generations) for a in ("ESO", "EMO", CMA_ANCESTRY)
-              if a != CMA_ANCESTRY or src.mocma] if config.needs_source_stage else []
-    groups += [Group(f"target-{task}-{a}", "target", task, a, tgt.runs, population,
-                     tgt.generations) for task in tgt.tasks for a in tgt.ancestries]
+    groups = (
+        [
+            Group(f"source-{a}", "source", src.task, a, src.runs, src.population, src.generations)
+            for a in ("ESO", "EMO", CMA_ANCESTRY)
+            if a != CMA_ANCESTRY or src.mocma
+        ]
+        if config.needs_source_stage
+        else []
+    )
+    groups += [
+        Group(f"target-{task}-{a}", "target", task, a, tgt.runs, population, tgt.generations)
+        for task in tgt.tasks
+        for a in tgt.ancestries
+    ]
     return groups
 
 
@@ -168,10 +176,16 @@ def run_seed(master_seed: int, group: str, run: int) -> np.random.SeedSequence:
 
 def minimised_objectives(results: EpisodeResults, names: Sequence[str]) -> np.ndarray:
     """The objectives NSGA-II minimises, (N, m): maximised ones negated."""
-    columns = [getattr(results, "f1" if n == "f1_obstacle_avoidance" else
-                       "f2" if n == "f2_light_reaching" else n) for n in names]
-    return np.stack([-c if MAXIMISED[n] else c for c, n in zip(columns, names, strict=True)],
-                    axis=1).astype(np.float64)
+    columns = [
+        getattr(
+            results,
+            "f1" if n == "f1_obstacle_avoidance" else "f2" if n == "f2_light_reaching" else n,
+        )
+        for n in names
+    ]
+    return np.stack(
+        [-c if MAXIMISED[n] else c for c, n in zip(columns, names, strict=True)], axis=1
+    ).astype(np.float64)
 
 
 def reported_objectives(F: np.ndarray, names: Sequence[str]) -> np.ndarray:
@@ -195,8 +209,11 @@ class GenerationReport:
 def empty_history(group: Group) -> dict[str, np.ndarray]:
     """A group's history before its first generation: best, mean (0, runs, m), solved (0, runs)."""
     m = len(group.objectives)
-    return {"best": np.zeros((0, group.runs, m)), "mean": np.zeros((0, group.runs, m)),
-            "solved": np.zeros((0, group.runs))}
+    return {
+        "best": np.zeros((0, group.runs, m)),
+        "mean": np.zeros((0, group.runs, m)),
+        "solved": np.zeros((0, group.runs)),
+    }
 
 
 class _Evolution:
@@ -229,13 +246,17 @@ class _Evolution:
 
     def history(self) -> dict[str, np.ndarray]:
         """best, mean (generations, runs, m) and solved (generations, runs) so far."""
-        return {k: np.concatenate([v, np.stack(self.history_new[k])]) if self.history_new[k]
-                else v for k, v in self.history_done.items()}
+        return {
+            k: np.concatenate([v, np.stack(self.history_new[k])]) if self.history_new[k] else v
+            for k, v in self.history_done.items()
+        }
 
     def timing(self) -> dict[str, float]:
         """Wall time since this object was made, and the generations evolved in it."""
-        return {"seconds": time.perf_counter() - self.started,
-                "generations_timed": self.generation - self.first_generation}
+        return {
+            "seconds": time.perf_counter() - self.started,
+            "generations_timed": self.generation - self.first_generation,
+        }
 
 
 class GroupEvolution(_Evolution):
@@ -248,8 +269,13 @@ class GroupEvolution(_Evolution):
     as the per-run `nsga2.ask`/`tell` do, so the results do not depend on what else is evolved
     or evaluated beside the group."""
 
-    def __init__(self, group: Group, config: NSGA2Config, states: Sequence[NSGA2State],
-                 history: dict[str, np.ndarray]) -> None:
+    def __init__(
+        self,
+        group: Group,
+        config: NSGA2Config,
+        states: Sequence[NSGA2State],
+        history: dict[str, np.ndarray],
+    ) -> None:
         super().__init__(group, history)
         self.config = config
         self.stack = RunStack.from_states(states)
@@ -258,11 +284,14 @@ class GroupEvolution(_Evolution):
         self.first_generation = self.stack.generation
 
     @classmethod
-    def new(cls, group: Group, config: NSGA2Config, master_seed: int,
-            seeds: np.ndarray | None) -> GroupEvolution:
+    def new(
+        cls, group: Group, config: NSGA2Config, master_seed: int, seeds: np.ndarray | None
+    ) -> GroupEvolution:
         """Generation 0 of every run: `run_seed`'s generator, the seed genomes first."""
-        states = [initialize(config, run_seed(master_seed, group.name, r), X0=seeds)
-                  for r in range(group.runs)]
+        states = [
+            initialize(config, run_seed(master_seed, group.name, r), X0=seeds)
+            for r in range(group.runs)
+        ]
         return cls(group, config, states, empty_history(group))
 
     @property
@@ -279,8 +308,7 @@ class GroupEvolution(_Evolution):
         group, n = self.group, self.config.pop_size
         if self.asked is None:
             raise RuntimeError(f"group {group.name}: tell without ask")
-        self.stack = tell_stack(self.stack, self.config, self.asked,
-                                F.reshape(group.runs, n, -1))
+        self.stack = tell_stack(self.stack, self.config, self.asked, F.reshape(group.runs, n, -1))
         self.asked = None
         self.boundary = [rng.bit_generator.state for rng in self.stack.rngs]
         return _record_generation(self, self.stack.F)
@@ -292,24 +320,33 @@ class GroupEvolution(_Evolution):
     def states(self) -> list[NSGA2State]:
         """Every run's state at the last generation boundary."""
         s = self.stack
-        return [NSGA2State(s.generation, s.X[r], None if s.F is None else s.F[r],
-                           None if s.rank is None else s.rank[r],
-                           None if s.crowding is None else s.crowding[r], self.boundary[r])
-                for r in range(s.runs)]
+        return [
+            NSGA2State(
+                s.generation,
+                s.X[r],
+                None if s.F is None else s.F[r],
+                None if s.rank is None else s.rank[r],
+                None if s.crowding is None else s.crowding[r],
+                self.boundary[r],
+            )
+            for r in range(s.runs)
+        ]
 
 
-def _record_generation(evolution: _Evolution,
-                       minimised: np.ndarray) -> GenerationReport:
+def _record_generation(evolution: _Evolution, minimised: np.ndarray) -> GenerationReport:
     """The report of the generation just told (the populations' minimised objectives (runs, n,
     m)), appended to the evolution's history."""
     group = evolution.group
     population_F = reported_objectives(minimised, group.objectives)  # (runs, n, m)
-    best = np.where([MAXIMISED[o] for o in group.objectives],
-                    population_F.max(axis=1), population_F.min(axis=1))
-    solved = (population_F[..., 0] < 1.0).mean(axis=1) if group.stage == "target" else \
-        np.zeros(group.runs)
-    report = GenerationReport(group, evolution.generation, best, population_F.mean(axis=1),
-                              solved)
+    best = np.where(
+        [MAXIMISED[o] for o in group.objectives], population_F.max(axis=1), population_F.min(axis=1)
+    )
+    solved = (
+        (population_F[..., 0] < 1.0).mean(axis=1)
+        if group.stage == "target"
+        else np.zeros(group.runs)
+    )
+    report = GenerationReport(group, evolution.generation, best, population_F.mean(axis=1), solved)
     evolution.history_new["best"].append(best)
     evolution.history_new["mean"].append(report.mean)
     evolution.history_new["solved"].append(solved)
@@ -324,8 +361,13 @@ class CMAGroupEvolution(_Evolution):
     batch. `states()` are the states at the last generation boundary (after a tell; an ask from
     them repeats the same genomes, so a resume is bit-identical)."""
 
-    def __init__(self, group: Group, config: MOCMAConfig, states: Sequence[MOCMAState],
-                 history: dict[str, np.ndarray]) -> None:
+    def __init__(
+        self,
+        group: Group,
+        config: MOCMAConfig,
+        states: Sequence[MOCMAState],
+        history: dict[str, np.ndarray],
+    ) -> None:
         super().__init__(group, history)
         self.config = config
         self.boundary = list(states)
@@ -338,8 +380,10 @@ class CMAGroupEvolution(_Evolution):
         """Generation 0 of every run from `run_seed`'s generator (uniform in the bounds)."""
         from fb_evolution import mocma
 
-        states = [mocma.initialize(config, run_seed(master_seed, group.name, r))
-                  for r in range(group.runs)]
+        states = [
+            mocma.initialize(config, run_seed(master_seed, group.name, r))
+            for r in range(group.runs)
+        ]
         return cls(group, config, states, empty_history(group))
 
     @property
@@ -362,8 +406,10 @@ class CMAGroupEvolution(_Evolution):
         if self.asked is None or self.pending is None:
             raise RuntimeError(f"group {self.group.name}: tell without ask")
         F = F.reshape(self.group.runs, self.config.pop_size, -1)
-        self.boundary = [mocma.tell(state, self.config, X, f)
-                         for state, X, f in zip(self.pending, self.asked, F, strict=True)]
+        self.boundary = [
+            mocma.tell(state, self.config, X, f)
+            for state, X, f in zip(self.pending, self.asked, F, strict=True)
+        ]
         self.asked = self.pending = None
         return _record_generation(self, np.stack([s.F for s in self.boundary]))
 
@@ -374,16 +420,21 @@ class CMAGroupEvolution(_Evolution):
         return _cma_states_to_npz(self.states(), self.history())
 
 
-def evolution_for(group: Group, config: NSGA2Config | MOCMAConfig, states: Sequence[Any],
-                  history: dict[str, np.ndarray]) -> GroupEvolution | CMAGroupEvolution:
+def evolution_for(
+    group: Group,
+    config: NSGA2Config | MOCMAConfig,
+    states: Sequence[Any],
+    history: dict[str, np.ndarray],
+) -> GroupEvolution | CMAGroupEvolution:
     """A group's evolution from its runs' states at a generation boundary (its algorithm's)."""
     if group.algorithm == "mo-cma-es":
         return CMAGroupEvolution(group, config, states, history)  # type: ignore[arg-type]
     return GroupEvolution(group, config, states, history)  # type: ignore[arg-type]
 
 
-def evolve_step(cohort: Sequence[GroupEvolution], results: EpisodeResults
-                ) -> list[GenerationReport]:
+def evolve_step(
+    cohort: Sequence[GroupEvolution], results: EpisodeResults
+) -> list[GenerationReport]:
     """Tell every group of a cohort its share of one batch's episodes (the groups' asks laid end
     to end, in cohort order) -> their reports."""
     reports, start = [], 0
@@ -410,6 +461,7 @@ def cohorts(groups: Sequence[Group]) -> list[list[Group]]:
 
 
 # --- files of a run directory ------------------------------------------------------------------
+
 
 def atomic_write_npz(path: Path, **arrays: np.ndarray) -> None:
     """np.savez to a file, atomically."""
@@ -489,11 +541,22 @@ def _states_to_npz(states: Sequence[NSGA2State], history: dict[str, np.ndarray])
 
 def _states_from_npz(data: Any) -> tuple[list[NSGA2State], dict[str, np.ndarray]]:
     rng_states = json.loads(str(data["rng_states"]))
-    states = [NSGA2State(int(data["generation"][i]), data["X"][i], data["F"][i],
-                         data["rank"][i], data["crowding"][i], rng_states[i])
-              for i in range(len(rng_states))]
-    history = {k.removeprefix("history_"): np.array(data[k]) for k in data.files
-               if k.startswith("history_")}
+    states = [
+        NSGA2State(
+            int(data["generation"][i]),
+            data["X"][i],
+            data["F"][i],
+            data["rank"][i],
+            data["crowding"][i],
+            rng_states[i],
+        )
+        for i in range(len(rng_states))
+    ]
+    history = {
+        k.removeprefix("history_"): np.array(data[k])
+        for k in data.files
+        if k.startswith("history_")
+    }
     return states, history
 
 
@@ -529,15 +592,27 @@ def _cma_states_from_npz(data: Any) -> tuple[list[MOCMAState], dict[str, np.ndar
     def blob(key: str) -> bytes | None:
         return bytes(np.asarray(data[key], dtype=np.uint8)) if key in data.files else None
 
-    states = [MOCMAState(int(data["generation"][i]), np.array(data["X"][i]),
-                         np.array(data["F"][i]), blob(f"strategy_{i}"), blob(f"asked_{i}"),
-                         rng_states[i]) for i in range(len(rng_states))]
-    history = {k.removeprefix("history_"): np.array(data[k]) for k in data.files
-               if k.startswith("history_")}
+    states = [
+        MOCMAState(
+            int(data["generation"][i]),
+            np.array(data["X"][i]),
+            np.array(data["F"][i]),
+            blob(f"strategy_{i}"),
+            blob(f"asked_{i}"),
+            rng_states[i],
+        )
+        for i in range(len(rng_states))
+    ]
+    history = {
+        k.removeprefix("history_"): np.array(data[k])
+        for k in data.files
+        if k.startswith("history_")
+    }
     return states, history
 
 
 # --- the pipeline ------------------------------------------------------------------------------
+
 
 class Pipeline:
     """Runs (or resumes) the whole experiment in a run directory."""
@@ -577,8 +652,12 @@ class Pipeline:
         groups = plan(self.config, self.target_population())
         if not self.config.charge_choice:
             return groups
-        return [dataclasses.replace(g, generations=g.generations - self.auto_charge(g))
-                if g.ancestry == "auto" and g.population is not None else g for g in groups]
+        return [
+            dataclasses.replace(g, generations=g.generations - self.auto_charge(g))
+            if g.ancestry == "auto" and g.population is not None
+            else g
+            for g in groups
+        ]
 
     def candidate_sets(self, population: int) -> tuple[list[AncestorSet], list[AncestorSet]]:
         """`library_candidates` of this run's config."""
@@ -593,13 +672,15 @@ class Pipeline:
         key = (population, self.config.ancestor_rule)
         if key not in self._charges:
             sets, _ = self.candidate_sets(population)
-            charge = charged_generations(self.config.ancestor_rule, [len(s) for s in sets],
-                                         population)
+            charge = charged_generations(
+                self.config.ancestor_rule, [len(s) for s in sets], population
+            )
             if charge >= self.config.target.generations:
                 raise LibraryError(
                     f"the {self.config.ancestor_rule} rule over {len(sets)} sets costs {charge} "
                     f"generations of {population}, not fewer than target.generations "
-                    f"{self.config.target.generations}: raise it or set ancestors.charge=false")
+                    f"{self.config.target.generations}: raise it or set ancestors.charge=false"
+                )
             self._charges[key] = charge
         return self._charges[key]
 
@@ -621,20 +702,33 @@ class Pipeline:
     def nsga2_config(self, group: Group) -> NSGA2Config:
         ops = self.config.nsga2
         if group.population is None:
-            raise ValueError(f"group {group.name}: its population is the ancestor set's size, "
-                             f"not known before the source stage")
-        return NSGA2Config(pop_size=group.population, xl=tuple(GENE_LOWER),
-                           xu=tuple(GENE_UPPER), n_obj=len(group.objectives), eta_c=ops.eta_c,
-                           eta_m=ops.eta_m, p_crossover=ops.p_crossover,
-                           p_mutation=ops.p_mutation, ties=ops.ties)
+            raise ValueError(
+                f"group {group.name}: its population is the ancestor set's size, "
+                f"not known before the source stage"
+            )
+        return NSGA2Config(
+            pop_size=group.population,
+            xl=tuple(GENE_LOWER),
+            xu=tuple(GENE_UPPER),
+            n_obj=len(group.objectives),
+            eta_c=ops.eta_c,
+            eta_m=ops.eta_m,
+            p_crossover=ops.p_crossover,
+            p_mutation=ops.p_mutation,
+            ties=ops.ties,
+        )
 
     def mocma_config(self, group: Group) -> MOCMAConfig:
         """The MO-CMA-ES of the source-EMO-CMA group: mu = lambda = source.population, the gene
         bounds, fb_evolution.mocma's defaults (sigma 0.3 of the gene range, penalty 1)."""
         from fb_evolution.mocma import MOCMAConfig
 
-        return MOCMAConfig(pop_size=group.population or 0, xl=tuple(GENE_LOWER),
-                           xu=tuple(GENE_UPPER), n_obj=len(group.objectives))
+        return MOCMAConfig(
+            pop_size=group.population or 0,
+            xl=tuple(GENE_LOWER),
+            xu=tuple(GENE_UPPER),
+            n_obj=len(group.objectives),
+        )
 
     def run(self) -> None:
         """Every group not yet finished: the source stage, its ancestors, then the target
@@ -669,7 +763,8 @@ class Pipeline:
             if checkpoint.exists():
                 with np.load(checkpoint) as data:
                     evolution: _Evolution = CMAGroupEvolution(
-                        group, config, *_cma_states_from_npz(data))
+                        group, config, *_cma_states_from_npz(data)
+                    )
             else:
                 evolution = CMAGroupEvolution.new(group, config, self.config.seed)
             self.on_group_start(group, evolution.generation)
@@ -695,13 +790,15 @@ class Pipeline:
         """Every group's state at its last generation boundary, each file atomically."""
         for evolution in evolutions:
             if evolution.generation > 0:
-                atomic_write_npz(self.files.checkpoint(evolution.group.name),
-                                 **evolution.checkpoint_arrays())
+                atomic_write_npz(
+                    self.files.checkpoint(evolution.group.name), **evolution.checkpoint_arrays()
+                )
 
     def finish(self, evolution: GroupEvolution) -> None:
         """A group at its last generation: its results and population files; no checkpoint."""
-        self.finish_group(evolution.group, evolution.states(), evolution.history(),
-                          evolution.timing())
+        self.finish_group(
+            evolution.group, evolution.states(), evolution.history(), evolution.timing()
+        )
         self.files.checkpoint(evolution.group.name).unlink(missing_ok=True)
 
     def run_groups(self, groups: Sequence[Group]) -> None:
@@ -726,8 +823,12 @@ class Pipeline:
                     cohort = [e for e in cohort if not e.finished]
                     open_groups += cohort
                     if cohort:
-                        running.append((cohort, submit(self.evaluator, cohort[0].group.task,
-                                                       cohort_batch(cohort))))
+                        running.append(
+                            (
+                                cohort,
+                                submit(self.evaluator, cohort[0].group.task, cohort_batch(cohort)),
+                            )
+                        )
                 cohort, pending = running.pop(0)
                 for report in evolve_step(cohort, pending.result()):
                     self.on_generation(report)
@@ -740,30 +841,42 @@ class Pipeline:
                     self.checkpoint(open_groups)
                     written = time.monotonic()
                 if stop:
-                    where = ", ".join(f"{e.group.name} after generation {e.generation}"
-                                      for e in open_groups)
+                    where = ", ".join(
+                        f"{e.group.name} after generation {e.generation}" for e in open_groups
+                    )
                     raise StopRequested(f"stopped in {where or 'a finished group'}")
                 if cohort:
-                    running.append((cohort, submit(self.evaluator, cohort[0].group.task,
-                                                   cohort_batch(cohort))))
+                    running.append(
+                        (cohort, submit(self.evaluator, cohort[0].group.task, cohort_batch(cohort)))
+                    )
         except StopRequested:
             raise
         except BaseException:
             self.checkpoint(open_groups)
             raise
 
-    def finish_group(self, group: Group, states: list[NSGA2State],
-                     history: dict[str, np.ndarray], timing: dict[str, float]) -> None:
+    def finish_group(
+        self,
+        group: Group,
+        states: list[NSGA2State],
+        history: dict[str, np.ndarray],
+        timing: dict[str, float],
+    ) -> None:
         X = np.stack([s.X for s in states])
         F = np.stack([reported_objectives(s.F, group.objectives) for s in states])
         summary: dict[str, Any] = {
-            "group": group.name, "stage": group.stage, "task": group.task,
-            "ancestry": group.ancestry, "objectives": list(group.objectives),
-            "runs": group.runs, "population": group.population,
+            "group": group.name,
+            "stage": group.stage,
+            "task": group.task,
+            "ancestry": group.ancestry,
+            "objectives": list(group.objectives),
+            "runs": group.runs,
+            "population": group.population,
             "generations": group.generations,
             # Wall time of the generations evolved in the session that finished the group.
             **timing,
-            "best_per_run": F.max(axis=1).tolist() if group.stage == "source"
+            "best_per_run": F.max(axis=1).tolist()
+            if group.stage == "source"
             else F[..., 0].min(axis=1).tolist(),
         }
         if group.ancestry == "auto":
@@ -772,14 +885,19 @@ class Pipeline:
             summary["ancestor_library"] = choice["library"]
         if group.stage == "target":
             summary["solved_fraction_per_run"] = (F[..., 0] < 1.0).mean(axis=1).tolist()
-            solved_at = [int(np.argmax(h > 0)) + 1 if (h > 0).any() else None
-                         for h in history["solved"].T]
+            solved_at = [
+                int(np.argmax(h > 0)) + 1 if (h > 0).any() else None for h in history["solved"].T
+            ]
             summary["first_solver_generation_per_run"] = solved_at
         atomic_write_text(self.files.results(group.name), json.dumps(summary, indent=1))
         # Written last: its presence marks the group done.
-        atomic_write_npz(self.files.population(group.name), X=X, F=F,
-                         objectives=np.array(group.objectives), **{
-                             f"history_{k}": v for k, v in history.items()})
+        atomic_write_npz(
+            self.files.population(group.name),
+            X=X,
+            F=F,
+            objectives=np.array(group.objectives),
+            **{f"history_{k}": v for k, v in history.items()},
+        )
 
     def ensure_ancestors(self) -> None:
         """Family ancestors from the finished source groups (DESIGN.md's definitions): the
@@ -793,8 +911,7 @@ class Pipeline:
         finished, in a run with a source stage: EMO, ESO and random once source-EMO and
         source-ESO are (the ancestors, and with target.population null the population, come
         from them), EMO-CMA once source-EMO-CMA is too; `auto` once the whole stage is."""
-        ready = {"auto"} if {g.name for g in self.groups if g.stage == "source"} <= done \
-            else set()
+        ready = {"auto"} if {g.name for g in self.groups if g.stage == "source"} <= done else set()
         if {"source-EMO", "source-ESO"} <= done:
             ready |= {"EMO", "ESO", "random"}
             if f"source-{CMA_ANCESTRY}" in done:
@@ -819,8 +936,10 @@ class Pipeline:
             if ancestry == "EMO":
                 chosen_X, chosen_F = emo_ancestors(list(X), minimised, k=k)
                 sizes = union_fronts(list(X), minimised)
-                extra = {"union_fronts": np.array(sizes.union),
-                         "nondominated": np.array(sizes.nondominated)}
+                extra = {
+                    "union_fronts": np.array(sizes.union),
+                    "nondominated": np.array(sizes.nondominated),
+                }
             else:
                 size = k if k is not None else self.emo_set_size()
                 chosen_X, chosen_F = eso_ancestors(list(X), minimised, k=size)
@@ -829,10 +948,15 @@ class Pipeline:
                 raise AncestorSetTooLarge(
                     f"the {ancestry} ancestor set has {len(chosen_X)} genomes, more than "
                     f"target.population {population}: start a new run with --set "
-                    f"target.population={len(chosen_X)} (or null: the set's size)")
-            atomic_write_npz(path, X=chosen_X,
-                             F=reported_objectives(chosen_F, OBJECTIVES[ancestry]),
-                             objectives=np.array(OBJECTIVES[ancestry]), **extra)
+                    f"target.population={len(chosen_X)} (or null: the set's size)"
+                )
+            atomic_write_npz(
+                path,
+                X=chosen_X,
+                F=reported_objectives(chosen_F, OBJECTIVES[ancestry]),
+                objectives=np.array(OBJECTIVES[ancestry]),
+                **extra,
+            )
 
     def ensure_cma_ancestors(self) -> None:
         """The EMO-CMA ancestors (ancestors/EMO-CMA.npz) from the MO-CMA-ES source runs, by the
@@ -855,9 +979,15 @@ class Pipeline:
         if k is None and population is not None and sizes.nondominated > population:
             k = cut = population
         chosen_X, chosen_F = emo_ancestors(list(X), minimised, k=k)
-        atomic_write_npz(path, X=chosen_X, F=reported_objectives(chosen_F, objectives),
-                         objectives=np.array(objectives), union_fronts=np.array(sizes.union),
-                         nondominated=np.array(sizes.nondominated), cut_to=np.array(cut))
+        atomic_write_npz(
+            path,
+            X=chosen_X,
+            F=reported_objectives(chosen_F, objectives),
+            objectives=np.array(objectives),
+            union_fronts=np.array(sizes.union),
+            nondominated=np.array(sizes.nondominated),
+            cut_to=np.array(cut),
+        )
 
     def ensure_auto_ancestors(self, group: Group) -> dict[str, Any]:
         """The library set seeding an `auto` group: the one written before (a resume: not
@@ -883,29 +1013,45 @@ class Pipeline:
             raise LibraryError(
                 f"group {group.name}: every ancestor set of this maze has more genomes than "
                 f"target.population {group.population} ({sizes}): start a new run with --set "
-                f"target.population={min(len(s) for s in too_large)} (or more)")
+                f"target.population={min(len(s) for s in too_large)} (or more)"
+            )
         library_path = Path(self.config.ancestor_library or "")
         arena = load_config_arena(self.config)
         rule = self.config.ancestor_rule
-        choice = choose_by_rule(rule, sets, group.task, self.evaluator.evaluate,
-                                self.nsga2_config(group), self.config.seed)
+        choice = choose_by_rule(
+            rule,
+            sets,
+            group.task,
+            self.evaluator.evaluate,
+            self.nsga2_config(group),
+            self.config.seed,
+        )
         by_name = {s.name: s for s in sets}
         chosen_set = by_name.get(choice.chosen)
         record = {
-            "group": group.name, "task": group.task, "rule": rule, "chosen": choice.chosen,
+            "group": group.name,
+            "task": group.task,
+            "rule": rule,
+            "chosen": choice.chosen,
             "chosen_ancestry": chosen_set.ancestry if chosen_set else "portfolio",
             "chosen_size": len(choice.seeds),
             "evaluations": choice.evaluations,
             "charged_generations": self.auto_charge(group) if self.config.charge_choice else 0,
-            "library": str(library_path.resolve()), "library_sha256": file_sha256(library_path),
-            "maze_sha256": maze_sha256(arena), "arena_sha256": arena.sha256,
+            "library": str(library_path.resolve()),
+            "library_sha256": file_sha256(library_path),
+            "maze_sha256": maze_sha256(arena),
+            "arena_sha256": arena.sha256,
             "probes": choice.record.get("probes", []),
             **{k: v for k, v in choice.record.items() if k != "probes"},
             "skipped_larger_than_population": [s.name for s in too_large],
         }
         objectives = chosen_set.objectives if chosen_set else ()
-        atomic_write_npz(seeds_file, X=choice.seeds, F=chosen_set.F if chosen_set else
-                         np.zeros((len(choice.seeds), 0)), objectives=np.array(objectives))
+        atomic_write_npz(
+            seeds_file,
+            X=choice.seeds,
+            F=chosen_set.F if chosen_set else np.zeros((len(choice.seeds), 0)),
+            objectives=np.array(objectives),
+        )
         # Written last: its presence (with the npz) marks the choice made.
         atomic_write_text(choice_file, json.dumps(record, indent=1))
         return record
@@ -936,8 +1082,9 @@ class Pipeline:
         return best
 
 
-def library_candidates(config: ExperimentConfig, population: int
-                       ) -> tuple[list[AncestorSet], list[AncestorSet]]:
+def library_candidates(
+    config: ExperimentConfig, population: int
+) -> tuple[list[AncestorSet], list[AncestorSet]]:
     """The sets of config's ancestor library on config's maze that can seed a population of
     this size (the candidates of `auto`), and those too large to: a set larger than the
     population is not a candidate. LibraryError if the library holds no set of this maze."""
@@ -948,8 +1095,7 @@ def library_candidates(config: ExperimentConfig, population: int
         stored = library.load_all(maze=maze_sha256(arena))
         if not stored:
             raise LibraryError(no_sets_message(library, arena))
-    return ([s for s in stored if len(s) <= population],
-            [s for s in stored if len(s) > population])
+    return ([s for s in stored if len(s) <= population], [s for s in stored if len(s) > population])
 
 
 def write_config(config: ExperimentConfig, run_dir: Path, provenance: dict[str, Any]) -> None:
@@ -957,8 +1103,12 @@ def write_config(config: ExperimentConfig, run_dir: Path, provenance: dict[str, 
     files = RunDirectory(run_dir)
     atomic_write_text(files.config_file, yaml.safe_dump(config.to_dict(), sort_keys=False))
     arena_path = Path(config.arena_file) if config.arena_file else default_arena_path()
-    provenance = {**provenance, "seed": config.seed, "arena_file": str(arena_path),
-                  "arena_sha256": file_sha256(arena_path)}
+    provenance = {
+        **provenance,
+        "seed": config.seed,
+        "arena_file": str(arena_path),
+        "arena_sha256": file_sha256(arena_path),
+    }
     atomic_write_text(run_dir / "provenance.json", json.dumps(provenance, indent=1))
 
 

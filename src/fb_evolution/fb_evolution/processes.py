@@ -32,8 +32,13 @@ PR_SET_PDEATHSIG = 1
 class ChildProcess:
     """A child process whose output goes to a log file."""
 
-    def __init__(self, argv: Sequence[str], log_path: Path, env: dict[str, str] | None = None,
-                 pass_fds: Sequence[int] = ()):
+    def __init__(
+        self,
+        argv: Sequence[str],
+        log_path: Path,
+        env: dict[str, str] | None = None,
+        pass_fds: Sequence[int] = (),
+    ):
         """`pass_fds`: file descriptors the child inherits (e.g. a ROS domain's lock, so the
         domain stays claimed while the child lives)."""
         self.argv = list(argv)
@@ -41,8 +46,12 @@ class ChildProcess:
         self.log_path.parent.mkdir(parents=True, exist_ok=True)
         self._log = open(self.log_path, "ab")
         self.popen = subprocess.Popen(
-            self.argv, stdout=self._log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-            env={**os.environ, **(env or {})}, start_new_session=True,
+            self.argv,
+            stdout=self._log,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            env={**os.environ, **(env or {})},
+            start_new_session=True,
             preexec_fn=functools.partial(_die_with_parent, os.getpid()),
             pass_fds=tuple(pass_fds),
         )
@@ -72,7 +81,6 @@ class ChildProcess:
         if not self._log.closed:
             self._log.close()
         return self.popen.returncode
-
 
 
 def python_module(module: str, *args: str) -> list[str]:

@@ -11,8 +11,15 @@ def git_commit(where: Path | None = None) -> str:
     symlink install resolves into the checkout), or "unknown" outside a git checkout."""
     here = Path(where) if where is not None else Path(__file__).resolve().parent
     try:
-        return subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True,
-                              text=True, timeout=5).stdout.strip() or "unknown"
+        return (
+            subprocess.run(
+                ["git", "-C", str(here), "rev-parse", "HEAD"],
+                capture_output=True,
+                text=True,
+                timeout=5,
+            ).stdout.strip()
+            or "unknown"
+        )
     except (OSError, subprocess.SubprocessError):
         return "unknown"
 

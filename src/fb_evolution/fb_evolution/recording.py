@@ -74,11 +74,15 @@ class TopicQos:
     history: str = "keep_last"
 
     def __post_init__(self) -> None:
-        for name, allowed in (("reliability", RELIABILITIES), ("durability", DURABILITIES),
-                              ("history", HISTORIES)):
+        for name, allowed in (
+            ("reliability", RELIABILITIES),
+            ("durability", DURABILITIES),
+            ("history", HISTORIES),
+        ):
             if getattr(self, name) not in allowed:
-                raise RecordingError(f"TopicQos.{name} is {getattr(self, name)!r}; "
-                                     f"allowed: {', '.join(allowed)}")
+                raise RecordingError(
+                    f"TopicQos.{name} is {getattr(self, name)!r}; allowed: {', '.join(allowed)}"
+                )
         if not isinstance(self.depth, int) or self.depth < 0:
             raise RecordingError(f"TopicQos.depth is {self.depth!r}; allowed: an integer >= 0")
 
@@ -109,14 +113,18 @@ def fb_msgs_definition_dir() -> Path:
     except (ImportError, LookupError, ValueError):
         pass
     for parent in Path(__file__).resolve().parents:
-        for candidate in (parent / "fb_msgs" / "share" / "fb_msgs" / "msg",
-                          parent / "share" / "fb_msgs" / "msg",
-                          parent / "src" / "fb_msgs" / "msg",
-                          parent / "fb_msgs" / "msg"):
+        for candidate in (
+            parent / "fb_msgs" / "share" / "fb_msgs" / "msg",
+            parent / "share" / "fb_msgs" / "msg",
+            parent / "src" / "fb_msgs" / "msg",
+            parent / "fb_msgs" / "msg",
+        ):
             if any(candidate.glob("*.msg")):
                 return candidate
-    raise RecordingError("cannot find fb_msgs' .msg files (no ament index entry for fb_msgs, "
-                         "no install or source tree above fb_evolution)")
+    raise RecordingError(
+        "cannot find fb_msgs' .msg files (no ament index entry for fb_msgs, "
+        "no install or source tree above fb_evolution)"
+    )
 
 
 @functools.cache
@@ -136,9 +144,17 @@ def _absolute(topic: str) -> str:
 
 def _rosbags_qos(qos: TopicQos) -> Qos:
     zero = QosTime(0, 0)  # rmw's "unspecified": the policy's default (infinite)
-    return Qos(QosHistory[qos.history.upper()], qos.depth, QosReliability[qos.reliability.upper()],
-               QosDurability[qos.durability.upper()], zero, zero, QosLiveliness.AUTOMATIC, zero,
-               False)
+    return Qos(
+        QosHistory[qos.history.upper()],
+        qos.depth,
+        QosReliability[qos.reliability.upper()],
+        QosDurability[qos.durability.upper()],
+        zero,
+        zero,
+        QosLiveliness.AUTOMATIC,
+        zero,
+        False,
+    )
 
 
 def _topic_qos(profiles: Sequence[Qos]) -> TopicQos:
@@ -150,16 +166,20 @@ def _topic_qos(profiles: Sequence[Qos]) -> TopicQos:
         spelled = getattr(value, "name", "").lower()
         return spelled if spelled in allowed else "system_default"
 
-    return TopicQos(reliability=name(first.reliability, RELIABILITIES),
-                    durability=name(first.durability, DURABILITIES),
-                    depth=int(first.depth), history=name(first.history, HISTORIES))
+    return TopicQos(
+        reliability=name(first.reliability, RELIABILITIES),
+        durability=name(first.durability, DURABILITIES),
+        depth=int(first.depth),
+        history=name(first.history, HISTORIES),
+    )
 
 
 def _header(typestore: Typestore, stamp: object, frame_id: str) -> object:
     types = typestore.types
     return types["std_msgs/msg/Header"](
         stamp=types["builtin_interfaces/msg/Time"](sec=stamp.sec, nanosec=stamp.nanosec),
-        frame_id=frame_id)
+        frame_id=frame_id,
+    )
 
 
 def odometry_tf_and_pose(typestore: Typestore, odom: object) -> tuple[object, object]:
@@ -172,11 +192,15 @@ def odometry_tf_and_pose(typestore: Typestore, odom: object) -> tuple[object, ob
         child_frame_id=odom.child_frame_id or "base_link",
         transform=types["geometry_msgs/msg/Transform"](
             translation=types["geometry_msgs/msg/Vector3"](
-                x=pose.position.x, y=pose.position.y, z=pose.position.z),
-            rotation=pose.orientation))
+                x=pose.position.x, y=pose.position.y, z=pose.position.z
+            ),
+            rotation=pose.orientation,
+        ),
+    )
     tf = types[TF_MSGTYPE](transforms=[transform])
     return tf, types["geometry_msgs/msg/PoseStamped"](
-        header=_header(typestore, odom.header.stamp, frame), pose=pose)
+        header=_header(typestore, odom.header.stamp, frame), pose=pose
+    )
 
 
 def odometry_path(typestore: Typestore, poses: Sequence[object], last: object) -> object:
@@ -187,7 +211,10 @@ def odometry_path(typestore: Typestore, poses: Sequence[object], last: object) -
 
 
 def _derived_tf_and_path(
-    typestore: Typestore, odometry: list[RecordedMessage], end_time_ns: int, tf_topic: str,
+    typestore: Typestore,
+    odometry: list[RecordedMessage],
+    end_time_ns: int,
+    tf_topic: str,
     path_topic: str,
 ) -> list[RecordedMessage]:
     """/tf at every odom message (odom -> base_link) and one nav_msgs/Path of them all."""
@@ -195,14 +222,24 @@ def _derived_tf_and_path(
     for message in odometry:
         odom = typestore.deserialize_cdr(message.data, ODOM_MSGTYPE)
         tf, pose = odometry_tf_and_pose(typestore, odom)
-        derived.append(RecordedMessage(tf_topic, TF_MSGTYPE,
-                                       bytes(typestore.serialize_cdr(tf, TF_MSGTYPE)),
-                                       message.log_time_ns))
+        derived.append(
+            RecordedMessage(
+                tf_topic,
+                TF_MSGTYPE,
+                bytes(typestore.serialize_cdr(tf, TF_MSGTYPE)),
+                message.log_time_ns,
+            )
+        )
         poses.append(pose)
     path = odometry_path(typestore, poses, odom)
-    derived.append(RecordedMessage(path_topic, PATH_MSGTYPE,
-                                   bytes(typestore.serialize_cdr(path, PATH_MSGTYPE)),
-                                   end_time_ns))
+    derived.append(
+        RecordedMessage(
+            path_topic,
+            PATH_MSGTYPE,
+            bytes(typestore.serialize_cdr(path, PATH_MSGTYPE)),
+            end_time_ns,
+        )
+    )
     return derived
 
 
@@ -231,27 +268,35 @@ def write_bag(
         raise RecordingError(f"{path} exists already; a recording is never overwritten")
     for key, value in metadata.items():
         if not isinstance(key, str) or not isinstance(value, str):
-            raise RecordingError(f"metadata {key!r}: {value!r} is not a string; bag custom_data "
-                                 "holds strings only (JSON-encode lists and numbers)")
+            raise RecordingError(
+                f"metadata {key!r}: {value!r} is not a string; bag custom_data "
+                "holds strings only (JSON-encode lists and numbers)"
+            )
     typestore = fb_typestore()
-    recorded = [RecordedMessage(_absolute(m.topic), m.msgtype, m.data, int(m.log_time_ns))
-                for m in messages]
+    recorded = [
+        RecordedMessage(_absolute(m.topic), m.msgtype, m.data, int(m.log_time_ns)) for m in messages
+    ]
     tf_topic, path_topic = _absolute(tf_topic), _absolute(path_topic)
     topic_types: dict[str, str] = {}
     for message in recorded:
         if topic_types.setdefault(message.topic, message.msgtype) != message.msgtype:
-            raise RecordingError(f"topic {message.topic} has two types: "
-                                 f"{topic_types[message.topic]} and {message.msgtype}")
+            raise RecordingError(
+                f"topic {message.topic} has two types: "
+                f"{topic_types[message.topic]} and {message.msgtype}"
+            )
         if message.msgtype not in typestore.types:
-            raise RecordingError(f"unknown message type {message.msgtype} on {message.topic} "
-                                 "(neither ROS 2 Kilted's nor fb_msgs')")
+            raise RecordingError(
+                f"unknown message type {message.msgtype} on {message.topic} "
+                "(neither ROS 2 Kilted's nor fb_msgs')"
+            )
     odom_topic = _odometry_topic(topic_types, odom_topic, "the messages")
     if odom_topic is not None:
         odometry = [m for m in recorded if m.topic == odom_topic]
         for derived_topic in (tf_topic, path_topic):
             if derived_topic in topic_types:
-                raise RecordingError(f"{derived_topic} is derived from {odom_topic}; "
-                                     "do not record it too")
+                raise RecordingError(
+                    f"{derived_topic} is derived from {odom_topic}; do not record it too"
+                )
         end_time = max(m.log_time_ns for m in recorded)
         recorded += _derived_tf_and_path(typestore, odometry, end_time, tf_topic, path_topic)
         topic_types |= {tf_topic: TF_MSGTYPE, path_topic: PATH_MSGTYPE}
@@ -269,8 +314,12 @@ def write_bag(
                 writer.set_custom_data(key, value)
             connections = {
                 topic: writer.add_connection(
-                    topic, msgtype, typestore=typestore, serialization_format="cdr",
-                    offered_qos_profiles=[_rosbags_qos(topic_qos.get(topic, TopicQos()))])
+                    topic,
+                    msgtype,
+                    typestore=typestore,
+                    serialization_format="cdr",
+                    offered_qos_profiles=[_rosbags_qos(topic_qos.get(topic, TopicQos()))],
+                )
                 for topic, msgtype in topic_types.items()
             }
             for message in recorded:
@@ -290,8 +339,9 @@ def _odometry_topic(topic_types: Mapping[str, str], topic: str | None, where: st
         return topic
     candidates = [t for t, msgtype in topic_types.items() if msgtype == ODOM_MSGTYPE]
     if len(candidates) > 1:
-        raise RecordingError(f"several odometry topics in {where} ({', '.join(candidates)}): "
-                             "name the one to use")
+        raise RecordingError(
+            f"several odometry topics in {where} ({', '.join(candidates)}): name the one to use"
+        )
     return candidates[0] if candidates else None
 
 
@@ -313,8 +363,11 @@ def read_bag_topics(path: Path) -> dict[str, BagTopic]:
     try:
         topics: dict[str, BagTopic] = {}
         for connection in reader.connections:
-            profiles = (connection.ext.offered_qos_profiles
-                        if isinstance(connection.ext, ConnectionExtRosbag2) else [])
+            profiles = (
+                connection.ext.offered_qos_profiles
+                if isinstance(connection.ext, ConnectionExtRosbag2)
+                else []
+            )
             known = topics.get(connection.topic)
             count = connection.msgcount + (known.message_count if known else 0)
             topics[connection.topic] = BagTopic(connection.msgtype, _topic_qos(profiles), count)
@@ -336,8 +389,9 @@ def iter_bag_records(path: Path, topics: Iterable[str] | None = None) -> Iterato
         reader.close()
 
 
-def read_bag_messages(path: Path, topics: Iterable[str] | None = None
-                      ) -> list[tuple[str, str, int, object]]:
+def read_bag_messages(
+    path: Path, topics: Iterable[str] | None = None
+) -> list[tuple[str, str, int, object]]:
     """(topic, msgtype, log_time_ns, message) of every message in log-time order, deserialised
     with the schemas embedded in the bag (rosbags message classes)."""
     reader = _open_reader(path)
@@ -346,8 +400,10 @@ def read_bag_messages(path: Path, topics: Iterable[str] | None = None
         connections = [c for c in reader.connections if wanted is None or c.topic in wanted]
         if not connections:
             return []
-        return [(c.topic, c.msgtype, log_time, reader.deserialize(data, c.msgtype))
-                for c, log_time, data in reader.messages(connections=connections)]
+        return [
+            (c.topic, c.msgtype, log_time, reader.deserialize(data, c.msgtype))
+            for c, log_time, data in reader.messages(connections=connections)
+        ]
     finally:
         reader.close()
 
@@ -374,8 +430,9 @@ def read_bag_metadata(path: Path) -> dict[str, str]:
     try:
         information = yaml.safe_load(meta_file.read_text())["rosbag2_bagfile_information"]
     except FileNotFoundError:
-        raise RecordingError(f"no rosbag2 bag at {path} (expected a directory with "
-                             "metadata.yaml)") from None
+        raise RecordingError(
+            f"no rosbag2 bag at {path} (expected a directory with metadata.yaml)"
+        ) from None
     except (OSError, yaml.YAMLError, KeyError, TypeError) as error:
         raise RecordingError(f"{meta_file} is not rosbag2 metadata: {error}") from None
     return {str(k): str(v) for k, v in (information.get("custom_data") or {}).items()}

@@ -41,8 +41,9 @@ STRUCTURAL = ("light_to_source_m", "route_overlap", "route_length_m")
 BEHAVIOURAL = ("at_least_1", "at_least_2", "at_least_3", "at_least_4", "path_overlap")
 
 
-def route_points(space: FreeSpace, arena: Arena, task: str, route: Route | None = None
-                 ) -> np.ndarray:
+def route_points(
+    space: FreeSpace, arena: Arena, task: str, route: Route | None = None
+) -> np.ndarray:
     """The trail's shortest free route (`route`, default computed) as points (R, 2), m;
     ValueError if a light is unreachable."""
     route = trail_route(space, arena, task) if route is None else route
@@ -96,8 +97,9 @@ def path_overlaps(route: np.ndarray, trajectories: np.ndarray, radius: float) ->
     return np.array([covered_share(route, path[:, :2], radius) for path in trajectories])
 
 
-def light_to_source_distances(space: FreeSpace, lights: np.ndarray, field: np.ndarray
-                              ) -> np.ndarray:
+def light_to_source_distances(
+    space: FreeSpace, lights: np.ndarray, field: np.ndarray
+) -> np.ndarray:
     """Free-space distance from each light (L, 2) to the nearest source light, (L,) m (inf where
     there is no free path); field: SourceGeometry.field."""
     out = []
@@ -108,9 +110,13 @@ def light_to_source_distances(space: FreeSpace, lights: np.ndarray, field: np.nd
     return np.array(out)
 
 
-def structural_measures(space: FreeSpace, lights: np.ndarray, route: Route,
-                        source: SourceGeometry, radius: float = DEFAULT_RADIUS
-                        ) -> dict[str, float]:
+def structural_measures(
+    space: FreeSpace,
+    lights: np.ndarray,
+    route: Route,
+    source: SourceGeometry,
+    radius: float = DEFAULT_RADIUS,
+) -> dict[str, float]:
     """The structural measures (module docstring) of a trail, its lights (4, 2) and its route
     (acceptance.trail_route, every light reachable), against one source task."""
     points = space.points[list(route.nodes)]
@@ -136,8 +142,9 @@ def source_paths(arena: Arena, source_task: str, name: str, genomes: np.ndarray)
     return SourcePaths(name, np.asarray(genomes, dtype=np.float64), results.trajectories)
 
 
-def behavioural_measures(arena: Arena, task: str, route: np.ndarray, paths: SourcePaths,
-                         radius: float = DEFAULT_RADIUS) -> dict[str, float]:
+def behavioural_measures(
+    arena: Arena, task: str, route: np.ndarray, paths: SourcePaths, radius: float = DEFAULT_RADIUS
+) -> dict[str, float]:
     """The behavioural measures (module docstring) of one ancestor set on one trail, whose
     route is the points (R, 2)."""
     reached = evaluate_genomes_fast(arena, task, paths.genomes).lights_reached
@@ -159,18 +166,22 @@ def trail_measures(
     set's paths are driven on its own source task."""
     space = FreeSpace(arena, load_rover().radius) if space is None else space
     paths = [source_paths(arena, source, name, X) for name, source, X in sets]
-    geometry = {source: source_geometry(space, arena.task(source).lights)
-                for source in source_tasks}
+    geometry = {
+        source: source_geometry(space, arena.task(source).lights) for source in source_tasks
+    }
     measures = {}
     for task in tasks:
         route = trail_route(space, arena, task)
         points = route_points(space, arena, task, route)
         lights = arena.task(task).lights
         measures[task] = {
-            "structural": {source: structural_measures(space, lights, route, g, radius)
-                           for source, g in geometry.items()},
-            "behavioural": {p.name: behavioural_measures(arena, task, points, p, radius)
-                            for p in paths},
+            "structural": {
+                source: structural_measures(space, lights, route, g, radius)
+                for source, g in geometry.items()
+            },
+            "behavioural": {
+                p.name: behavioural_measures(arena, task, points, p, radius) for p in paths
+            },
         }
     return measures
 

@@ -35,12 +35,25 @@ from fb_sim.arena import Arena
 from fb_sim.draw import PATH_COLOURS, draw_arena, draw_paths
 from fb_sim.engine import evaluate_genomes
 
-ANCESTRY_COLOURS = {"EMO": PATH_COLOURS[0], "ESO": PATH_COLOURS[1], "random": PATH_COLOURS[2],
-                    "auto": PATH_COLOURS[3], "EMO-CMA": PATH_COLOURS[4]}
+ANCESTRY_COLOURS = {
+    "EMO": PATH_COLOURS[0],
+    "ESO": PATH_COLOURS[1],
+    "random": PATH_COLOURS[2],
+    "auto": PATH_COLOURS[3],
+    "EMO-CMA": PATH_COLOURS[4],
+}
 ANCESTRY_ORDER = ("EMO", "ESO", "EMO-CMA", "auto", "random")
-RANK_TEST_PAIRS = (("EMO", "ESO"), ("EMO", "random"), ("ESO", "random"), ("auto", "random"),
-                   ("auto", "EMO"), ("auto", "ESO"), ("EMO-CMA", "EMO"), ("EMO-CMA", "ESO"),
-                   ("EMO-CMA", "random"))
+RANK_TEST_PAIRS = (
+    ("EMO", "ESO"),
+    ("EMO", "random"),
+    ("ESO", "random"),
+    ("auto", "random"),
+    ("auto", "EMO"),
+    ("auto", "ESO"),
+    ("EMO-CMA", "EMO"),
+    ("EMO-CMA", "ESO"),
+    ("EMO-CMA", "random"),
+)
 SEEDED = ("EMO", "ESO", "EMO-CMA")
 """The run's own ancestor sets (ancestors/<ancestry>.npz), EMO-CMA only with mo-cma-es."""
 
@@ -59,8 +72,7 @@ def ancestor_light_shares(arena: Arena, pipeline: Pipeline) -> dict[str, dict[st
         with np.load(path) as data:
             X = np.array(data["X"])
         reached = evaluate_genomes(arena, task, X).lights_reached
-        shares.setdefault(ancestry, {})[task] = [float(np.mean(reached >= k))
-                                                 for k in (1, 2, 3, 4)]
+        shares.setdefault(ancestry, {})[task] = [float(np.mean(reached >= k)) for k in (1, 2, 3, 4)]
 
     for ancestry in SEEDED:
         path = pipeline.files.ancestors(ancestry)
@@ -88,17 +100,22 @@ def auto_choices(pipeline: Pipeline) -> dict[str, dict[str, Any]]:
 
 def auto_markdown(choices: dict[str, dict[str, Any]]) -> str:
     """The `auto` seeds per task: the chosen library set and every probe's figures."""
-    lines = ["Ancestry auto: per task the ancestor-library set with the most genomes reaching the "
-             "most trail lights at generation 0 (then the best time); shares of the set "
-             "reaching >= 1..4 lights.", "",
-             "| task | set | chosen | n | >= 1 | >= 2 | >= 3 | >= 4 | best time |",
-             "|---|---|---|---:|---:|---:|---:|---:|---:|"]
+    lines = [
+        "Ancestry auto: per task the ancestor-library set with the most genomes reaching the "
+        "most trail lights at generation 0 (then the best time); shares of the set "
+        "reaching >= 1..4 lights.",
+        "",
+        "| task | set | chosen | n | >= 1 | >= 2 | >= 3 | >= 4 | best time |",
+        "|---|---|---|---:|---:|---:|---:|---:|---:|",
+    ]
     for task, choice in choices.items():
         for probe in choice["probes"]:
             mark = "**yes**" if probe["name"] == choice["chosen"] else ""
-            lines.append(f"| {task} | {probe['name']} | {mark} | {probe['size']} | "
-                         + " | ".join(f"{v:.3f}" for v in probe["at_least"])
-                         + f" | {probe['best_time']:.3f} |")
+            lines.append(
+                f"| {task} | {probe['name']} | {mark} | {probe['size']} | "
+                + " | ".join(f"{v:.3f}" for v in probe["at_least"])
+                + f" | {probe['best_time']:.3f} |"
+            )
     return "\n".join(lines)
 
 
@@ -115,16 +132,20 @@ def figure_best_paths(arena: Arena, pipeline: Pipeline, output: Path) -> Path | 
         for group, genome, time in best:
             if group.task != task:
                 continue
-            path = evaluate_genomes(arena, task, genome[np.newaxis],
-                                    record_trajectories=True).trajectories
+            path = evaluate_genomes(
+                arena, task, genome[np.newaxis], record_trajectories=True
+            ).trajectories
             solved = f"{time:.2f}" if time < 1.0 else "not solved"
-            draw_paths(ax, path, colours=[ANCESTRY_COLOURS[group.ancestry]],
-                       labels=[f"{group.ancestry}: {solved}"])
+            draw_paths(
+                ax,
+                path,
+                colours=[ANCESTRY_COLOURS[group.ancestry]],
+                labels=[f"{group.ancestry}: {solved}"],
+            )
         # Below the panel, so the legend hides no light.
-        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=3,
-                  frameon=False)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=3, frameon=False)
         ax.set_title(f"{task}: best path per ancestry", fontsize=10)
-    for ax in axes.ravel()[len(tasks):]:
+    for ax in axes.ravel()[len(tasks) :]:
         ax.axis("off")
     fig.tight_layout()
     fig.savefig(output, dpi=110)
@@ -137,8 +158,9 @@ def figure_convergence(pipeline: Pipeline, output: Path) -> Path | None:
     if not groups:
         return None
     tasks = list(dict.fromkeys(g.task for g in groups))
-    fig, axes = plt.subplots(2, len(tasks), figsize=(3.0 * len(tasks), 5.2), squeeze=False,
-                             sharex=True)
+    fig, axes = plt.subplots(
+        2, len(tasks), figsize=(3.0 * len(tasks), 5.2), squeeze=False, sharex=True
+    )
     for column, task in enumerate(tasks):
         for group in (g for g in groups if g.task == task):
             with np.load(pipeline.files.population(group.name)) as data:
@@ -146,8 +168,9 @@ def figure_convergence(pipeline: Pipeline, output: Path) -> Path | None:
                 solved = np.array(data["history_solved"])
             generations = np.arange(1, best.shape[0] + 1)
             colour = ANCESTRY_COLOURS[group.ancestry]
-            axes[0, column].plot(generations, np.median(best, axis=1), color=colour,
-                                 label=group.ancestry)
+            axes[0, column].plot(
+                generations, np.median(best, axis=1), color=colour, label=group.ancestry
+            )
             axes[1, column].plot(generations, 100 * solved.mean(axis=1), color=colour)
         axes[0, column].set_title(task, fontsize=10)
         axes[0, column].set_ylim(0, 1.05)
@@ -170,33 +193,51 @@ def figure_source_fronts(pipeline: Pipeline, output: Path) -> Path | None:
         F = np.array(data["F"])  # (runs, n, 2): F1, F2 in the paper's sign
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     for run, f in enumerate(F):
-        ax.scatter(f[:, 0], f[:, 1], s=9, alpha=0.6, label="EMO final populations" if run == 0
-                   else None, color=ANCESTRY_COLOURS["EMO"])
+        ax.scatter(
+            f[:, 0],
+            f[:, 1],
+            s=9,
+            alpha=0.6,
+            label="EMO final populations" if run == 0 else None,
+            color=ANCESTRY_COLOURS["EMO"],
+        )
     for ancestry, marker in (("EMO", "x"), ("ESO", "+")):
         path = pipeline.files.ancestors(ancestry)
         if ancestry == "EMO" and path.exists():
             with np.load(path) as data:
                 a = np.array(data["F"])
-            ax.scatter(a[:, 0], a[:, 1], s=22, marker=marker, color="black",
-                       label=f"{ancestry} ancestors")
+            ax.scatter(
+                a[:, 0], a[:, 1], s=22, marker=marker, color="black", label=f"{ancestry} ancestors"
+            )
     cma = pipeline.files.population("source-EMO-CMA")
     if cma.exists():
         with np.load(cma) as data:
             f = np.array(data["F"]).reshape(-1, 2)
-        ax.scatter(f[:, 0], f[:, 1], s=9, alpha=0.6, label="EMO-CMA final populations",
-                   color=ANCESTRY_COLOURS["EMO-CMA"])
+        ax.scatter(
+            f[:, 0],
+            f[:, 1],
+            s=9,
+            alpha=0.6,
+            label="EMO-CMA final populations",
+            color=ANCESTRY_COLOURS["EMO-CMA"],
+        )
         path = pipeline.files.ancestors("EMO-CMA")
         if path.exists():
             with np.load(path) as data:
                 a = np.array(data["F"])
-            ax.scatter(a[:, 0], a[:, 1], s=22, marker="1", color="black",
-                       label="EMO-CMA ancestors")
+            ax.scatter(a[:, 0], a[:, 1], s=22, marker="1", color="black", label="EMO-CMA ancestors")
     eso = pipeline.files.population("source-ESO")
     if eso.exists():
         with np.load(eso) as data:
             f2 = np.array(data["F"])[..., 0].ravel()
-        ax.scatter(np.zeros_like(f2), f2, s=14, marker="_", color=ANCESTRY_COLOURS["ESO"],
-                   label="ESO final F2 (no F1)")
+        ax.scatter(
+            np.zeros_like(f2),
+            f2,
+            s=14,
+            marker="_",
+            color=ANCESTRY_COLOURS["ESO"],
+            label="ESO final F2 (no F1)",
+        )
     ax.set_xlabel("F1 obstacle avoidance")
     ax.set_ylabel("F2 light reaching")
     ax.set_title("source stage: final populations", fontsize=10)
@@ -224,8 +265,10 @@ def comparison_markdown(times: dict[str, dict[str, list[np.ndarray]]]) -> str:
     """Our P, M, B beside the paper's, per ancestry and task (rows 'paper' and 'ours')."""
     paper = paper_table2()
     tasks = [t for t in PAPER_TASKS if any(t in v for v in times.values())]
-    lines = ["| ancestry | row | source | " + " | ".join(tasks) + " |",
-             "|---|---|---|" + "---:|" * len(tasks)]
+    lines = [
+        "| ancestry | row | source | " + " | ".join(tasks) + " |",
+        "|---|---|---|" + "---:|" * len(tasks),
+    ]
 
     def cell(value: float | None, row: str) -> str:
         if value is None:
@@ -235,13 +278,15 @@ def comparison_markdown(times: dict[str, dict[str, list[np.ndarray]]]) -> str:
     for ancestry in ANCESTRY_ORDER:
         if ancestry not in times:
             continue
-        summaries = {t: summarise_task(times[ancestry][t]) for t in tasks
-                     if t in times[ancestry]}
+        summaries = {t: summarise_task(times[ancestry][t]) for t in tasks if t in times[ancestry]}
         for row in ("P", "M", "B"):
             if ancestry in paper:
                 values = [paper[ancestry][row][PAPER_TASKS.index(t)] for t in tasks]
-                lines.append(f"| {ancestry} | {row} | paper | "
-                             + " | ".join(cell(v, row) for v in values) + " |")
+                lines.append(
+                    f"| {ancestry} | {row} | paper | "
+                    + " | ".join(cell(v, row) for v in values)
+                    + " |"
+                )
             ours = []
             for t in tasks:
                 s = summaries.get(t)
@@ -258,8 +303,11 @@ def ancestor_set_sizes(pipeline: Pipeline) -> dict[str, Any]:
     size, the union of the EMO run fronts and its non-dominated set (how many of the EMO
     ancestors are dominated in that union: 0 under the paper's rule). Empty before the sets."""
     config = pipeline.config
-    out: dict[str, Any] = {"ties": config.nsga2.ties, "rule": config.source.ancestors,
-                           "target_population": pipeline.target_population()}
+    out: dict[str, Any] = {
+        "ties": config.nsga2.ties,
+        "rule": config.source.ancestors,
+        "target_population": pipeline.target_population(),
+    }
     emo = pipeline.files.ancestors("EMO")
     if not emo.exists():
         return {}
@@ -305,26 +353,45 @@ def write_report(run_dir: Path) -> dict[str, Any]:
         write_table2_csv(rows, run_dir / "table2.csv")
         table = format_table2_markdown(rows)
         choices = auto_choices(pipeline)
-        atomic_write_text(run_dir / "table2.md", f"# Table 2 of run {run_dir.name}\n\n"
-                          "P: % of the final population solving the task (pooled over runs); "
-                          "M: median normalised time to the last light (failures count 1); "
-                          "B: best time. Spread rows: per-run P.\n\n" + table + "\n"
-                          + (f"\n{auto_markdown(choices)}\n" if choices else ""))
-        atomic_write_text(run_dir / "comparison.md",
-                          "# Our Table 2 beside the paper's\n\n" + comparison_markdown(times)
-                          + "\n")
+        atomic_write_text(
+            run_dir / "table2.md",
+            f"# Table 2 of run {run_dir.name}\n\n"
+            "P: % of the final population solving the task (pooled over runs); "
+            "M: median normalised time to the last light (failures count 1); "
+            "B: best time. Spread rows: per-run P.\n\n"
+            + table
+            + "\n"
+            + (f"\n{auto_markdown(choices)}\n" if choices else ""),
+        )
+        atomic_write_text(
+            run_dir / "comparison.md",
+            "# Our Table 2 beside the paper's\n\n" + comparison_markdown(times) + "\n",
+        )
         tests = rank_test_rows(times, pairs=RANK_TEST_PAIRS)
-        lines = ["| task | a | b | metric | median a | median b | U | p | effect |",
-                 "|---|---|---|---|---|---|---|---|---|"]
-        lines += [f"| {r['task']} | {r['a']} | {r['b']} | {r['metric']} | {r['median_a']:.3g} | "
-                  f"{r['median_b']:.3g} | {r['U']:.1f} | {r['p_value']:.3g} | "
-                  f"{r['effect_size']:+.2f} |" for r in tests]
-        atomic_write_text(run_dir / "rank_tests.md",
-                          "# Mann-Whitney U per task (two-sided; per-run P and B)\n\n"
-                          + "\n".join(lines) + "\n")
-        summary["table2"] = {a: {t: {k: getattr(summarise_task(runs), k)
-                                     for k in ("P", "M", "B", "P_min", "P_max", "runs_solving")}
-                                 for t, runs in per_task.items()} for a, per_task in times.items()}
+        lines = [
+            "| task | a | b | metric | median a | median b | U | p | effect |",
+            "|---|---|---|---|---|---|---|---|---|",
+        ]
+        lines += [
+            f"| {r['task']} | {r['a']} | {r['b']} | {r['metric']} | {r['median_a']:.3g} | "
+            f"{r['median_b']:.3g} | {r['U']:.1f} | {r['p_value']:.3g} | "
+            f"{r['effect_size']:+.2f} |"
+            for r in tests
+        ]
+        atomic_write_text(
+            run_dir / "rank_tests.md",
+            "# Mann-Whitney U per task (two-sided; per-run P and B)\n\n" + "\n".join(lines) + "\n",
+        )
+        summary["table2"] = {
+            a: {
+                t: {
+                    k: getattr(summarise_task(runs), k)
+                    for k in ("P", "M", "B", "P_min", "P_max", "runs_solving")
+                }
+                for t, runs in per_task.items()
+            }
+            for a, per_task in times.items()
+        }
         summary["rank_tests"] = tests
     summary["ancestor_light_shares"] = ancestor_light_shares(arena, pipeline)
     sets = ancestor_set_sizes(pipeline)
@@ -335,9 +402,11 @@ def write_report(run_dir: Path) -> dict[str, Any]:
         summary["auto_ancestors"] = choices
     figures = run_dir / "figures"
     figures.mkdir(exist_ok=True)
-    made = [figure_best_paths(arena, pipeline, figures / "best_paths.png"),
-            figure_convergence(pipeline, figures / "convergence.png"),
-            figure_source_fronts(pipeline, figures / "source_fronts.png")]
+    made = [
+        figure_best_paths(arena, pipeline, figures / "best_paths.png"),
+        figure_convergence(pipeline, figures / "convergence.png"),
+        figure_source_fronts(pipeline, figures / "source_fronts.png"),
+    ]
     summary["figures"] = [str(p.relative_to(run_dir)) for p in made if p is not None]
     atomic_write_text(run_dir / "summary.json", json.dumps(summary, indent=1, default=float))
     return summary
@@ -346,17 +415,23 @@ def write_report(run_dir: Path) -> dict[str, Any]:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of `ros2 run fb_evolution report`."""
     parser = argparse.ArgumentParser(
-        prog="report", description="Rebuild Table 2, the rank tests and the figures of a run "
-                                   "directory written by evolve (finished or not).")
+        prog="report",
+        description="Rebuild Table 2, the rank tests and the figures of a run "
+        "directory written by evolve (finished or not).",
+    )
     parser.add_argument("run_dir", type=Path, help="the run directory")
     args = parser.parse_args(argv)
     if not (args.run_dir / "config.yaml").exists():
-        print(f"report: error: {args.run_dir} has no config.yaml: not a run directory",
-              file=sys.stderr)
+        print(
+            f"report: error: {args.run_dir} has no config.yaml: not a run directory",
+            file=sys.stderr,
+        )
         return 2
     summary = write_report(args.run_dir)
-    print(f"report: wrote {', '.join(['table2.md', 'table2.csv', *summary['figures']])} "
-          f"in {args.run_dir}")
+    print(
+        f"report: wrote {', '.join(['table2.md', 'table2.csv', *summary['figures']])} "
+        f"in {args.run_dir}"
+    )
     return 0
 
 

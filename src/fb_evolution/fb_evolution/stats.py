@@ -249,7 +249,8 @@ def read_table2_csv(path: str | Path) -> list[dict[str, str | float | int | None
         reader = csv.DictReader(fh)
         for record in reader:
             row: dict[str, str | float | int | None] = {
-                "ancestry": record["ancestry"], "row": record["row"]
+                "ancestry": record["ancestry"],
+                "row": record["row"],
             }
             for key, text in record.items():
                 if key in ("ancestry", "row"):
@@ -359,12 +360,21 @@ def rank_test_rows(
                 va = [getattr(r, metric) for r in runs_a]
                 vb = [getattr(r, metric) for r in runs_b]
                 test = mann_whitney_u(va, vb)
-                rows.append({
-                    "task": task, "a": first, "b": second, "metric": metric,
-                    "median_a": float(np.median(va)), "median_b": float(np.median(vb)),
-                    "U": test.statistic, "p_value": test.p_value,
-                    "effect_size": test.effect_size, "n_a": test.n_a, "n_b": test.n_b,
-                })
+                rows.append(
+                    {
+                        "task": task,
+                        "a": first,
+                        "b": second,
+                        "metric": metric,
+                        "median_a": float(np.median(va)),
+                        "median_b": float(np.median(vb)),
+                        "U": test.statistic,
+                        "p_value": test.p_value,
+                        "effect_size": test.effect_size,
+                        "n_a": test.n_a,
+                        "n_b": test.n_b,
+                    }
+                )
     return rows
 
 

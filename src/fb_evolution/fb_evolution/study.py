@@ -51,8 +51,14 @@ from fb_sim.arena import Arena
 
 STUDY_PRESETS = ("study", "study-quick")
 STARTS = ("EMO", "ESO", "random")
-PAIRS = (("EMO", "ESO"), ("EMO", "random"), ("ESO", "random"), ("EMO-CMA", "EMO"),
-         ("EMO-CMA", "ESO"), ("EMO-CMA", "random"))
+PAIRS = (
+    ("EMO", "ESO"),
+    ("EMO", "random"),
+    ("ESO", "random"),
+    ("EMO-CMA", "EMO"),
+    ("EMO-CMA", "ESO"),
+    ("EMO-CMA", "random"),
+)
 METRICS = ("success_rate", "mean_P", "best_time")
 """Per trail and start: share of runs with a solver; mean over runs of P (%); best time found."""
 OUTCOMES = ("first_solver_generation", "final_P")
@@ -126,20 +132,30 @@ def load_study(
     seed: int | None = None,
 ) -> StudyConfig:
     """The study preset, then a partial config file, then each `key=value`, then `seed`."""
-    data, source = layered(study_preset_path(preset), f"study preset {preset}", config_file,
-                           assignments, seed)
+    data, source = layered(
+        study_preset_path(preset), f"study preset {preset}", config_file, assignments, seed
+    )
     return parse_study(data, source)
 
 
 def parse_study(data: Any, source: str) -> StudyConfig:
     """Validate plain data into a StudyConfig; ConfigError names `source` and the field."""
     check = ConfigReader(source)
-    top = check.mapping(data, "", required=("seed", "family", "experiment", "relatedness"),
-                        optional=("arena_file", "extra_sources", "auto_rules"))
-    fam = check.mapping(top["family"], "family", required=("file", "trails", "seed"),
-                        optional=("settings", "source", "source_lights"))
-    exp = check.mapping(top["experiment"], "experiment", required=("preset",),
-                        optional=("overrides",))
+    top = check.mapping(
+        data,
+        "",
+        required=("seed", "family", "experiment", "relatedness"),
+        optional=("arena_file", "extra_sources", "auto_rules"),
+    )
+    fam = check.mapping(
+        top["family"],
+        "family",
+        required=("file", "trails", "seed"),
+        optional=("settings", "source", "source_lights"),
+    )
+    exp = check.mapping(
+        top["experiment"], "experiment", required=("preset",), optional=("overrides",)
+    )
     rel = check.mapping(top["relatedness"], "relatedness", required=("radius",))
     arena_file = top.get("arena_file")
     if arena_file is not None:
@@ -157,8 +173,7 @@ def parse_study(data: Any, source: str) -> StudyConfig:
         trails=check.integer(fam["trails"], "family.trails", 1, 10_000),
         seed=check.integer(fam["seed"], "family.seed", 0, 2**63 - 1),
         settings=dict(settings),
-        source=check.string(fam.get("source", "arena"), "family.source",
-                            ("arena", "generated")),
+        source=check.string(fam.get("source", "arena"), "family.source", ("arena", "generated")),
         source_lights=source_lights,
     )
     preset = check.string(exp["preset"], "experiment.preset", ("paper", "smoke"))
@@ -166,27 +181,35 @@ def parse_study(data: Any, source: str) -> StudyConfig:
     check.mapping(overrides, "experiment.overrides", any_keys=True)
     for key in ("arena_file", "seed"):
         if key in overrides:
-            raise check.error(f"experiment.overrides.{key}",
-                              f"is set by the study (top-level '{key}'), not here")
+            raise check.error(
+                f"experiment.overrides.{key}", f"is set by the study (top-level '{key}'), not here"
+            )
     if "tasks" in (overrides.get("target") or {}):
-        raise check.error("experiment.overrides.target.tasks",
-                          "the study evolves every trail of its family: do not list tasks")
+        raise check.error(
+            "experiment.overrides.target.tasks",
+            "the study evolves every trail of its family: do not list tasks",
+        )
     extra = []
     for i, item in enumerate(check.sequence(top.get("extra_sources") or [], "extra_sources")):
         path = f"extra_sources[{i}]"
         spec = check.mapping(item, path, required=("name", "seed"), optional=("lights",))
         lights = spec.get("lights")
-        extra.append(SourceSpec(
-            name=check.string(spec["name"], f"{path}.name"),
-            seed=check.integer(spec["seed"], f"{path}.seed", 0, 2**63 - 1),
-            lights=None if lights is None else check.integer(lights, f"{path}.lights", 1, 1000)))
+        extra.append(
+            SourceSpec(
+                name=check.string(spec["name"], f"{path}.name"),
+                seed=check.integer(spec["seed"], f"{path}.seed", 0, 2**63 - 1),
+                lights=None if lights is None else check.integer(lights, f"{path}.lights", 1, 1000),
+            )
+        )
     names = [x.name for x in extra]
     if len(set(names)) != len(names):
         raise check.error("extra_sources", "must not name a source task twice")
     from fb_evolution.choice import RULES
 
-    rules = tuple(check.string(r, f"auto_rules[{i}]", RULES) for i, r in
-                  enumerate(check.sequence(top.get("auto_rules") or [], "auto_rules")))
+    rules = tuple(
+        check.string(r, f"auto_rules[{i}]", RULES)
+        for i, r in enumerate(check.sequence(top.get("auto_rules") or [], "auto_rules"))
+    )
     if len(set(rules)) != len(rules):
         raise check.error("auto_rules", "must not name a rule twice")
     return StudyConfig(
@@ -201,9 +224,14 @@ def parse_study(data: Any, source: str) -> StudyConfig:
     )
 
 
-def experiment_config(study: StudyConfig, family_file: Path, trails: Sequence[str],
-                      source_task: str | None = None, ancestries: Sequence[str] | None = None,
-                      algorithms: Sequence[str] | None = None) -> ExperimentConfig:
+def experiment_config(
+    study: StudyConfig,
+    family_file: Path,
+    trails: Sequence[str],
+    source_task: str | None = None,
+    ancestries: Sequence[str] | None = None,
+    algorithms: Sequence[str] | None = None,
+) -> ExperimentConfig:
     """The FB experiment over every trail of the family: the preset, the study's overrides, the
     family as the arena, the study's seed (and optionally another source task, starts and
     source algorithms)."""
@@ -220,8 +248,9 @@ def experiment_config(study: StudyConfig, family_file: Path, trails: Sequence[st
     return parse_experiment(data, f"study experiment (preset {study.preset} + overrides)")
 
 
-def experiment_configs(study: StudyConfig, family_file: Path, arena: Arena
-                       ) -> dict[str, ExperimentConfig]:
+def experiment_configs(
+    study: StudyConfig, family_file: Path, arena: Arena
+) -> dict[str, ExperimentConfig]:
     """One experiment per source task of the family, by directory name: "experiment" for the
     preset's source task (every start: EMO, ESO, random, and EMO-CMA when source.algorithms
     has mo-cma-es), "experiment-<source>" for each other source task (NSGA-II's seeded starts
@@ -230,15 +259,19 @@ def experiment_configs(study: StudyConfig, family_file: Path, arena: Arena
     trails = arena.target_task_names
     main = experiment_config(study, family_file, trails)
     if main.source.task not in arena.source_task_names:
-        raise ConfigError(str(family_file), "tasks",
-                          f"has no source task {main.source.task!r} (the experiment's "
-                          f"source.task); source tasks: {', '.join(arena.source_task_names)}")
+        raise ConfigError(
+            str(family_file),
+            "tasks",
+            f"has no source task {main.source.task!r} (the experiment's "
+            f"source.task); source tasks: {', '.join(arena.source_task_names)}",
+        )
     configs = {"experiment": main}
     seeded = [a for a in main.target.ancestries if a in ("EMO", "ESO")]
     for source in arena.source_task_names:
         if source != main.source.task and seeded:
-            configs[f"experiment-{source}"] = experiment_config(study, family_file, trails,
-                                                                source, seeded, ("nsga2",))
+            configs[f"experiment-{source}"] = experiment_config(
+                study, family_file, trails, source, seeded, ("nsga2",)
+            )
     return configs
 
 
@@ -246,8 +279,9 @@ AUTO_PREFIX = "auto-"
 """The directory and start label of a rule's experiment: auto-<rule>."""
 
 
-def auto_config(main: ExperimentConfig, rule: str, library: Path, population: int
-                ) -> ExperimentConfig:
+def auto_config(
+    main: ExperimentConfig, rule: str, library: Path, population: int
+) -> ExperimentConfig:
     """The experiment of one automatic-choice rule: every trail of `main` from `auto` alone
     (no source stage), seeded from the study's library by `rule`, at `population` (the main
     experiment's, so the budget of a fixed choice) with the rule's evaluations charged."""
@@ -270,19 +304,24 @@ def check_rule_budgets(study: StudyConfig) -> None:
     data = merge(load_yaml(experiment_preset_path(study.preset)), study.experiment)
     seeded = [a for a in data["target"]["ancestries"] if a in ("EMO", "ESO")]
     sets = len(seeded) * (1 + len(study.extra_sources)) + (
-        "mo-cma-es" in data["source"].get("algorithms", ["nsga2"]))
+        "mo-cma-es" in data["source"].get("algorithms", ["nsga2"])
+    )
     generations = int(data["target"]["generations"])
     for rule in study.auto_rules:
         cost = charged_generations(rule, [1] * sets, 1)
         if cost >= generations:
-            raise ConfigError("study", "auto_rules",
-                              f"the {rule} rule over {sets} ancestor sets costs up to {cost} "
-                              f"generations, not fewer than target.generations {generations}: "
-                              f"raise them or leave the rule out")
+            raise ConfigError(
+                "study",
+                "auto_rules",
+                f"the {rule} rule over {sets} ancestor sets costs up to {cost} "
+                f"generations, not fewer than target.generations {generations}: "
+                f"raise them or leave the rule out",
+            )
 
 
-def auto_experiment_configs(study: StudyConfig, files: StudyDirectory,
-                            provenance: Mapping[str, Any]) -> dict[Path, ExperimentConfig]:
+def auto_experiment_configs(
+    study: StudyConfig, files: StudyDirectory, provenance: Mapping[str, Any]
+) -> dict[Path, ExperimentConfig]:
     """Run directory -> config of every rule's experiment (study.auto_rules), once the other
     experiments are done: the library is filled with their sets first, and a directory's
     recorded config is kept (a resume). The population is the main experiment's."""
@@ -293,8 +332,9 @@ def auto_experiment_configs(study: StudyConfig, files: StudyDirectory,
     from fb_evolution.study_report import fill_library
 
     fill_library(files)
-    main = Pipeline(load_run_config(files.experiment / "config.yaml"), files.experiment,
-                    evaluator=None)  # type: ignore[arg-type]
+    main = Pipeline(
+        load_run_config(files.experiment / "config.yaml"), files.experiment, evaluator=None
+    )  # type: ignore[arg-type]
     population = main.target_population()
     if population is None:
         raise ValueError(f"{files.experiment}: no ancestors yet; the rules run after it")
@@ -314,8 +354,11 @@ def auto_experiment_configs(study: StudyConfig, files: StudyDirectory,
 def start_label(ancestry: str, source_task: str, main_source: str) -> str:
     """How a start is named in the study: "EMO", "ESO", "random" for the main source task,
     "EMO@<source>" for ancestors of another source task."""
-    return ancestry if source_task == main_source or ancestry == "random" else \
-        f"{ancestry}@{source_task}"
+    return (
+        ancestry
+        if source_task == main_source or ancestry == "random"
+        else f"{ancestry}@{source_task}"
+    )
 
 
 # --------------------------------------------------------------------------- files
@@ -340,6 +383,7 @@ class StudyDirectory:
     def auto_experiment(self, rule: str) -> Path:
         """The directory of a rule's experiment (StudyConfig.auto_rules)."""
         return self.root / f"{AUTO_PREFIX}{rule}"
+
     library = property(lambda self: self.root / "library.sqlite")
     summary_json = property(lambda self: self.root / "summary.json")
     summary_md = property(lambda self: self.root / "summary.md")
@@ -376,9 +420,15 @@ class SessionTiming:
 
     def append_to(self, path: Path) -> None:
         sessions = json.loads(path.read_text()) if path.exists() else []
-        sessions.append({"started": self.started, "evaluation": self.evaluation,
-                         "outcome": self.outcome, "seconds": self.parts,
-                         "total_seconds": round(sum(self.parts.values()), 1)})
+        sessions.append(
+            {
+                "started": self.started,
+                "evaluation": self.evaluation,
+                "outcome": self.outcome,
+                "seconds": self.parts,
+                "total_seconds": round(sum(self.parts.values()), 1),
+            }
+        )
         atomic_write_text(path, json.dumps(sessions, indent=1))
 
 
@@ -394,8 +444,9 @@ def load_study_dir(root: Path) -> StudyConfig:
     return parse_study(load_yaml(files.config_file), str(files.config_file))
 
 
-def prepare_family(study: StudyConfig, files: StudyDirectory,
-                   progress: Callable[[str], None] | None = None) -> Path:
+def prepare_family(
+    study: StudyConfig, files: StudyDirectory, progress: Callable[[str], None] | None = None
+) -> Path:
     """The study's family file: copied from family.file, or generated (once; kept on resume)."""
     if files.family.exists():
         return files.family
@@ -411,13 +462,19 @@ def prepare_family(study: StudyConfig, files: StudyDirectory,
     if study.family.file is not None:
         arena = load_arena(study.family.file)  # validates it
         if not arena.target_task_names or not arena.source_task_names:
-            raise ConfigError(study.family.file, "tasks",
-                              "a study's family needs a source task and target trails")
+            raise ConfigError(
+                study.family.file, "tasks", "a study's family needs a source task and target trails"
+            )
         text = Path(study.family.file).read_text()
         missing = [x for x in study.extra_sources if x.name not in arena.task_names]
         if missing:
-            text = with_extra_sources(text, arena, missing, load_generator_settings(
-                overrides=study.family.settings), generate_source_layout)
+            text = with_extra_sources(
+                text,
+                arena,
+                missing,
+                load_generator_settings(overrides=study.family.settings),
+                generate_source_layout,
+            )
             load_arena_text(text, str(files.family))
         atomic_write_text(files.family, text)
         return files.family
@@ -426,25 +483,45 @@ def prepare_family(study: StudyConfig, files: StudyDirectory,
     settings = load_generator_settings(overrides=study.family.settings)
     source_lights = None
     if study.family.source == "generated":
-        source_lights = generate_source_layout(base, study.family.seed, settings,
-                                               lights=study.family.source_lights)
+        source_lights = generate_source_layout(
+            base, study.family.seed, settings, lights=study.family.source_lights
+        )
     taken = [*base.task_names, *trail_names(study.family.trails)]
     clashes = [x.name for x in study.extra_sources if x.name in taken]
     if clashes:
-        raise ConfigError("study", "extra_sources", f"{', '.join(clashes)} clashes with a task "
-                          f"of the arena or a trail ({taken[0]}, ..., {taken[-1]})")
-    family = generate_family(base, study.family.trails, study.family.seed, settings,
-                             source_lights=source_lights, progress=progress)
+        raise ConfigError(
+            "study",
+            "extra_sources",
+            f"{', '.join(clashes)} clashes with a task "
+            f"of the arena or a trail ({taken[0]}, ..., {taken[-1]})",
+        )
+    family = generate_family(
+        base,
+        study.family.trails,
+        study.family.seed,
+        settings,
+        source_lights=source_lights,
+        progress=progress,
+    )
     if study.extra_sources:
-        family = dataclasses.replace(family, extra_sources=tuple(
-            (x.name, generate_source_layout(base, x.seed, settings, lights=x.lights))
-            for x in study.extra_sources))
+        family = dataclasses.replace(
+            family,
+            extra_sources=tuple(
+                (x.name, generate_source_layout(base, x.seed, settings, lights=x.lights))
+                for x in study.extra_sources
+            ),
+        )
     write_family(files.family, family)
     return files.family
 
 
-def with_extra_sources(text: str, arena: Arena, extra: Sequence[SourceSpec], settings: Any,
-                       layout: Callable[..., np.ndarray]) -> str:
+def with_extra_sources(
+    text: str,
+    arena: Arena,
+    extra: Sequence[SourceSpec],
+    settings: Any,
+    layout: Callable[..., np.ndarray],
+) -> str:
     """A family file's text with further source tasks added after its own source tasks (each a
     generated layout, `layout` = fb_sim.families.generate_source_layout, as for a generated
     family); the file's header comments are kept and one line says what was added."""
@@ -455,18 +532,22 @@ def with_extra_sources(text: str, arena: Arena, extra: Sequence[SourceSpec], set
         if task.get("kind") == "target" and extra:
             for x in extra:
                 lights = layout(arena, x.seed, settings, lights=x.lights)
-                tasks[x.name] = {"kind": "source", "description": f"{len(lights)} lights on "
-                                 f"(a further generated source layout, seed {x.seed}; added by "
-                                 f"the study)",
-                                 "lights": [[round(float(v), 6) for v in p] for p in lights]}
+                tasks[x.name] = {
+                    "kind": "source",
+                    "description": f"{len(lights)} lights on "
+                    f"(a further generated source layout, seed {x.seed}; added by "
+                    f"the study)",
+                    "lights": [[round(float(v), 6) for v in p] for p in lights],
+                }
             extra = ()
         tasks[name] = task
     data["tasks"] = tasks
     added = ", ".join(x for x in tasks if x not in arena.task_names)
-    header.append(f"# The study added the source task(s) {added} to the family file it was given "
-                  f"(the trails are unchanged).")
-    return "\n".join(header) + "\n" + yaml.safe_dump(data, sort_keys=False,
-                                                      default_flow_style=None)
+    header.append(
+        f"# The study added the source task(s) {added} to the family file it was given "
+        f"(the trails are unchanged)."
+    )
+    return "\n".join(header) + "\n" + yaml.safe_dump(data, sort_keys=False, default_flow_style=None)
 
 
 def load_arena_text(text: str, name: str) -> Arena:
@@ -511,7 +592,9 @@ def trail_outcome(result: Mapping[str, Any]) -> TrailOutcome:
     generations = int(result["generations"])
     censored = [generations + 1 if g is None else int(g) for g in firsts]
     return TrailOutcome(
-        trail=result["task"], start=result["ancestry"], runs=int(result["runs"]),
+        trail=result["task"],
+        start=result["ancestry"],
+        runs=int(result["runs"]),
         generations=generations,
         success_rate=float((solved > 0).mean()),
         mean_P=float(100.0 * solved.mean()),
@@ -521,9 +604,12 @@ def trail_outcome(result: Mapping[str, Any]) -> TrailOutcome:
     )
 
 
-def collect_outcomes(pipeline: Pipeline, main_source: str | None = None,
-                     into: dict[str, dict[str, TrailOutcome]] | None = None,
-                     label: str | None = None) -> dict[str, dict[str, TrailOutcome]]:
+def collect_outcomes(
+    pipeline: Pipeline,
+    main_source: str | None = None,
+    into: dict[str, dict[str, TrailOutcome]] | None = None,
+    label: str | None = None,
+) -> dict[str, dict[str, TrailOutcome]]:
     """start label -> trail -> outcome, for every finished target group of one experiment
     (labels by start_label against `main_source`, default the experiment's own source task,
     or `label` for all of them), added to `into` if given."""
@@ -534,8 +620,9 @@ def collect_outcomes(pipeline: Pipeline, main_source: str | None = None,
             continue
         result = json.loads(pipeline.files.results(group.name).read_text())
         name = label or start_label(group.ancestry, pipeline.config.source.task, main)
-        out.setdefault(name, {})[group.task] = dataclasses.replace(trail_outcome(result),
-                                                                   start=name)
+        out.setdefault(name, {})[group.task] = dataclasses.replace(
+            trail_outcome(result), start=name
+        )
     return out
 
 
@@ -552,9 +639,11 @@ def start_summary(outcomes: Mapping[str, TrailOutcome]) -> dict[str, float | int
     }
 
 
-def paired_tests(outcomes: Mapping[str, Mapping[str, TrailOutcome]],
-                 pairs: Sequence[tuple[str, str]] = PAIRS,
-                 metrics: Sequence[str] = METRICS) -> list[dict[str, Any]]:
+def paired_tests(
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+    pairs: Sequence[tuple[str, str]] = PAIRS,
+    metrics: Sequence[str] = METRICS,
+) -> list[dict[str, Any]]:
     """Wilcoxon signed-rank across trails (paired by trail), per pair of starts and metric.
 
     Effect size: matched-pairs rank-biserial correlation, > 0 when the first start's values
@@ -570,13 +659,21 @@ def paired_tests(outcomes: Mapping[str, Mapping[str, TrailOutcome]],
             va = [getattr(outcomes[a][t], metric) for t in trails]
             vb = [getattr(outcomes[b][t], metric) for t in trails]
             test = wilcoxon_signed_rank(va, vb)
-            rows.append({
-                "a": a, "b": b, "metric": metric, "trails": len(trails),
-                "mean_a": float(np.mean(va)), "mean_b": float(np.mean(vb)),
-                "a_better": sum(_better(metric, x, y) for x, y in zip(va, vb, strict=True)),
-                "b_better": sum(_better(metric, y, x) for x, y in zip(va, vb, strict=True)),
-                "W": test.statistic, "p_value": test.p_value, "effect_size": test.effect_size,
-            })
+            rows.append(
+                {
+                    "a": a,
+                    "b": b,
+                    "metric": metric,
+                    "trails": len(trails),
+                    "mean_a": float(np.mean(va)),
+                    "mean_b": float(np.mean(vb)),
+                    "a_better": sum(_better(metric, x, y) for x, y in zip(va, vb, strict=True)),
+                    "b_better": sum(_better(metric, y, x) for x, y in zip(va, vb, strict=True)),
+                    "W": test.statistic,
+                    "p_value": test.p_value,
+                    "effect_size": test.effect_size,
+                }
+            )
     return rows
 
 
@@ -584,13 +681,23 @@ def _better(metric: str, x: float, y: float) -> bool:
     return x < y if metric == "best_time" else x > y
 
 
-def best_start(outcomes: Mapping[str, Mapping[str, TrailOutcome]], trail: str,
-               starts: Sequence[str]) -> str | None:
+def best_start(
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]], trail: str, starts: Sequence[str]
+) -> str | None:
     """The start that turned out best on a trail: most runs solving, then higher mean P, then
     the faster best time; None when the leading starts tie on all three."""
-    keyed = sorted(((outcomes[s][trail].success_rate, outcomes[s][trail].mean_P,
-                     -outcomes[s][trail].best_time), s) for s in starts
-                   if s in outcomes and trail in outcomes[s])
+    keyed = sorted(
+        (
+            (
+                outcomes[s][trail].success_rate,
+                outcomes[s][trail].mean_P,
+                -outcomes[s][trail].best_time,
+            ),
+            s,
+        )
+        for s in starts
+        if s in outcomes and trail in outcomes[s]
+    )
     if not keyed:
         return None
     if len(keyed) > 1 and keyed[-1][0] == keyed[-2][0]:
@@ -598,19 +705,26 @@ def best_start(outcomes: Mapping[str, Mapping[str, TrailOutcome]], trail: str,
     return keyed[-1][1]
 
 
-def best_fixed(outcomes: Mapping[str, Mapping[str, TrailOutcome]], fixed: Sequence[str]
-               ) -> str | None:
+def best_fixed(
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]], fixed: Sequence[str]
+) -> str | None:
     """The fixed choice that did best across trails: the highest mean success rate, then the
     higher mean P, then the earlier in `fixed`."""
-    ranked = sorted((-start_summary(outcomes[s])["success_rate"],
-                     -start_summary(outcomes[s])["mean_P"], i, s)
-                    for i, s in enumerate(fixed) if outcomes.get(s))
+    ranked = sorted(
+        (-start_summary(outcomes[s])["success_rate"], -start_summary(outcomes[s])["mean_P"], i, s)
+        for i, s in enumerate(fixed)
+        if outcomes.get(s)
+    )
     return ranked[0][3] if ranked else None
 
 
-def rule_summary(rule: str, outcomes: Mapping[str, Mapping[str, TrailOutcome]],
-                 choices: Mapping[str, Mapping[str, Any]], set_starts: Mapping[str, str],
-                 fixed: Sequence[str]) -> dict[str, Any]:
+def rule_summary(
+    rule: str,
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+    choices: Mapping[str, Mapping[str, Any]],
+    set_starts: Mapping[str, str],
+    fixed: Sequence[str],
+) -> dict[str, Any]:
     """How one automatic-choice rule did against the fixed choices (`fixed`: the starts that
     are library sets): its paired test against the best fixed choice (`best_fixed`, every
     metric), and on how many trails its pick was the best fixed start (`best_start`; trails
@@ -627,19 +741,28 @@ def rule_summary(rule: str, outcomes: Mapping[str, Mapping[str, TrailOutcome]],
             picked = choice["chosen"]
         picked_start = set_starts.get(picked, picked)
         winner = best_start(outcomes, trail, fixed)
-        per_trail[trail] = {"chosen": choice["chosen"], "picked_start": picked_start,
-                            "best_start": winner, "evaluations": choice.get("evaluations"),
-                            "charged_generations": choice.get("charged_generations")}
+        per_trail[trail] = {
+            "chosen": choice["chosen"],
+            "picked_start": picked_start,
+            "best_start": winner,
+            "evaluations": choice.get("evaluations"),
+            "charged_generations": choice.get("charged_generations"),
+        }
         if winner is not None:
             decided += 1
             agreed += picked_start == winner
     return {
-        "rule": rule, "start": label, "best_fixed": best,
+        "rule": rule,
+        "start": label,
+        "best_fixed": best,
         "summary": start_summary(outcomes[label]) if label in outcomes else {},
         "tests_vs_best_fixed": paired_tests(outcomes, [(label, best)]) if best else [],
-        "decided": decided, "picked_best": agreed,
-        "picks": {s: sum(e["picked_start"] == s for e in per_trail.values())
-                  for s in dict.fromkeys(e["picked_start"] for e in per_trail.values())},
+        "decided": decided,
+        "picked_best": agreed,
+        "picks": {
+            s: sum(e["picked_start"] == s for e in per_trail.values())
+            for s in dict.fromkeys(e["picked_start"] for e in per_trail.values())
+        },
         "per_trail": per_trail,
     }
 
@@ -647,9 +770,11 @@ def rule_summary(rule: str, outcomes: Mapping[str, Mapping[str, TrailOutcome]],
 # --------------------------------------------------------------------------- relatedness
 
 
-def correlation_rows(measures: Mapping[str, Mapping[str, Any]],
-                     outcomes: Mapping[str, Mapping[str, TrailOutcome]],
-                     sources: Mapping[str, str]) -> list[dict[str, Any]]:
+def correlation_rows(
+    measures: Mapping[str, Mapping[str, Any]],
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+    sources: Mapping[str, str],
+) -> list[dict[str, Any]]:
     """Spearman correlation across trails of each measure with each convergence outcome, per
     start: the structural measures against the start's source task, and for a seeded start its
     own set's behavioural measures.
@@ -672,8 +797,16 @@ def correlation_rows(measures: Mapping[str, Mapping[str, Any]],
             ys = [getattr(outcomes[start][t], outcome) for t in trails]
             for name, xs in columns.items():
                 c = spearman(xs, ys)
-                rows.append({"start": start, "measure": name, "outcome": outcome,
-                             "rho": c.rho, "p_value": c.p_value, "trails": c.n})
+                rows.append(
+                    {
+                        "start": start,
+                        "measure": name,
+                        "outcome": outcome,
+                        "rho": c.rho,
+                        "p_value": c.p_value,
+                        "trails": c.n,
+                    }
+                )
     return rows
 
 
@@ -682,8 +815,9 @@ def study_pairs(starts: Sequence[str]) -> list[tuple[str, str]]:
     task, and each seeded start of the main source task vs the same ancestry from another."""
     pairs = [p for p in PAIRS if p[0] in starts and p[1] in starts]
     others = sorted({s.split("@")[1] for s in starts if "@" in s})
-    pairs += [(f"EMO@{x}", f"ESO@{x}") for x in others
-              if f"EMO@{x}" in starts and f"ESO@{x}" in starts]
+    pairs += [
+        (f"EMO@{x}", f"ESO@{x}") for x in others if f"EMO@{x}" in starts and f"ESO@{x}" in starts
+    ]
     pairs += [(s.split("@")[0], s) for s in starts if "@" in s and s.split("@")[0] in starts]
     return pairs
 
@@ -692,15 +826,21 @@ def ordered_starts(starts: Sequence[str]) -> list[str]:
     """EMO, ESO, random first, then the other source tasks' starts in name order, then the
     automatic choice's rules."""
     fixed = sorted(s for s in starts if s not in STARTS and not s.startswith(AUTO_PREFIX))
-    return [s for s in STARTS if s in starts] + fixed + sorted(
-        s for s in starts if s.startswith(AUTO_PREFIX))
+    return (
+        [s for s in STARTS if s in starts]
+        + fixed
+        + sorted(s for s in starts if s.startswith(AUTO_PREFIX))
+    )
 
 
 # --------------------------------------------------------------------------- writing
 
 
-def trail_table_markdown(times: Mapping[str, Mapping[str, Sequence[Any]]], trail: str,
-                         outcomes: Mapping[str, Mapping[str, TrailOutcome]]) -> str:
+def trail_table_markdown(
+    times: Mapping[str, Mapping[str, Sequence[Any]]],
+    trail: str,
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+) -> str:
     """The per-trail results table: Table 2's rows and spread for each start (times: start ->
     trail -> per-run final target times, as Pipeline.final_target_times), and the convergence
     figures."""
@@ -710,26 +850,41 @@ def trail_table_markdown(times: Mapping[str, Mapping[str, Sequence[Any]]], trail
     by_start: dict[str, dict[str, Any]] = {}
     for r in rows:
         by_start.setdefault(str(r["ancestry"]), {})[str(r["row"])] = r[trail]
-    lines = [f"# Trail {trail}", "",
-             "Table 2's figures per start (P, M, B pooled over the runs' final populations; "
-             "spread of the per-run P; runs with a solver), then the convergence.", "",
-             "| start | " + " | ".join(names) + " |", "|---|" + "---:|" * len(names)]
+    lines = [
+        f"# Trail {trail}",
+        "",
+        "Table 2's figures per start (P, M, B pooled over the runs' final populations; "
+        "spread of the per-run P; runs with a solver), then the convergence.",
+        "",
+        "| start | " + " | ".join(names) + " |",
+        "|---|" + "---:|" * len(names),
+    ]
     for start in ordered_starts(list(by_start)):
-        lines.append(f"| {start} | " + " | ".join(format_table2_cell(n, by_start[start].get(n))
-                                                  for n in names) + " |")
-    lines += ["", "| start | runs solving | mean P % | best time | first solver: median generation "
-              "(never-solving runs count generations + 1) | first solver in the solving runs |",
-              "|---|---:|---:|---:|---:|---|"]
+        lines.append(
+            f"| {start} | "
+            + " | ".join(format_table2_cell(n, by_start[start].get(n)) for n in names)
+            + " |"
+        )
+    lines += [
+        "",
+        "| start | runs solving | mean P % | best time | first solver: median generation "
+        "(never-solving runs count generations + 1) | first solver in the solving runs |",
+        "|---|---:|---:|---:|---:|---|",
+    ]
     for start in ordered_starts(list(outcomes)):
         o = outcomes[start].get(trail)
         if o is None:
             continue
-        first = ("never" if o.success_rate == 0 else f"{o.first_solver_generation:g}")
-        solving = ", ".join(str(g) for g in sorted(g for g in o.first_solver_per_run
-                                                   if g is not None)) or "–"
+        first = "never" if o.success_rate == 0 else f"{o.first_solver_generation:g}"
+        solving = (
+            ", ".join(str(g) for g in sorted(g for g in o.first_solver_per_run if g is not None))
+            or "–"
+        )
         best = "–" if o.best_time >= 1 else f"{o.best_time:.3f}"
-        lines.append(f"| {start} | {round(o.success_rate * o.runs)}/{o.runs} | {o.mean_P:.1f} | "
-                     f"{best} | {first} | {solving} |")
+        lines.append(
+            f"| {start} | {round(o.success_rate * o.runs)}/{o.runs} | {o.mean_P:.1f} | "
+            f"{best} | {first} | {solving} |"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -743,8 +898,10 @@ def _fmt(value: Any, digits: int = 3) -> str:
     return str(value)
 
 
-OUTCOME_TITLES = {"first_solver_generation": "generation of the first solver (median over runs)",
-                  "final_P": "final P (mean over runs)"}
+OUTCOME_TITLES = {
+    "first_solver_generation": "generation of the first solver (median over runs)",
+    "final_P": "final P (mean over runs)",
+}
 
 
 def correlation_tables(rows: Sequence[Mapping[str, Any]]) -> list[str]:
@@ -757,14 +914,23 @@ def correlation_tables(rows: Sequence[Mapping[str, Any]]) -> list[str]:
         starts = ordered_starts(list(dict.fromkeys(r["start"] for r in chosen)))
         measures = list(dict.fromkeys(r["measure"] for r in chosen))
         cell = {(r["measure"], r["start"]): r for r in chosen}
-        lines += [f"**{title}**", "", "| measure | " + " | ".join(starts) + " |",
-                  "|---|" + "---:|" * len(starts)]
+        lines += [
+            f"**{title}**",
+            "",
+            "| measure | " + " | ".join(starts) + " |",
+            "|---|" + "---:|" * len(starts),
+        ]
         for measure in measures:
             cells = []
             for start in starts:
                 r = cell.get((measure, start))
-                cells.append("" if r is None else "–" if r["rho"] is None else
-                             f"{r['rho']:+.2f} ({_fmt(r['p_value'], 2)})")
+                cells.append(
+                    ""
+                    if r is None
+                    else "–"
+                    if r["rho"] is None
+                    else f"{r['rho']:+.2f} ({_fmt(r['p_value'], 2)})"
+                )
             lines.append(f"| {measure} | " + " | ".join(cells) + " |")
         lines.append("")
     return lines
@@ -774,38 +940,59 @@ def summary_markdown(summary: Mapping[str, Any]) -> str:
     """The study summary in words and tables (summary.md)."""
     lines = [f"# Study over {summary['trails']} generated trails", ""]
     p = summary["provenance"]
-    lines += [f"Family `{summary['family']['name']}` (sha256 `{summary['family']['sha256'][:12]}…`"
-              f", generator seed {summary['family']['generator_seed']}); evolution seed "
-              f"{summary['seed']}; commit `{p.get('commit', 'unknown')}`; command "
-              f"`{' '.join(p.get('command', []))}`.", ""]
-    lines += ["## Outcomes per start, across trails", "",
-              "| start | trails | solved in some run | solved in every run | mean success rate "
-              "| mean P % | median best time |", "|---|---:|---:|---:|---:|---:|---:|"]
+    lines += [
+        f"Family `{summary['family']['name']}` (sha256 `{summary['family']['sha256'][:12]}…`"
+        f", generator seed {summary['family']['generator_seed']}); evolution seed "
+        f"{summary['seed']}; commit `{p.get('commit', 'unknown')}`; command "
+        f"`{' '.join(p.get('command', []))}`.",
+        "",
+    ]
+    lines += [
+        "## Outcomes per start, across trails",
+        "",
+        "| start | trails | solved in some run | solved in every run | mean success rate "
+        "| mean P % | median best time |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
     for start, s in summary["starts"].items():
-        lines.append(f"| {start} | {s['trails']} | {s['trails_solved_in_some_run']} | "
-                     f"{s['trails_solved_in_every_run']} | {s['success_rate']:.2f} | "
-                     f"{s['mean_P']:.1f} | {s['median_best_time']:.3f} |")
-    lines += ["", "## Paired tests across trails (Wilcoxon signed-rank, two-sided)", "",
-              "Effect: matched-pairs rank-biserial correlation, > 0 when the first start's value "
-              "is larger (for best time: slower). Wins: trails where each start is better.", "",
-              "| a | b | metric | mean a | mean b | wins a | wins b | W | p | effect |",
-              "|---|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+        lines.append(
+            f"| {start} | {s['trails']} | {s['trails_solved_in_some_run']} | "
+            f"{s['trails_solved_in_every_run']} | {s['success_rate']:.2f} | "
+            f"{s['mean_P']:.1f} | {s['median_best_time']:.3f} |"
+        )
+    lines += [
+        "",
+        "## Paired tests across trails (Wilcoxon signed-rank, two-sided)",
+        "",
+        "Effect: matched-pairs rank-biserial correlation, > 0 when the first start's value "
+        "is larger (for best time: slower). Wins: trails where each start is better.",
+        "",
+        "| a | b | metric | mean a | mean b | wins a | wins b | W | p | effect |",
+        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
     for r in summary["paired_tests"]:
-        lines.append(f"| {r['a']} | {r['b']} | {r['metric']} | {r['mean_a']:.3g} | "
-                     f"{r['mean_b']:.3g} | {r['a_better']} | {r['b_better']} | "
-                     f"{r['W']:.1f} | {r['p_value']:.3g} | {r['effect_size']:+.2f} |")
+        lines.append(
+            f"| {r['a']} | {r['b']} | {r['metric']} | {r['mean_a']:.3g} | "
+            f"{r['mean_b']:.3g} | {r['a_better']} | {r['b_better']} | "
+            f"{r['W']:.1f} | {r['p_value']:.3g} | {r['effect_size']:+.2f} |"
+        )
     auto = summary["auto_choice"]
     share = f" ({auto['agreed'] / auto['decided']:.0%})" if auto["decided"] else ""
-    lines += ["", "## Automatic choice of ancestors (generation-0 probe)", "",
-              f"Sets in the library: {', '.join(f'`{n}`' for n in auto['sets'])}. On "
-              f"{auto['decided']} trails one seeded start turned out best (most runs solving, "
-              f"then mean P, then best time); the probe's pick was that start on "
-              f"{auto['agreed']} of them{share}. Trails where the best seeded starts tie: "
-              f"{auto['ties']}. Picks per start: "
-              + ", ".join(f"{k} {v}" for k, v in auto.get("picks", {}).items()) + ". "
-              "For comparison, a fixed choice is right on as many trails as that start was "
-              "best: " + ", ".join(f"{k} {v}" for k, v in auto.get("best_counts", {}).items())
-              + ".", ""]
+    lines += [
+        "",
+        "## Automatic choice of ancestors (generation-0 probe)",
+        "",
+        f"Sets in the library: {', '.join(f'`{n}`' for n in auto['sets'])}. On "
+        f"{auto['decided']} trails one seeded start turned out best (most runs solving, "
+        f"then mean P, then best time); the probe's pick was that start on "
+        f"{auto['agreed']} of them{share}. Trails where the best seeded starts tie: "
+        f"{auto['ties']}. Picks per start: "
+        + ", ".join(f"{k} {v}" for k, v in auto.get("picks", {}).items())
+        + ". "
+        "For comparison, a fixed choice is right on as many trails as that start was "
+        "best: " + ", ".join(f"{k} {v}" for k, v in auto.get("best_counts", {}).items()) + ".",
+        "",
+    ]
     for r in summary.get("auto_rules", []):
         lines += [f"## Automatic choice: rule `{r['rule']}` (start `{r['start']}`)", ""]
         if not r["summary"]:
@@ -813,45 +1000,62 @@ def summary_markdown(summary: Mapping[str, Any]) -> str:
             continue
         evaluations = sorted({e["evaluations"] for e in r["per_trail"].values()})
         charged = sorted({e["charged_generations"] for e in r["per_trail"].values()})
-        lines += [f"Evaluations before the run proper per trail: "
-                  f"{', '.join(str(e) for e in evaluations)} (charged: "
-                  f"{', '.join(str(c) for c in charged)} generations fewer). Mean success "
-                  f"rate {r['summary']['success_rate']:.2f}; the best fixed choice across "
-                  f"these trails is `{r['best_fixed']}`. The rule's pick was the best fixed "
-                  f"start on {r['picked_best']} of {r['decided']} trails where one fixed start "
-                  f"was best. Picks: " + ", ".join(f"{k} {v}" for k, v in r["picks"].items())
-                  + ".", "",
-                  "| metric | mean rule | mean best fixed | wins rule | wins fixed | W | p "
-                  "| effect |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
+        lines += [
+            f"Evaluations before the run proper per trail: "
+            f"{', '.join(str(e) for e in evaluations)} (charged: "
+            f"{', '.join(str(c) for c in charged)} generations fewer). Mean success "
+            f"rate {r['summary']['success_rate']:.2f}; the best fixed choice across "
+            f"these trails is `{r['best_fixed']}`. The rule's pick was the best fixed "
+            f"start on {r['picked_best']} of {r['decided']} trails where one fixed start "
+            f"was best. Picks: " + ", ".join(f"{k} {v}" for k, v in r["picks"].items()) + ".",
+            "",
+            "| metric | mean rule | mean best fixed | wins rule | wins fixed | W | p | effect |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|",
+        ]
         for t in r["tests_vs_best_fixed"]:
-            lines.append(f"| {t['metric']} | {t['mean_a']:.3g} | {t['mean_b']:.3g} | "
-                         f"{t['a_better']} | {t['b_better']} | {t['W']:.1f} | "
-                         f"{t['p_value']:.3g} | {t['effect_size']:+.2f} |")
+            lines.append(
+                f"| {t['metric']} | {t['mean_a']:.3g} | {t['mean_b']:.3g} | "
+                f"{t['a_better']} | {t['b_better']} | {t['W']:.1f} | "
+                f"{t['p_value']:.3g} | {t['effect_size']:+.2f} |"
+            )
         lines.append("")
-    lines += ["## Relatedness and convergence (Spearman across trails)", "",
-              "rho (p) of each measure with the convergence of each start, across trails; – "
-              "where a column is constant (rho undefined). Structural measures are against "
-              "the start's own source task; behavioural ones are its own ancestor set's.", ""]
+    lines += [
+        "## Relatedness and convergence (Spearman across trails)",
+        "",
+        "rho (p) of each measure with the convergence of each start, across trails; – "
+        "where a column is constant (rho undefined). Structural measures are against "
+        "the start's own source task; behavioural ones are its own ancestor set's.",
+        "",
+    ]
     lines += correlation_tables(summary["correlations"])
     lines += ["", "Figures: " + ", ".join(f"`{f}`" for f in summary["figures"]), ""]
     return "\n".join(lines)
 
 
-def write_relatedness_csv(path: Path, measures: Mapping[str, Mapping[str, Any]],
-                          outcomes: Mapping[str, Mapping[str, TrailOutcome]],
-                          sources: Mapping[str, str]) -> None:
+def write_relatedness_csv(
+    path: Path,
+    measures: Mapping[str, Mapping[str, Any]],
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+    sources: Mapping[str, str],
+) -> None:
     """One row per trail and start: its structural measures (against the start's source task),
     its set's behavioural ones (seeded starts) and its outcome."""
     rows = []
     for start in ordered_starts(list(outcomes)):
         for trail, o in outcomes[start].items():
-            row: dict[str, Any] = {"trail": trail, "start": start,
-                                   "source_task": sources.get(start, "")}
+            row: dict[str, Any] = {
+                "trail": trail,
+                "start": start,
+                "source_task": sources.get(start, ""),
+            }
             row |= measures[trail]["structural"].get(sources.get(start, ""), {})
             row |= measures[trail]["behavioural"].get(start, {})
-            row |= {"success_rate": o.success_rate, "mean_P": o.mean_P,
-                    "best_time": o.best_time,
-                    "first_solver_generation": o.first_solver_generation}
+            row |= {
+                "success_rate": o.success_rate,
+                "mean_P": o.mean_P,
+                "best_time": o.best_time,
+                "first_solver_generation": o.first_solver_generation,
+            }
             rows.append(row)
     names = list(dict.fromkeys(k for row in rows for k in row))
     path.parent.mkdir(parents=True, exist_ok=True)

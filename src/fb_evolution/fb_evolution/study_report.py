@@ -80,8 +80,13 @@ def fill_library(files: StudyDirectory) -> list[str]:
         return library.names()
 
 
-def auto_choice(sets: Sequence[AncestorSet], trails: list[str], outcomes: Mapping[str, Any],
-                main_source: str, evaluate: Callable[[str, np.ndarray], Any]) -> dict[str, Any]:
+def auto_choice(
+    sets: Sequence[AncestorSet],
+    trails: list[str],
+    outcomes: Mapping[str, Any],
+    main_source: str,
+    evaluate: Callable[[str, np.ndarray], Any],
+) -> dict[str, Any]:
     """Per trail, the set of `sets` (the study's library) the generation-0 probe picks and the
     seeded start that turned out best; how often they agree (trails where the best seeded
     starts tie are not counted)."""
@@ -95,9 +100,12 @@ def auto_choice(sets: Sequence[AncestorSet], trails: list[str], outcomes: Mappin
         picked = choose(probes)
         best = best_start(outcomes, trail, seeded)
         per_trail[trail] = {
-            "picked": picked.name, "picked_start": start_of[picked.name], "best_start": best,
-            "probes": {p.name: {"at_least": list(p.at_least), "best_time": p.best_time}
-                       for p in probes},
+            "picked": picked.name,
+            "picked_start": start_of[picked.name],
+            "best_start": best,
+            "probes": {
+                p.name: {"at_least": list(p.at_least), "best_time": p.best_time} for p in probes
+            },
         }
         picks[start_of[picked.name]] = picks.get(start_of[picked.name], 0) + 1
         if best is None:
@@ -107,13 +115,21 @@ def auto_choice(sets: Sequence[AncestorSet], trails: list[str], outcomes: Mappin
             agreed += start_of[picked.name] == best
     # The baselines: a fixed choice of one start for every trail.
     best_counts = {s: sum(e["best_start"] == s for e in per_trail.values()) for s in picks}
-    return {"sets": [s.name for s in sets], "starts": {s.name: start_of[s.name] for s in sets},
-            "decided": decided, "agreed": agreed, "ties": ties, "picks": picks,
-            "best_counts": best_counts, "per_trail": per_trail}
+    return {
+        "sets": [s.name for s in sets],
+        "starts": {s.name: start_of[s.name] for s in sets},
+        "decided": decided,
+        "agreed": agreed,
+        "ties": ties,
+        "picks": picks,
+        "best_counts": best_counts,
+        "per_trail": per_trail,
+    }
 
 
-def figure_outcomes(outcomes: Mapping[str, Mapping[str, TrailOutcome]], trails: list[str],
-                    output: Path) -> Path:
+def figure_outcomes(
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]], trails: list[str], output: Path
+) -> Path:
     """Per trail and start: share of runs solving (top) and mean P (bottom)."""
     fig, axes = plt.subplots(2, 1, figsize=(max(6.0, 0.34 * len(trails) + 2), 5.4), sharex=True)
     x = np.arange(len(trails))
@@ -121,19 +137,16 @@ def figure_outcomes(outcomes: Mapping[str, Mapping[str, TrailOutcome]], trails: 
     width = 0.8 / max(1, len(starts))
     for k, start in enumerate(starts):
         offset = (k - (len(starts) - 1) / 2) * width
-        rate = [outcomes[start][t].success_rate if t in outcomes[start] else np.nan
-                for t in trails]
+        rate = [outcomes[start][t].success_rate if t in outcomes[start] else np.nan for t in trails]
         p = [outcomes[start][t].mean_P if t in outcomes[start] else np.nan for t in trails]
-        axes[0].bar(x + offset, rate, width, color=start_colour(start, starts),
-                    label=start)
+        axes[0].bar(x + offset, rate, width, color=start_colour(start, starts), label=start)
         axes[1].bar(x + offset, p, width, color=start_colour(start, starts))
     axes[0].set_ylabel("runs solving (share)")
     axes[0].set_ylim(0, 1.05)
     axes[1].set_ylabel("final P, % (mean over runs)")
     axes[1].set_ylim(0, 102)
     axes[1].set_xticks(x, trails, rotation=90, fontsize=7)
-    axes[0].legend(fontsize=7, ncol=len(starts), loc="upper center",
-                   bbox_to_anchor=(0.5, -0.02))
+    axes[0].legend(fontsize=7, ncol=len(starts), loc="upper center", bbox_to_anchor=(0.5, -0.02))
     axes[0].set_title("per-trail outcome of each start", fontsize=10)
     fig.tight_layout()
     fig.savefig(output, dpi=110)
@@ -144,37 +157,51 @@ def figure_outcomes(outcomes: Mapping[str, Mapping[str, TrailOutcome]], trails: 
 FIGURE_MEASURES = ("route_length_m", "random_at_least_3", "at_least_2", "path_overlap")
 
 
-def figure_relatedness(measures: Mapping[str, Any],
-                       outcomes: Mapping[str, Mapping[str, TrailOutcome]],
-                       sources: Mapping[str, str], output: Path) -> Path:
+def figure_relatedness(
+    measures: Mapping[str, Any],
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+    sources: Mapping[str, str],
+    output: Path,
+) -> Path:
     """Scatter of relatedness measures (columns) against convergence (rows), one dot per trail
     and start (random starts: structural measures only)."""
-    outcome_rows = (("first_solver_generation", "first solver\n(median generation)"),
-                    ("final_P", "final P, %"))
+    outcome_rows = (
+        ("first_solver_generation", "first solver\n(median generation)"),
+        ("final_P", "final P, %"),
+    )
     starts = list(outcomes)
-    fig, axes = plt.subplots(len(outcome_rows), len(FIGURE_MEASURES),
-                             figsize=(3.1 * len(FIGURE_MEASURES), 5.8), squeeze=False)
+    fig, axes = plt.subplots(
+        len(outcome_rows),
+        len(FIGURE_MEASURES),
+        figsize=(3.1 * len(FIGURE_MEASURES), 5.8),
+        squeeze=False,
+    )
     for column, measure in enumerate(FIGURE_MEASURES):
         for row, (outcome, label) in enumerate(outcome_rows):
             ax = axes[row, column]
             for start in starts:
-                values = {t: {**measures[t]["structural"][sources[start]],
-                              **measures[t]["behavioural"].get(start, {})}.get(measure)
-                          for t in outcomes[start] if t in measures}
+                values = {
+                    t: {
+                        **measures[t]["structural"][sources[start]],
+                        **measures[t]["behavioural"].get(start, {}),
+                    }.get(measure)
+                    for t in outcomes[start]
+                    if t in measures
+                }
                 trails = [t for t, v in values.items() if v is not None]
                 if not trails:
                     continue
                 xs = [values[t] for t in trails]
                 ys = [getattr(outcomes[start][t], outcome) for t in trails]
-                ax.scatter(xs, ys, s=14, alpha=0.7, color=start_colour(start, starts),
-                           label=start)
+                ax.scatter(xs, ys, s=14, alpha=0.7, color=start_colour(start, starts), label=start)
             if row == len(outcome_rows) - 1:
                 ax.set_xlabel(measure, fontsize=9)
             if column == 0:
                 ax.set_ylabel(label, fontsize=9)
     axes[0, 0].legend(fontsize=7)
-    fig.suptitle("relatedness of each trail vs convergence (one dot per trail and start)",
-                 fontsize=10)
+    fig.suptitle(
+        "relatedness of each trail vs convergence (one dot per trail and start)", fontsize=10
+    )
     fig.tight_layout()
     fig.savefig(output, dpi=110)
     plt.close(fig)
@@ -199,8 +226,11 @@ def analyse_study(root: Path) -> dict[str, Any]:
     directory from its finished (or partly finished) experiments; returns the summary."""
     files = StudyDirectory(root)
     study = load_study_dir(root)
-    pipelines = [Pipeline(load_run_config(d / "config.yaml"), d, _NoEvaluation())
-                 for d in files.experiments() if (d / "config.yaml").exists()]
+    pipelines = [
+        Pipeline(load_run_config(d / "config.yaml"), d, _NoEvaluation())
+        for d in files.experiments()
+        if (d / "config.yaml").exists()
+    ]
     if not pipelines:
         raise ValueError(f"{root}: no experiment has started yet; nothing to analyse")
     main = pipelines[0]
@@ -225,9 +255,11 @@ def analyse_study(root: Path) -> dict[str, Any]:
         label = f"{AUTO_PREFIX}{rule}"
         collect_outcomes(pipeline, main_source, into=outcomes, label=label)
         times[label] = pipeline.final_target_times().get("auto", {})
-        rule_choices[rule] = {t: json.loads(pipeline.files.auto_choice(t).read_text())
-                              for t in pipeline.config.target.tasks
-                              if pipeline.files.auto_choice(t).exists()}
+        rule_choices[rule] = {
+            t: json.loads(pipeline.files.auto_choice(t).read_text())
+            for t in pipeline.config.target.tasks
+            if pipeline.files.auto_choice(t).exists()
+        }
     outcomes = {s: outcomes[s] for s in ordered_starts(list(outcomes))}
     fixed_outcomes = {s: o for s, o in outcomes.items() if not s.startswith(AUTO_PREFIX)}
     trails = [t for t in main.config.target.tasks if any(t in o for o in outcomes.values())]
@@ -236,17 +268,23 @@ def analyse_study(root: Path) -> dict[str, Any]:
     for trail in trails:
         atomic_write_text(files.trail_table(trail), trail_table_markdown(times, trail, outcomes))
     summary: dict[str, Any] = {
-        "trails": len(trails), "seed": study.seed,
-        "provenance": json.loads(files.provenance.read_text()) if files.provenance.exists()
-        else {},
-        "family": {"name": arena.name, "file": str(files.family),
-                   "sha256": file_sha256(files.family), "generator_seed": study.family.seed,
-                   "source_task": main_source, "source_tasks": list(arena.source_task_names)},
+        "trails": len(trails),
+        "seed": study.seed,
+        "provenance": json.loads(files.provenance.read_text()) if files.provenance.exists() else {},
+        "family": {
+            "name": arena.name,
+            "file": str(files.family),
+            "sha256": file_sha256(files.family),
+            "generator_seed": study.family.seed,
+            "source_task": main_source,
+            "source_tasks": list(arena.source_task_names),
+        },
         "experiments": {p.files.root.name: p.config.to_dict() for p in pipelines},
         "starts": {s: start_summary(o) for s, o in outcomes.items()},
         "paired_tests": paired_tests(outcomes, study_pairs(list(outcomes))),
-        "per_trail": {t: {s: outcomes[s][t].__dict__ for s in outcomes if t in outcomes[s]}
-                      for t in trails},
+        "per_trail": {
+            t: {s: outcomes[s][t].__dict__ for s in outcomes if t in outcomes[s]} for t in trails
+        },
     }
     library_sets: list[AncestorSet] = []
     if any((d / "ancestors").exists() for d in files.experiments()):
@@ -254,18 +292,27 @@ def analyse_study(root: Path) -> dict[str, Any]:
         with AncestorLibrary(files.library) as library:
             library_sets = library.load_all()
     labels = {s.name: start_label(s.ancestry, s.source_task, main_source) for s in library_sets}
-    sets = [(labels[s.name], s.source_task, s.X) for s in library_sets
-            if labels[s.name] in outcomes]
+    sets = [
+        (labels[s.name], s.source_task, s.X) for s in library_sets if labels[s.name] in outcomes
+    ]
     if sets:
 
         def evaluate(task: str, genomes: np.ndarray) -> Any:
             return evaluate_genomes_fast(arena, task, genomes)
 
-        summary["auto_choice"] = auto_choice(library_sets, trails, fixed_outcomes,
-                                             main_source, evaluate)
+        summary["auto_choice"] = auto_choice(
+            library_sets, trails, fixed_outcomes, main_source, evaluate
+        )
     else:
-        summary["auto_choice"] = {"sets": [], "starts": {}, "decided": 0, "agreed": 0,
-                                  "ties": 0, "picks": {}, "per_trail": {}}
+        summary["auto_choice"] = {
+            "sets": [],
+            "starts": {},
+            "decided": 0,
+            "agreed": 0,
+            "ties": 0,
+            "picks": {},
+            "per_trail": {},
+        }
     used_sources = sorted(set(sources.values()))
     measures = trail_measures(arena, trails, used_sources, sets, study.radius)
     for trail, share in random_reach(arena).items():
@@ -274,15 +321,18 @@ def analyse_study(root: Path) -> dict[str, Any]:
                 per_source["random_at_least_3"] = share
     summary["relatedness"] = measures
     fixed = [labels[s.name] for s in library_sets if labels[s.name] in outcomes]
-    summary["auto_rules"] = [rule_summary(rule, outcomes, rule_choices.get(rule, {}), labels,
-                                          fixed) for rule in study.auto_rules]
+    summary["auto_rules"] = [
+        rule_summary(rule, outcomes, rule_choices.get(rule, {}), labels, fixed)
+        for rule in study.auto_rules
+    ]
     summary["correlations"] = correlation_rows(measures, fixed_outcomes, sources)
     write_relatedness_csv(files.relatedness_csv, measures, fixed_outcomes, sources)
     files.figures.mkdir(parents=True, exist_ok=True)
     made = [figure_outcomes(outcomes, trails, files.figures / "outcomes.png")]
     if sets:
-        made.append(figure_relatedness(measures, fixed_outcomes, sources,
-                                       files.figures / "relatedness.png"))
+        made.append(
+            figure_relatedness(measures, fixed_outcomes, sources, files.figures / "relatedness.png")
+        )
     summary["figures"] = [str(p.relative_to(files.root)) for p in made]
     atomic_write_text(files.summary_json, json.dumps(summary, indent=1, default=_plain))
     atomic_write_text(files.summary_md, summary_markdown(summary))
@@ -297,5 +347,4 @@ def _plain(value: Any) -> Any:
     raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
-__all__ = ["analyse_study", "auto_choice", "figure_outcomes", "figure_relatedness",
-           "fill_library"]
+__all__ = ["analyse_study", "auto_choice", "figure_outcomes", "figure_relatedness", "fill_library"]

@@ -27,18 +27,20 @@ TIES = ["random", "parents"]
 
 def coarse(X, m, generation):
     """Objectives with many equal values (ties everywhere) on even generations."""
-    F = X[:, :m] + X[:, m:2 * m] ** 2
+    F = X[:, :m] + X[:, m : 2 * m] ** 2
     return np.round(F * 2) if generation % 2 == 0 else F
 
 
 @pytest.mark.parametrize("ties", TIES)
 @pytest.mark.parametrize(("m", "pop"), [(1, 7), (2, 12), (3, 9)])
 def test_stack_equals_per_run_ask_and_tell(ties, m, pop):
-    cfg = NSGA2Config(pop_size=pop, xl=(-1.0,) * 8 + (0.0,), xu=(1.0,) * 8 + (2.0,), n_obj=m,
-                      ties=ties)
+    cfg = NSGA2Config(
+        pop_size=pop, xl=(-1.0,) * 8 + (0.0,), xu=(1.0,) * 8 + (2.0,), n_obj=m, ties=ties
+    )
     seeds = np.random.default_rng(0).uniform(-1, 1, (3, 9)).clip(0, None)
-    states = [initialize(cfg, np.random.SeedSequence([3, r]), X0=seeds if r else None)
-              for r in range(4)]
+    states = [
+        initialize(cfg, np.random.SeedSequence([3, r]), X0=seeds if r else None) for r in range(4)
+    ]
     stack = RunStack.from_states(states)
     for generation in range(12):
         asked = [ask(s, cfg) for s in states]
@@ -49,8 +51,11 @@ def test_stack_equals_per_run_ask_and_tell(ties, m, pop):
         for r, (state, again) in enumerate(zip(states, stack.to_states(), strict=True)):
             np.testing.assert_array_equal(X[r], asked[r][0])
             for name in ("X", "F", "rank", "crowding"):
-                np.testing.assert_array_equal(getattr(state, name), getattr(again, name),
-                                              err_msg=f"{name} run {r} gen {generation}")
+                np.testing.assert_array_equal(
+                    getattr(state, name),
+                    getattr(again, name),
+                    err_msg=f"{name} run {r} gen {generation}",
+                )
             assert state.rng_state == again.rng_state
     assert stack.generation == 12
 
@@ -66,9 +71,17 @@ def test_rank_and_crowding_of_a_stack_equal_survivals():
         np.testing.assert_array_equal(crowding[r], expected[1])
 
 
-TINY = ["source.runs=2", "source.population=8", "source.generations=4", "source.ancestors=6",
-        "target.runs=2", "target.population=9", "target.generations=4",
-        "target.tasks=[T1, T5]", "record.best_paths=false"]
+TINY = [
+    "source.runs=2",
+    "source.population=8",
+    "source.generations=4",
+    "source.ancestors=6",
+    "target.runs=2",
+    "target.population=9",
+    "target.generations=4",
+    "target.tasks=[T1, T5]",
+    "record.best_paths=false",
+]
 
 
 @pytest.fixture(scope="module")
@@ -84,8 +97,10 @@ def plain_group(pipeline, group, seeds, arena):
     """A group evolved the plain way: each run alone, nsga2.ask/tell, one batch per run."""
     cfg = pipeline.nsga2_config(group)
     evaluator = LocalEvaluator(arena)
-    states = [initialize(cfg, run_seed(pipeline.config.seed, group.name, r), X0=seeds)
-              for r in range(group.runs)]
+    states = [
+        initialize(cfg, run_seed(pipeline.config.seed, group.name, r), X0=seeds)
+        for r in range(group.runs)
+    ]
     best = []
     for _ in range(group.generations):
         for r, state in enumerate(states):
@@ -93,18 +108,29 @@ def plain_group(pipeline, group, seeds, arena):
             F = minimised_objectives(evaluator.evaluate(group.task, X), group.objectives)
             states[r] = tell(asked, cfg, X, F)
         F = reported_objectives(np.stack([s.F for s in states]), group.objectives)
-        best.append(np.where([o != "target_time" for o in group.objectives], F.max(axis=1),
-                             F.min(axis=1)))
-    return np.stack([s.X for s in states]), reported_objectives(
-        np.stack([s.F for s in states]), group.objectives), np.stack(best)
+        best.append(
+            np.where([o != "target_time" for o in group.objectives], F.max(axis=1), F.min(axis=1))
+        )
+    return (
+        np.stack([s.X for s in states]),
+        reported_objectives(np.stack([s.F for s in states]), group.objectives),
+        np.stack(best),
+    )
 
 
 def assert_equals_plain(run_dir, config, arena):
     pipeline = Pipeline(config, run_dir, LocalEvaluator(arena))
     groups = pipeline.groups
-    assert [g.name for g in groups] == ["source-ESO", "source-EMO", "target-T1-EMO",
-                                        "target-T1-ESO", "target-T1-random", "target-T5-EMO",
-                                        "target-T5-ESO", "target-T5-random"]
+    assert [g.name for g in groups] == [
+        "source-ESO",
+        "source-EMO",
+        "target-T1-EMO",
+        "target-T1-ESO",
+        "target-T1-random",
+        "target-T5-EMO",
+        "target-T5-ESO",
+        "target-T5-random",
+    ]
     for group in groups:
         seeds_file = pipeline.files.seeds(group)
         seeds = None
@@ -176,8 +202,14 @@ def test_stopped_and_resumed_equals_each_group_evolved_alone(tmp_path, arena, ti
     write_config(config, run_dir, {})
     stop = StopAfter(reports)
     with pytest.raises(StopRequested):
-        Pipeline(config, run_dir, Deferred(arena), on_generation=stop.report,
-                 should_stop=stop, checkpoint_seconds=3600.0).run()
+        Pipeline(
+            config,
+            run_dir,
+            Deferred(arena),
+            on_generation=stop.report,
+            should_stop=stop,
+            checkpoint_seconds=3600.0,
+        ).run()
     assert list((run_dir / "checkpoints").glob("*.npz")), "the stop wrote no checkpoint"
     Pipeline(config, run_dir, LocalEvaluator(arena), lanes=1).run()
     assert not list((run_dir / "checkpoints").glob("*.npz"))
@@ -191,8 +223,7 @@ def test_run_group_alone_writes_the_groups_files(tmp_path, arena):
     pipeline = Pipeline(config, run_dir, LocalEvaluator(arena))
     group = next(g for g in pipeline.groups if g.name == "target-T5-random")
     pipeline.run_group(group)
-    assert sorted(p.name for p in (run_dir / "populations").iterdir()) == [
-        "target-T5-random.npz"]
+    assert sorted(p.name for p in (run_dir / "populations").iterdir()) == ["target-T5-random.npz"]
     assert (run_dir / "results" / "target-T5-random.json").exists()
     X, F, _ = plain_group(pipeline, group, None, arena)
     with np.load(pipeline.files.population(group.name)) as data:

@@ -36,14 +36,26 @@ class Counting:
 
 def library_sets(sizes, seed=0):
     rng = np.random.default_rng(seed)
-    return [AncestorSet(name=f"lab/source/{k}", ancestry="EMO" if k % 2 else "ESO",
-                        objectives=("f2_light_reaching",),
-                        X=rng.uniform(GENE_LOWER, GENE_UPPER, (n, GENOME_LENGTH)),
-                        F=np.zeros((n, 1)), source_task="source",
-                        source_lights=np.zeros((1, 2)), arena_name="lab",
-                        arena_sha256="a" * 64, maze_sha256="m" * 64, stage="source", seed=k,
-                        commit="c", run_dir="r", config={})
-            for k, n in enumerate(sizes)]
+    return [
+        AncestorSet(
+            name=f"lab/source/{k}",
+            ancestry="EMO" if k % 2 else "ESO",
+            objectives=("f2_light_reaching",),
+            X=rng.uniform(GENE_LOWER, GENE_UPPER, (n, GENOME_LENGTH)),
+            F=np.zeros((n, 1)),
+            source_task="source",
+            source_lights=np.zeros((1, 2)),
+            arena_name="lab",
+            arena_sha256="a" * 64,
+            maze_sha256="m" * 64,
+            stage="source",
+            seed=k,
+            commit="c",
+            run_dir="r",
+            config={},
+        )
+        for k, n in enumerate(sizes)
+    ]
 
 
 def config(pop):
@@ -57,13 +69,16 @@ def test_race_rounds_halve_until_one_set_is_left():
     assert race_rounds(9) == [(9, 8), (4, 16), (2, 32)]
 
 
-@pytest.mark.parametrize("best, sizes, slots, expected", [
-    ([3, 1, 0], [10, 10, 10], 8, [6, 2, 0]),     # in proportion to the best-level genomes
-    ([0, 0, 0], [10, 10, 10], 7, [3, 2, 2]),     # none past light 0: equal shares, earlier first
-    ([5, 5], [2, 10], 8, [2, 6]),                # a small set's excess goes to the other
-    ([1, 0], [3, 3], 6, [3, 3]),                 # only zero-weight sets left: they fill it
-    ([4, 4], [2, 2], 10, [2, 2]),                # never more than the sets hold
-])
+@pytest.mark.parametrize(
+    "best, sizes, slots, expected",
+    [
+        ([3, 1, 0], [10, 10, 10], 8, [6, 2, 0]),  # in proportion to the best-level genomes
+        ([0, 0, 0], [10, 10, 10], 7, [3, 2, 2]),  # none past light 0: equal shares, earlier first
+        ([5, 5], [2, 10], 8, [2, 6]),  # a small set's excess goes to the other
+        ([1, 0], [3, 3], 6, [3, 3]),  # only zero-weight sets left: they fill it
+        ([4, 4], [2, 2], 10, [2, 2]),  # never more than the sets hold
+    ],
+)
 def test_portfolio_counts(best, sizes, slots, expected):
     counts = portfolio_counts(best, sizes, slots)
     assert counts == expected
@@ -77,8 +92,11 @@ def test_a_rule_spends_what_it_is_charged_and_chooses_deterministically(rule):
     pop = 6
     counting = Counting()
     choice = choose_by_rule(rule, sets, "T1", counting.evaluate, config(pop), seed=11)
-    assert counting.genomes == choice.evaluations == rule_evaluations(rule, [len(s) for s in sets],
-                                                                      pop)
+    assert (
+        counting.genomes
+        == choice.evaluations
+        == rule_evaluations(rule, [len(s) for s in sets], pop)
+    )
     assert charged_generations(rule, [len(s) for s in sets], pop) == -(-choice.evaluations // pop)
     assert 0 < len(choice.seeds) <= pop
     again = choose_by_rule(rule, sets, "T1", Counting().evaluate, config(pop), seed=11)
@@ -115,6 +133,7 @@ def test_an_unknown_rule_is_refused():
 
 # --- the pipeline: an `auto` run pays for its rule -----------------------------------------
 
+
 def test_an_auto_run_is_charged_its_rules_evaluations(tmp_path):
     from fb_evolution.experiment import load_experiment
     from fb_evolution.library import AncestorLibrary
@@ -127,13 +146,25 @@ def test_an_auto_run_is_charged_its_rules_evaluations(tmp_path):
 
     with AncestorLibrary(db) as library:
         for s in sets:
-            library.add(AncestorSet(**{**s.__dict__, "maze_sha256": maze_sha256(arena),
-                                       "arena_name": arena.name}))
-    common = ["target.ancestries=[auto]", f"ancestors.library={db}", "target.tasks=[T1]",
-              "target.population=8", "target.runs=2", "target.generations=40"]
+            library.add(
+                AncestorSet(
+                    **{**s.__dict__, "maze_sha256": maze_sha256(arena), "arena_name": arena.name}
+                )
+            )
+    common = [
+        "target.ancestries=[auto]",
+        f"ancestors.library={db}",
+        "target.tasks=[T1]",
+        "target.population=8",
+        "target.runs=2",
+        "target.generations=40",
+    ]
     for rule in RULES:
-        config = load_experiment("smoke", assignments=[*common, f"ancestors.rule={rule}",
-                                                       "ancestors.charge=true"], seed=5)
+        config = load_experiment(
+            "smoke",
+            assignments=[*common, f"ancestors.rule={rule}", "ancestors.charge=true"],
+            seed=5,
+        )
         run_dir = tmp_path / rule
         write_config(config, run_dir, {})
         counting = Counting()
@@ -166,7 +197,11 @@ def test_target_ancestries_wait_only_for_their_own_source_groups(tmp_path):
     assert pipeline.ancestries_ready({"source-EMO-CMA"}) == set()
     assert pipeline.ancestries_ready({"source-EMO", "source-ESO"}) == {"EMO", "ESO", "random"}
     assert pipeline.ancestries_ready({"source-EMO", "source-ESO", "source-EMO-CMA"}) == {
-        "EMO", "ESO", "random", "EMO-CMA", "auto"}
+        "EMO",
+        "ESO",
+        "random",
+        "EMO-CMA",
+        "auto",
+    }
     plain = Pipeline(load_experiment("smoke"), tmp_path, Counting())
-    assert plain.ancestries_ready({"source-EMO", "source-ESO"}) == {
-        "EMO", "ESO", "random", "auto"}
+    assert plain.ancestries_ready({"source-EMO", "source-ESO"}) == {"EMO", "ESO", "random", "auto"}

@@ -13,9 +13,18 @@ from fb_evolution.experiment import load_experiment
 from fb_evolution.pipeline import GroupEvolution, LocalEvaluator, Pipeline, write_config
 from fb_sim.arena import load_arena
 
-TINY = ["source.runs=2", "source.population=8", "source.generations=5", "source.ancestors=6",
-        "target.runs=3", "target.population=7", "target.generations=5", "target.tasks=[T2]",
-        "target.ancestries=[random]", "record.best_paths=false"]
+TINY = [
+    "source.runs=2",
+    "source.population=8",
+    "source.generations=5",
+    "source.ancestors=6",
+    "target.runs=3",
+    "target.population=7",
+    "target.generations=5",
+    "target.tasks=[T2]",
+    "target.ancestries=[random]",
+    "record.best_paths=false",
+]
 
 
 @pytest.mark.parametrize("ties", ["random", "parents"])
@@ -43,8 +52,9 @@ def test_a_chain_of_segments_is_the_local_pipelines_group(tmp_path, ties):
             for key in ("best", "mean", "solved"):
                 np.testing.assert_array_equal(data[f"history_{key}"], history[key])
         # a long segment evolves the group to its end in one task
-        states, history, got = evolve_segment(group, cfg, start.states(), start.history(),
-                                              arena, seconds=3600.0)
+        states, history, got = evolve_segment(
+            group, cfg, start.states(), start.history(), arena, seconds=3600.0
+        )
         assert len(got) == group.generations
         with np.load(pipeline.files.population(group.name)) as data:
             np.testing.assert_array_equal(data["X"], np.stack([s.X for s in states]))

@@ -31,9 +31,16 @@ from fb_sim.arena import default_arena_path, load_arena, parse_arena
 from fb_sim.engine import evaluate_genomes
 from fb_sim.fast import evaluate_genomes_fast
 
-TINY = ["source.runs=2", "source.population=8", "source.generations=3", "source.ancestors=6",
-        "target.runs=2", "target.population=8", "target.generations=3",
-        "target.tasks=[T1, T5]"]
+TINY = [
+    "source.runs=2",
+    "source.population=8",
+    "source.generations=3",
+    "source.ancestors=6",
+    "target.runs=2",
+    "target.population=8",
+    "target.generations=3",
+    "target.tasks=[T1, T5]",
+]
 
 
 @pytest.fixture(scope="module")
@@ -47,16 +54,31 @@ def random_genomes(rng, n):
 
 
 def make_set(name, X, arena, F=None, ancestry="EMO", **changes):
-    objectives = ("f1_obstacle_avoidance", "f2_light_reaching") if ancestry == "EMO" else (
-        "f2_light_reaching",)
+    objectives = (
+        ("f1_obstacle_avoidance", "f2_light_reaching")
+        if ancestry == "EMO"
+        else ("f2_light_reaching",)
+    )
     if F is None:
         F = np.arange(len(X) * len(objectives), dtype=float).reshape(len(X), -1) / 7.0
-    fields = dict(name=name, ancestry=ancestry, objectives=objectives, X=X, F=F,
-                  source_task="source", source_lights=arena.task("source").lights,
-                  arena_name=arena.name, arena_sha256=arena.sha256, maze_sha256=maze_sha256(arena),
-                  stage="source", seed=2015, commit="0123abcd", run_dir="/runs/x",
-                  config={"seed": 2015, "target": {"tasks": ["T1"]}},
-                  created="2026-01-02T03:04:05+00:00")
+    fields = dict(
+        name=name,
+        ancestry=ancestry,
+        objectives=objectives,
+        X=X,
+        F=F,
+        source_task="source",
+        source_lights=arena.task("source").lights,
+        arena_name=arena.name,
+        arena_sha256=arena.sha256,
+        maze_sha256=maze_sha256(arena),
+        stage="source",
+        seed=2015,
+        commit="0123abcd",
+        run_dir="/runs/x",
+        config={"seed": 2015, "target": {"tasks": ["T1"]}},
+        created="2026-01-02T03:04:05+00:00",
+    )
     fields.update(changes)
     return AncestorSet(**fields)
 
@@ -67,13 +89,20 @@ def bits(array):
 
 # --- the store -----------------------------------------------------------------------------
 
+
 def test_round_trip_keeps_every_field_and_every_bit(tmp_path, arena):
     rng = np.random.default_rng(1)
     X = random_genomes(rng, 5)
     X[0, :3] = [np.nextafter(0.0, 1.0), -0.0, 0.1 + 0.2]  # subnormal, negative zero, inexact
     F = np.array([[-0.0, 1e-300], [np.pi, -np.e], [0.3, 50.0], [1 / 3, 2 / 3], [5e-324, 1.0]])
-    original = make_set("fb-family-1/source/EMO/seed2015", X, arena, F=F,
-                        seed=2**63 - 1, config={"seed": 1, "nested": {"list": [1, 2.5, None]}})
+    original = make_set(
+        "fb-family-1/source/EMO/seed2015",
+        X,
+        arena,
+        F=F,
+        seed=2**63 - 1,
+        config={"seed": 1, "nested": {"list": [1, 2.5, None]}},
+    )
     db = tmp_path / "lib.sqlite"
     with AncestorLibrary(db) as library:
         row_id = library.add(original)
@@ -84,8 +113,21 @@ def test_round_trip_keeps_every_field_and_every_bit(tmp_path, arena):
     np.testing.assert_array_equal(bits(loaded.X), bits(X))
     np.testing.assert_array_equal(bits(loaded.F), bits(F))
     np.testing.assert_array_equal(bits(loaded.source_lights), bits(arena.task("source").lights))
-    for name in ("name", "ancestry", "objectives", "source_task", "arena_name", "arena_sha256",
-                 "maze_sha256", "stage", "seed", "commit", "run_dir", "config", "created"):
+    for name in (
+        "name",
+        "ancestry",
+        "objectives",
+        "source_task",
+        "arena_name",
+        "arena_sha256",
+        "maze_sha256",
+        "stage",
+        "seed",
+        "commit",
+        "run_dir",
+        "config",
+        "created",
+    ):
         assert getattr(loaded, name) == getattr(original, name), name
     assert loaded.objectives == ("f1_obstacle_avoidance", "f2_light_reaching")
     assert loaded.X.dtype == np.float64 and not loaded.X.flags.writeable
@@ -93,7 +135,8 @@ def test_round_trip_keeps_every_field_and_every_bit(tmp_path, arena):
     assert "X" not in info[0] and "config" not in info[0]
     with sqlite3.connect(db) as raw:
         assert raw.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone() == (
-            str(SCHEMA_VERSION),)
+            str(SCHEMA_VERSION),
+        )
         blob = raw.execute("SELECT x FROM genomes WHERE idx = 0").fetchone()[0]
     assert np.frombuffer(blob, "<f8")[1] == 0.0 and np.signbit(np.frombuffer(blob, "<f8")[1])
 
@@ -104,8 +147,14 @@ def test_names_order_duplicates_unknown_names_and_remove(tmp_path, arena):
     other_maze = "f" * 64
     with AncestorLibrary(db) as library:
         for name in ("b", "a", "c"):
-            library.add(make_set(name, random_genomes(rng, 3), arena,
-                                 maze_sha256=other_maze if name == "a" else maze_sha256(arena)))
+            library.add(
+                make_set(
+                    name,
+                    random_genomes(rng, 3),
+                    arena,
+                    maze_sha256=other_maze if name == "a" else maze_sha256(arena),
+                )
+            )
         assert library.names() == ["b", "a", "c"]
         assert library.names(maze=maze_sha256(arena)) == ["b", "c"]
         assert [s.name for s in library.load_all(maze=other_maze)] == ["a"]
@@ -166,8 +215,9 @@ def test_files_that_are_not_libraries_or_too_new_are_refused(tmp_path, arena):
     newer = tmp_path / "newer.sqlite"
     AncestorLibrary(newer).close()
     with sqlite3.connect(newer) as raw:
-        raw.execute("UPDATE meta SET value = ? WHERE key = 'schema_version'",
-                    (str(SCHEMA_VERSION + 1),))
+        raw.execute(
+            "UPDATE meta SET value = ? WHERE key = 'schema_version'", (str(SCHEMA_VERSION + 1),)
+        )
     with pytest.raises(LibraryError, match=rf"schema version {SCHEMA_VERSION + 1} is newer"):
         AncestorLibrary(newer)
     with pytest.raises(LibraryError, match=r"X must be \(n >= 1, 55\)"):
@@ -177,8 +227,9 @@ def test_files_that_are_not_libraries_or_too_new_are_refused(tmp_path, arena):
 def test_the_maze_hash_ignores_the_tasks_but_not_the_maze(arena):
     data = yaml.safe_load(default_arena_path().read_text())
     rover = load_rover()
-    fewer_tasks = dict(data, tasks={k: v for k, v in data["tasks"].items() if k != "T6"},
-                       name="another-family")
+    fewer_tasks = dict(
+        data, tasks={k: v for k, v in data["tasks"].items() if k != "T6"}, name="another-family"
+    )
     assert maze_sha256(parse_arena(fewer_tasks, "x", rover)) == maze_sha256(arena)
     turned = dict(data, start=dict(data["start"], theta=data["start"]["theta"] + 1e-9))
     assert maze_sha256(parse_arena(turned, "x", rover)) != maze_sha256(arena)
@@ -187,6 +238,7 @@ def test_the_maze_hash_ignores_the_tasks_but_not_the_maze(arena):
 
 
 # --- sets of a finished run ----------------------------------------------------------------
+
 
 @pytest.fixture(scope="module")
 def source_run(tmp_path_factory, arena):
@@ -200,8 +252,10 @@ def source_run(tmp_path_factory, arena):
 
 def test_sets_from_run_have_the_runs_ancestors_and_provenance(source_run, arena, tmp_path):
     sets = sets_from_run(source_run)
-    assert [s.name for s in sets] == ["fb-family-2/source/EMO/seed5",
-                                      "fb-family-2/source/ESO/seed5"]
+    assert [s.name for s in sets] == [
+        "fb-family-2/source/EMO/seed5",
+        "fb-family-2/source/ESO/seed5",
+    ]
     config = yaml.safe_load((source_run / "config.yaml").read_text())
     for s in sets:
         with np.load(source_run / "ancestors" / f"{s.ancestry}.npz") as data:
@@ -213,8 +267,10 @@ def test_sets_from_run_have_the_runs_ancestors_and_provenance(source_run, arena,
         assert s.arena_sha256 == arena.sha256 and s.maze_sha256 == maze_sha256(arena)
         np.testing.assert_array_equal(s.source_lights, arena.task("source").lights)
         assert s.config == config and s.source_task == "source" and s.created
-    assert [s.name for s in sets_from_run(source_run, prefix="mine")] == ["mine/EMO/seed5",
-                                                                         "mine/ESO/seed5"]
+    assert [s.name for s in sets_from_run(source_run, prefix="mine")] == [
+        "mine/EMO/seed5",
+        "mine/ESO/seed5",
+    ]
     empty = tmp_path / "not-yet"
     write_config(load_experiment("smoke", assignments=TINY), empty, {})
     with pytest.raises(LibraryError, match="no family ancestors yet"):
@@ -224,6 +280,7 @@ def test_sets_from_run_have_the_runs_ancestors_and_provenance(source_run, arena,
 
 
 # --- probe and choice ----------------------------------------------------------------------
+
 
 @pytest.fixture(scope="module")
 def hand_genomes(arena):
@@ -237,8 +294,10 @@ def hand_genomes(arena):
 def hand_shares(arena, task, X):
     """Shares reaching >= 1..4 lights and the best time, by the numpy reference engine."""
     results = evaluate_genomes(arena, task, X)
-    return ([float(np.mean(results.lights_reached >= k)) for k in (1, 2, 3, 4)],
-            float(results.target_time.min()))
+    return (
+        [float(np.mean(results.lights_reached >= k)) for k in (1, 2, 3, 4)],
+        float(results.target_time.min()),
+    )
 
 
 def test_probe_and_choice_agree_with_a_hand_check(arena, hand_genomes):
@@ -281,6 +340,7 @@ def test_choose_breaks_ties_by_best_time_then_order():
 
 # --- configs and plans ---------------------------------------------------------------------
 
+
 def test_auto_in_the_config_and_the_plans_it_gives(tmp_path):
     paper = load_experiment("paper")
     assert [g.name for g in plan(paper)][:2] == ["source-ESO", "source-EMO"]
@@ -289,17 +349,25 @@ def test_auto_in_the_config_and_the_plans_it_gives(tmp_path):
     assert [g.name for g in plan(only_random)][:2] == ["source-ESO", "source-EMO"]  # as before
     with pytest.raises(ConfigError, match=r"ancestors\.library.*holds auto"):
         load_experiment("paper", assignments=["target.ancestries=[auto, random]"])
-    auto = load_experiment("paper", assignments=["target.ancestries=[auto, random]",
-                                                 f"ancestors.library={tmp_path / 'l.sqlite'}",
-                                                 "target.tasks=[T2]", "source.ancestors=500"])
+    auto = load_experiment(
+        "paper",
+        assignments=[
+            "target.ancestries=[auto, random]",
+            f"ancestors.library={tmp_path / 'l.sqlite'}",
+            "target.tasks=[T2]",
+            "source.ancestors=500",
+        ],
+    )
     assert [g.name for g in plan(auto)] == ["target-T2-auto", "target-T2-random"]
     assert parse_experiment(auto.to_dict(), "round trip") == auto
-    mixed = load_experiment("paper", assignments=["target.ancestries=[auto, EMO]",
-                                                  "ancestors.library=x.sqlite"])
+    mixed = load_experiment(
+        "paper", assignments=["target.ancestries=[auto, EMO]", "ancestors.library=x.sqlite"]
+    )
     assert [g.name for g in plan(mixed)][:2] == ["source-ESO", "source-EMO"]
 
 
 # --- the pipeline with `auto` --------------------------------------------------------------
+
 
 class Recorder:
     """Evaluates in-process and keeps every batch: (task, genomes)."""
@@ -327,8 +395,11 @@ def library_file(tmp_path_factory, source_run, arena, hand_genomes):
 
 
 def auto_config(db, *extra):
-    return load_experiment("smoke", assignments=[*TINY, "target.ancestries=[auto, random]",
-                                                 f"ancestors.library={db}", *extra], seed=5)
+    return load_experiment(
+        "smoke",
+        assignments=[*TINY, "target.ancestries=[auto, random]", f"ancestors.library={db}", *extra],
+        seed=5,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -341,13 +412,16 @@ def auto_run(tmp_path_factory, library_file, arena):
     return run_dir, recorder
 
 
-def test_auto_probes_the_library_writes_the_choice_and_seeds_from_it(auto_run, library_file,
-                                                                    arena):
+def test_auto_probes_the_library_writes_the_choice_and_seeds_from_it(auto_run, library_file, arena):
     run_dir, recorder = auto_run
     with AncestorLibrary(library_file) as library:
         sets = library.load_all()
     assert [p.stem for p in sorted((run_dir / "populations").glob("*.npz"))] == [
-        "target-T1-auto", "target-T1-random", "target-T5-auto", "target-T5-random"]
+        "target-T1-auto",
+        "target-T1-random",
+        "target-T5-auto",
+        "target-T5-random",
+    ]
     for task in ("T1", "T5"):
         choice = json.loads((run_dir / "ancestors" / f"auto-{task}.json").read_text())
         hand = {s.name: hand_shares(arena, task, s.X) for s in sets}
@@ -371,7 +445,7 @@ def test_auto_probes_the_library_writes_the_choice_and_seeds_from_it(auto_run, l
         assert calls[1].shape == (32, 55)
         first_generation = calls[1][:16].reshape(2, 8, 55)
         for run in first_generation:
-            np.testing.assert_array_equal(run[:len(chosen)], chosen.X)
+            np.testing.assert_array_equal(run[: len(chosen)], chosen.X)
         result = json.loads((run_dir / "results" / f"target-{task}-auto.json").read_text())
         assert result["ancestor_set"] == expected
     t5 = json.loads((run_dir / "ancestors" / "auto-T5.json").read_text())
@@ -396,21 +470,31 @@ def test_resume_reuses_the_written_choice(tmp_path, auto_run, library_file, aren
     # generations 2 and 3 of T5's two groups only, no probe
     assert [X.shape for _, X in recorder.calls] == [(32, 55)] * 2
     for group in ("target-T1-auto", "target-T5-auto", "target-T5-random"):
-        with np.load(whole / "populations" / f"{group}.npz") as a, \
-                np.load(run_dir / "populations" / f"{group}.npz") as b:
+        with (
+            np.load(whole / "populations" / f"{group}.npz") as a,
+            np.load(run_dir / "populations" / f"{group}.npz") as b,
+        ):
             for key in a.files:
                 np.testing.assert_array_equal(a[key], b[key], err_msg=f"{group} {key}")
 
 
-def test_auto_errors_no_set_for_the_maze_and_too_small_a_population(tmp_path, library_file,
-                                                                    arena):
+def test_auto_errors_no_set_for_the_maze_and_too_small_a_population(tmp_path, library_file, arena):
     elsewhere = tmp_path / "elsewhere.sqlite"
     with AncestorLibrary(elsewhere) as library:
-        library.add(make_set("other-maze", random_genomes(np.random.default_rng(4), 3), arena,
-                             maze_sha256="0" * 64))
+        library.add(
+            make_set(
+                "other-maze",
+                random_genomes(np.random.default_rng(4), 3),
+                arena,
+                maze_sha256="0" * 64,
+            )
+        )
     config = auto_config(elsewhere)
-    with pytest.raises(LibraryError, match=r"holds no ancestor set for the maze.*000000000000 "
-                                           r"\(1 sets\)"):
+    with pytest.raises(
+        LibraryError,
+        match=r"holds no ancestor set for the maze.*000000000000 "
+        r"\(1 sets\)",
+    ):
         Pipeline(config, tmp_path / "a", LocalEvaluator(arena)).run()
     small = auto_config(library_file, "target.population=4")
     with pytest.raises(LibraryError, match=r"more genomes than target\.population 4 \(.* 6"):
@@ -440,6 +524,7 @@ def test_the_report_of_an_auto_and_random_run(auto_run):
 
 # --- the `library` executable --------------------------------------------------------------
 
+
 def test_the_library_command(tmp_path, source_run, capsys):
     db = tmp_path / "cli.sqlite"
     assert main(["add", str(db), str(source_run)]) == 0
@@ -460,24 +545,28 @@ def test_the_library_command(tmp_path, source_run, capsys):
     not_sqlite = tmp_path / "notes.sqlite"
     not_sqlite.write_text("not a database\n" * 100)
     for argv, message in (
-            (["add", str(db), str(source_run)], "already stored"),
-            (["show", str(db), "nope"], "known sets: fb-family-2/source/EMO/seed5"),
-            (["probe", str(db), "--task", "T9"], "unknown task 'T9'"),
-            (["list", str(tmp_path / "none.sqlite")], "no such ancestor library"),
-            (["show", str(tmp_path / "none.sqlite"), "x"], "no such ancestor library"),
-            (["list", str(not_sqlite)], f"{not_sqlite}: not an ancestor library"),
-            (["show", str(not_sqlite), "x"], f"{not_sqlite}: not an ancestor library"),
-            (["remove", str(db), "nope"], "known sets: fb-family-2/source/EMO/seed5"),
-            (["add", str(db), str(tmp_path)], "not a run directory")):
+        (["add", str(db), str(source_run)], "already stored"),
+        (["show", str(db), "nope"], "known sets: fb-family-2/source/EMO/seed5"),
+        (["probe", str(db), "--task", "T9"], "unknown task 'T9'"),
+        (["list", str(tmp_path / "none.sqlite")], "no such ancestor library"),
+        (["show", str(tmp_path / "none.sqlite"), "x"], "no such ancestor library"),
+        (["list", str(not_sqlite)], f"{not_sqlite}: not an ancestor library"),
+        (["show", str(not_sqlite), "x"], f"{not_sqlite}: not an ancestor library"),
+        (["remove", str(db), "nope"], "known sets: fb-family-2/source/EMO/seed5"),
+        (["add", str(db), str(tmp_path)], "not a run directory"),
+    ):
         assert main(argv) == 2, argv
         err = capsys.readouterr().err
         assert err.startswith("library: error: ") and message in err, err
         assert len(err.splitlines()) == 1 and err.endswith("\n"), err
     for argv, message in (  # argparse's errors: one line too, not the usage text first
-            (["probe", str(db)], "the following arguments are required: --task (see `library "
-                                 "probe --help`)"),
-            (["show", "NAME"], "the following arguments are required: NAME"),
-            (["frob"], "invalid choice: 'frob'")):
+        (
+            ["probe", str(db)],
+            "the following arguments are required: --task (see `library probe --help`)",
+        ),
+        (["show", "NAME"], "the following arguments are required: NAME"),
+        (["frob"], "invalid choice: 'frob'"),
+    ):
         with pytest.raises(SystemExit) as exit_info:
             main(argv)
         assert exit_info.value.code == 2
@@ -486,8 +575,7 @@ def test_the_library_command(tmp_path, source_run, capsys):
         assert len(err.splitlines()) == 1 and err.endswith("\n"), err
 
 
-def test_an_sqlite_failure_at_run_time_exits_1_with_one_line(tmp_path, arena, capsys,
-                                                              monkeypatch):
+def test_an_sqlite_failure_at_run_time_exits_1_with_one_line(tmp_path, arena, capsys, monkeypatch):
     db = tmp_path / "lib.sqlite"
     with AncestorLibrary(db) as library:
         library.add(make_set("a", random_genomes(np.random.default_rng(3), 2), arena))

@@ -53,8 +53,7 @@ def episode_and_bag(tmp_path_factory):
 def test_the_feed_logs_what_the_bag_holds(episode_and_bag):
     messages, bag, _ = episode_and_bag
     feed = feed_of(messages)
-    logged = [entry for message in messages for entry in feed.receive(message.topic,
-                                                                      message.data)]
+    logged = [entry for message in messages for entry in feed.receive(message.topic, message.data)]
     by_topic = {}
     for entry in logged:
         by_topic.setdefault(entry.topic, []).append(entry)
@@ -68,14 +67,14 @@ def test_the_feed_logs_what_the_bag_holds(episode_and_bag):
             assert len(by_topic[topic]) == len(recorded["/odom"])
             continue
         assert [(r.data, r.log_time_ns) for r in by_topic[topic]] == [
-            (r.data, r.log_time_ns) for r in records], topic
+            (r.data, r.log_time_ns) for r in records
+        ], topic
         assert {r.msgtype for r in by_topic[topic]} == {r.msgtype for r in records}
     # the path grows by one pose per odometry message, logged at its stamp
     typestore = fb_typestore()
     paths = [typestore.deserialize_cdr(e.data, "nav_msgs/msg/Path") for e in by_topic["/path"]]
     assert [len(p.poses) for p in paths] == list(range(1, len(recorded["/odom"]) + 1))
-    assert [e.log_time_ns for e in by_topic["/path"]] == [
-        r.log_time_ns for r in recorded["/odom"]]
+    assert [e.log_time_ns for e in by_topic["/path"]] == [r.log_time_ns for r in recorded["/odom"]]
     assert feed.latest["/arena"].data == recorded["/arena"][-1].data
     assert feed.latest["/path"].data == recorded["/path"][0].data
     assert feed.clock_ns == recorded["/clock"][-1].log_time_ns
@@ -166,8 +165,9 @@ def test_the_server_takes_a_free_port_and_refuses_a_taken_one():
     try:
         assert view.port > 0 and view.url == f"ws://127.0.0.1:{view.port}"
         assert set(view.channels) == {"/odom", "/tf", "/path"}
-        with pytest.raises(LiveViewError, match=f"cannot serve the live view on 127.0.0.1:"
-                                                f"{view.port}: .*in use"):
+        with pytest.raises(
+            LiveViewError, match=f"cannot serve the live view on 127.0.0.1:{view.port}: .*in use"
+        ):
             LiveView(LiveFeed([LiveTopic("/odom", ODOM)]), port=view.port)
         view.publish("/odom", odometry(STEP_NS, 0.5))
         assert path_xs(feed) == [0.5]
@@ -206,12 +206,19 @@ def test_the_layout_reads_only_what_the_bridge_and_the_bags_have(episode_and_bag
     assert panels["3D!fb-maze"]["followTf"] == "odom"
     served = bridge_topics() | {"/tf", "/path"}
     bag_topics = read_bag_topics(bag)
-    types = {name if name.startswith("/") else "/" + name: type_name
-             for name, (_, type_name, _) in RECORDED_TOPICS.items()}
+    types = {
+        name if name.startswith("/") else "/" + name: type_name
+        for name, (_, type_name, _) in RECORDED_TOPICS.items()
+    }
     typestore = fb_typestore()
     references = referenced_paths(panels)
-    assert {topic for _, topic, _ in references} >= {"/arena", "/ir_scan", "/light_scan",
-                                                     "/path", "/episode_state"}
+    assert {topic for _, topic, _ in references} >= {
+        "/arena",
+        "/ir_scan",
+        "/light_scan",
+        "/path",
+        "/episode_state",
+    }
     for panel, topic, fields in references:
         assert topic in served, (panel, topic)
         assert topic in bag_topics, (panel, topic)
@@ -223,4 +230,3 @@ def test_the_layout_reads_only_what_the_bridge_and_the_bags_have(episode_and_bag
             msgtype = spec if isinstance(spec, str) else msgtype
     plotted = [fields for name, _, fields in references if name.startswith("Plot")]
     assert ["left_wheel_speed"] in plotted and ["result", "f2_light_reaching"] in plotted
-

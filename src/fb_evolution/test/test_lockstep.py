@@ -9,8 +9,13 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from fb_evolution.nodes.lockstep import RECORDED_TOPICS, _stamp_ns, cdr_stamp_ns
 
-STAMPS = [Time(sec=0, nanosec=0), Time(sec=5, nanosec=0), Time(sec=1_000_005, nanosec=999_999_999),
-          Time(sec=2**31 - 1, nanosec=1), Time(sec=-3, nanosec=7)]
+STAMPS = [
+    Time(sec=0, nanosec=0),
+    Time(sec=5, nanosec=0),
+    Time(sec=1_000_005, nanosec=999_999_999),
+    Time(sec=2**31 - 1, nanosec=1),
+    Time(sec=-3, nanosec=7),
+]
 
 
 def stamped(msg_type, stamp):

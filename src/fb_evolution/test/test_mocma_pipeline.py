@@ -15,9 +15,16 @@ from fb_evolution.report import write_report
 from fb_evolution.survival import non_dominated_rank
 from fb_sim.arena import load_arena
 
-TINY = ["source.runs=2", "source.population=10", "source.generations=4",
-        "source.ancestors=nondominated", "target.runs=2", "target.population=10",
-        "target.generations=3", "target.tasks=[T1, T5]"]
+TINY = [
+    "source.runs=2",
+    "source.population=10",
+    "source.generations=4",
+    "source.ancestors=nondominated",
+    "target.runs=2",
+    "target.population=10",
+    "target.generations=3",
+    "target.tasks=[T1, T5]",
+]
 CMA = ["source.algorithms=[nsga2, mo-cma-es]"]
 
 
@@ -33,7 +40,8 @@ def config(extra=(), seed=4):  # seed 4: 4 NSGA-II and 4 MO-CMA-ES EMO ancestors
 def read_all(run_dir):
     arrays = {}
     for path in sorted((run_dir / "populations").glob("*.npz")) + sorted(
-            (run_dir / "ancestors").glob("*.npz")):
+        (run_dir / "ancestors").glob("*.npz")
+    ):
         with np.load(path) as data:
             arrays.update({f"{path.stem}/{k}": np.array(data[k]) for k in data.files})
     return arrays
@@ -117,12 +125,13 @@ def test_target_groups_are_seeded_with_them(tmp_path, arena, whole):
     _, got, _ = whole
     from fb_evolution.nsga2 import NSGA2Config, initialize
     from fb_evolution.pipeline import run_seed
+
     pipeline = Pipeline(config(), tmp_path, LocalEvaluator(arena))
     group = next(g for g in pipeline.groups if g.name == "target-T1-EMO-CMA")
     seeds = got["EMO-CMA/X"]
     assert len(seeds) >= 2 and group.population == 10
     start = initialize(pipeline.nsga2_config(group), run_seed(4, group.name, 0), X0=seeds)
-    np.testing.assert_array_equal(start.X[:len(seeds)], seeds)
+    np.testing.assert_array_equal(start.X[: len(seeds)], seeds)
     assert isinstance(pipeline.nsga2_config(group), NSGA2Config)
     assert got["target-T1-EMO-CMA/X"].shape == (2, 10, 55)
     assert got["target-T5-EMO-CMA/history_best"].shape == (3, 2, 1)
@@ -153,12 +162,13 @@ def test_a_cma_set_larger_than_the_population_is_cut_by_crowding(tmp_path, arena
     the 3 best by crowding (emo_ancestors with k = 3), cut_to recorded."""
     from fb_evolution.ancestors import emo_ancestors
     from fb_evolution.pipeline import atomic_write_npz
+
     cfg = config(["target.population=null"])
     pipeline = Pipeline(cfg, tmp_path, LocalEvaluator(arena))
     rng = np.random.default_rng(0)
     atomic_write_npz(pipeline.files.ancestors("EMO"), X=rng.random((3, 55)), F=rng.random((3, 2)))
     t = np.linspace(0.0, 1.0, 7)
-    front = np.column_stack([t, 1.0 - t ** 2])  # maximised F1, F2: 7 non-dominated points
+    front = np.column_stack([t, 1.0 - t**2])  # maximised F1, F2: 7 non-dominated points
     F = np.stack([np.vstack([front, front[:3] - 0.5]), np.vstack([front - 0.5, front[:3] - 1.0])])
     X = rng.random((2, 10, 55))
     atomic_write_npz(pipeline.files.population("source-EMO-CMA"), X=X, F=F)
@@ -183,6 +193,7 @@ def test_report_lists_the_emo_cma_start(whole):
 
 def test_library_stores_the_emo_cma_set(whole, tmp_path):
     from fb_evolution.library import AncestorLibrary, sets_from_run
+
     run_dir, got, _ = whole
     sets = {s.ancestry: s for s in sets_from_run(run_dir)}
     assert set(sets) == {"EMO", "ESO", "EMO-CMA"}
@@ -200,6 +211,7 @@ def test_evolve_refuses_a_library_whose_emo_cma_name_another_run_holds(whole, tm
 
     from fb_evolution.library import AncestorLibrary, LibraryError, sets_from_run
     from fb_evolution.nodes.evolve import check_library
+
     run_dir, _, _ = whole
     cma = next(s for s in sets_from_run(run_dir) if s.ancestry == "EMO-CMA")
     db = tmp_path / "lib.sqlite"
@@ -221,6 +233,7 @@ def test_config_errors_and_the_default_is_unchanged():
     data = load_experiment("smoke").to_dict()
     del data["source"]["algorithms"]
     from fb_evolution.experiment import parse_experiment
+
     assert parse_experiment(data, "old config.yaml").source.algorithms == ("nsga2",)
     with pytest.raises(ConfigError, match=r"target\.ancestries\[3\].*mo-cma-es"):
         load_experiment("smoke", assignments=["target.ancestries=[EMO, ESO, random, EMO-CMA]"])
@@ -254,6 +267,7 @@ def test_the_cma_group_as_a_chain_of_dask_segments(whole, arena):
 
     from fb_evolution.distributed import evolve_segment
     from fb_evolution.pipeline import CMAGroupEvolution
+
     run_dir, got, _ = whole
     pipeline = Pipeline(config(), run_dir, LocalEvaluator(arena))
     group = next(g for g in pipeline.groups if g.name == "source-EMO-CMA")

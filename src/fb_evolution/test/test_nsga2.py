@@ -46,8 +46,13 @@ def test_config_defaults_and_validation():
     assert c.n_var == 55 and c.mutation_rate == pytest.approx(1 / 55)
     assert NSGA2Config.from_dict(json.loads(json.dumps(c.to_dict()))) == c
     for bad in (
-        dict(pop_size=1), dict(xl=[0.0], xu=[1.0, 2.0]), dict(xl=[2.0], xu=[1.0]),
-        dict(n_obj=0), dict(eta_c=-1.0), dict(p_crossover=1.5), dict(p_mutation=-0.1),
+        dict(pop_size=1),
+        dict(xl=[0.0], xu=[1.0, 2.0]),
+        dict(xl=[2.0], xu=[1.0]),
+        dict(n_obj=0),
+        dict(eta_c=-1.0),
+        dict(p_crossover=1.5),
+        dict(p_mutation=-0.1),
         dict(xl=[np.inf], xu=[np.inf]),
     ):
         args = dict(pop_size=4, xl=[0.0], xu=[1.0], n_obj=1) | bad
@@ -113,8 +118,12 @@ def test_ask_tell_generation_zero_and_values(ties):
 
 
 def test_make_offspring_draw_order():
-    s1 = tell(initialize(CONFIG, 2), CONFIG, initialize(CONFIG, 2).X,
-              two_objectives(initialize(CONFIG, 2).X))
+    s1 = tell(
+        initialize(CONFIG, 2),
+        CONFIG,
+        initialize(CONFIG, 2).X,
+        two_objectives(initialize(CONFIG, 2).X),
+    )
     rng = np.random.Generator(np.random.PCG64())
     rng.bit_generator.state = s1.rng_state
     Y, s = ask(s1, CONFIG)
@@ -181,8 +190,13 @@ def test_eso_one_objective_improves():
 def test_elitism_best_never_lost():
     best = []
     config = NSGA2Config(10, [-3.0] * 3, [3.0] * 3, 1)
-    minimize(lambda X: two_objectives(X).sum(axis=1), config, 25, seed=1,
-             callback=lambda st: best.append(float(st.F.min())))
+    minimize(
+        lambda X: two_objectives(X).sum(axis=1),
+        config,
+        25,
+        seed=1,
+        callback=lambda st: best.append(float(st.F.min())),
+    )
     assert all(b2 <= b1 for b1, b2 in itertools.pairwise(best))
     assert best[-1] < best[0]
 

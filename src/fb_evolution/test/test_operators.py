@@ -64,8 +64,9 @@ def test_sbx_matches_formula_on_fixed_draws():
     b = np.array([[0.6, -0.7, 0.5, 0.7, 3.0, 2.0], [1.0, 1.0, 0.01, 0.99, 4.5, 2.0]])
     u = np.array([[0.3, 0.8, 0.5, 0.1, 0.999, 0.4], [0.0001, 0.9999, 0.6, 0.45, 0.2, 0.7]])
     cross = np.array([[True, True, True, False, True, True], [True, True, True, True, True, True]])
-    swap = np.array([[False, True, False, False, True, False],
-                     [True, False, False, True, False, True]])
+    swap = np.array(
+        [[False, True, False, False, True, False], [True, False, False, True, False, True]]
+    )
     eta = 15.0
     ca, cb = sbx_from_draws(a, b, lo, hi, eta, cross, u, swap)
     for i in range(2):
@@ -138,8 +139,9 @@ def test_pm_hand_numbers():
     #   u = 0.25: val = 0.5 + 0.5 * 0.5^2 = 0.625, deltaq = sqrt(0.625) - 1 = -0.2094306
     #   u = 0.75: val = 0.5 + 0.5 * 0.5^2 = 0.625, deltaq = 1 - sqrt(0.625) = +0.2094306
     X = np.array([[0.5, 0.5, 0.5]])
-    out = polynomial_mutation_from_draws(X, 0.0, 1.0, 1.0, [[True, True, False]],
-                                         [[0.25, 0.75, 0.1]])
+    out = polynomial_mutation_from_draws(
+        X, 0.0, 1.0, 1.0, [[True, True, False]], [[0.25, 0.75, 0.1]]
+    )
     np.testing.assert_allclose(out, [[0.2905694, 0.7094306, 0.5]], atol=1e-7)
 
 
@@ -207,13 +209,27 @@ def test_same_child_distributions_as_pymoo():
     b = np.full((n, 1), 0.35)
     rng = np.random.default_rng(0)
     ours_a, ours_b = sbx(a, b, lo, hi, 15.0, rng, p_var=1.0)
-    theirs = cross_sbx(np.stack([a, b]), lo, hi, np.full((n, 1), 15.0), np.full((n, 1), 1.0),
-                       np.full((n, 1), 0.5), random_state=np.random.default_rng(1))
+    theirs = cross_sbx(
+        np.stack([a, b]),
+        lo,
+        hi,
+        np.full((n, 1), 15.0),
+        np.full((n, 1), 1.0),
+        np.full((n, 1), 0.5),
+        random_state=np.random.default_rng(1),
+    )
     for ours_c, their_c in ((ours_a, theirs[0]), (ours_b, theirs[1])):
         assert ks_2samp(ours_c[:, 0], their_c[:, 0]).pvalue > 1e-3
 
     X = np.full((n, 1), 0.9)
     ours_m = polynomial_mutation(X, lo, hi, 20.0, rng, p_gene=1.0)
-    their_m = mut_pm(X, lo, hi, np.full(n, 20.0), np.full(n, 1.0), at_least_once=False,
-                     random_state=np.random.default_rng(2))
+    their_m = mut_pm(
+        X,
+        lo,
+        hi,
+        np.full(n, 20.0),
+        np.full(n, 1.0),
+        at_least_once=False,
+        random_state=np.random.default_rng(2),
+    )
     assert ks_2samp(ours_m[:, 0], their_m[:, 0]).pvalue > 1e-3

@@ -11,9 +11,16 @@ from fb_evolution.experiment import load_experiment, parse_assignment, parse_exp
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, plan, write_config
 from fb_sim.arena import default_arena_path, load_arena
 
-TINY = ["source.runs=2", "source.population=8", "source.generations=3", "source.ancestors=6",
-        "target.runs=2", "target.population=8", "target.generations=3",
-        "target.tasks=[T1, T5]"]
+TINY = [
+    "source.runs=2",
+    "source.population=8",
+    "source.generations=3",
+    "source.ancestors=6",
+    "target.runs=2",
+    "target.population=8",
+    "target.generations=3",
+    "target.tasks=[T1, T5]",
+]
 
 
 @pytest.fixture(scope="module")
@@ -27,8 +34,11 @@ def tiny_config(seed=5):
 
 def test_the_paper_preset_has_table_1s_numbers():
     config = load_experiment("paper")
-    assert (config.source.runs, config.source.population, config.source.generations) == (10, 56,
-                                                                                          300)
+    assert (config.source.runs, config.source.population, config.source.generations) == (
+        10,
+        56,
+        300,
+    )
     assert (config.target.runs, config.target.generations) == (10, 500)
     # the paper's ancestor rule (the whole non-dominated set), whose size sizes the population;
     # survival's ties broken at random (pymoo, Deb's code): chosen before any run (DESIGN.md)
@@ -71,7 +81,8 @@ def read_all(run_dir):
     """Every array of every final population and ancestor file."""
     arrays = {}
     for path in sorted((run_dir / "populations").glob("*.npz")) + sorted(
-            (run_dir / "ancestors").glob("*.npz")):
+        (run_dir / "ancestors").glob("*.npz")
+    ):
         with np.load(path) as data:
             arrays.update({f"{path.stem}/{k}": np.array(data[k]) for k in data.files})
     return arrays
@@ -136,8 +147,9 @@ PAPER_RULE = ["source.ancestors=nondominated", "target.population=null"]
 
 @pytest.mark.parametrize("ties", ["random", "parents"])
 def test_nondominated_ancestors_size_the_target_population_and_resume(tmp_path, arena, ties):
-    config = load_experiment("smoke", assignments=TINY + PAPER_RULE + [f"nsga2.ties={ties}"],
-                             seed=5)
+    config = load_experiment(
+        "smoke", assignments=TINY + PAPER_RULE + [f"nsga2.ties={ties}"], seed=5
+    )
     assert config.target.population is None and config.nsga2.ties == ties
     whole = tmp_path / "whole"
     run(config, whole, LocalEvaluator(arena))
@@ -161,15 +173,16 @@ def test_nondominated_ancestors_size_the_target_population_and_resume(tmp_path, 
         np.testing.assert_array_equal(got[key], again[key], err_msg=key)
 
 
-def test_ties_change_the_run_and_a_file_without_ties_means_parents(tmp_path, arena,
-                                                                   uninterrupted):
+def test_ties_change_the_run_and_a_file_without_ties_means_parents(tmp_path, arena, uninterrupted):
     # TINY's smoke preset breaks ties at random; the same run under parents differs
     parents = tiny_config()
     parents_dir = tmp_path / "parents"
-    run(load_experiment("smoke", assignments=[*TINY, "nsga2.ties=parents"], seed=5), parents_dir,
-        LocalEvaluator(arena))
-    assert not np.array_equal(read_all(parents_dir)["source-EMO/X"],
-                              uninterrupted["source-EMO/X"])
+    run(
+        load_experiment("smoke", assignments=[*TINY, "nsga2.ties=parents"], seed=5),
+        parents_dir,
+        LocalEvaluator(arena),
+    )
+    assert not np.array_equal(read_all(parents_dir)["source-EMO/X"], uninterrupted["source-EMO/X"])
     # a config.yaml written before nsga2.ties existed was run with index ties: parents
     data = parents.to_dict()
     del data["nsga2"]["ties"]
@@ -179,20 +192,25 @@ def test_ties_change_the_run_and_a_file_without_ties_means_parents(tmp_path, are
 def test_bootstrap_check_random_start_runs_and_resume(tmp_path):
     from fb_evolution.bootstrap_check import random_start_runs
 
-    first = random_start_runs(tmp_path, None, tasks=["T1", "T2"], runs=2, population=8,
-                              generations=3)
-    assert [(o.task, o.ties) for o in first] == [("T1", "random"), ("T2", "random"),
-                                                 ("T1", "parents"), ("T2", "parents")]
+    first = random_start_runs(
+        tmp_path, None, tasks=["T1", "T2"], runs=2, population=8, generations=3
+    )
+    assert [(o.task, o.ties) for o in first] == [
+        ("T1", "random"),
+        ("T2", "random"),
+        ("T1", "parents"),
+        ("T2", "parents"),
+    ]
     for outcome in first:
         result = tmp_path / outcome.ties / "results" / f"target-{outcome.task}-random.json"
         solved = json.loads(result.read_text())["solved_fraction_per_run"]
         assert list(outcome.solved_fraction_per_run) == solved and len(solved) == 2
         assert outcome.passed == (outcome.runs_with_a_solver == 0 == sum(x > 0 for x in solved))
     # a second call finds the groups done and reports the same outcomes
-    again = random_start_runs(tmp_path, None, tasks=["T1", "T2"], runs=2, population=8,
-                              generations=3)
-    assert [o.solved_fraction_per_run for o in again] == [
-        o.solved_fraction_per_run for o in first]
+    again = random_start_runs(
+        tmp_path, None, tasks=["T1", "T2"], runs=2, population=8, generations=3
+    )
+    assert [o.solved_fraction_per_run for o in again] == [o.solved_fraction_per_run for o in first]
     # runs of one arena are never reused for another
     other = str(default_arena_path().with_name("fb-family-1.yaml"))
     with pytest.raises(ValueError, match="another arena"):

@@ -63,8 +63,13 @@ def synthetic_episode(steps=STEPS):
     def add(topic, msgtype, msg, log_time):
         messages.append(RecordedMessage(topic, msgtype, serialize_message(msg), int(log_time)))
 
-    marker = Marker(ns="walls", id=0, type=Marker.LINE_LIST, action=Marker.ADD,
-                    points=[Point(x=0.0, y=0.0), Point(x=1.2, y=0.0)])
+    marker = Marker(
+        ns="walls",
+        id=0,
+        type=Marker.LINE_LIST,
+        action=Marker.ADD,
+        points=[Point(x=0.0, y=0.0), Point(x=1.2, y=0.0)],
+    )
     marker.header.frame_id = "odom"
     marker.scale.x = 0.005
     add("/arena", "visualization_msgs/msg/MarkerArray", MarkerArray(markers=[marker]), times[0])
@@ -72,9 +77,13 @@ def synthetic_episode(steps=STEPS):
         t = int(times[k])
         add("/clock", "rosgraph_msgs/msg/Clock", Clock(clock=stamp(t)), t)
         for topic in ("ir_scan", "light_scan"):
-            scan = LaserScan(angle_increment=math.pi / 4, angle_max=7 * math.pi / 4,
-                             range_max=0.1, ranges=[0.05 + 0.001 * k] + [math.inf] * 7,
-                             intensities=[0.5] + [0.0] * 7)
+            scan = LaserScan(
+                angle_increment=math.pi / 4,
+                angle_max=7 * math.pi / 4,
+                range_max=0.1,
+                ranges=[0.05 + 0.001 * k] + [math.inf] * 7,
+                intensities=[0.5] + [0.0] * 7,
+            )
             scan.header.stamp, scan.header.frame_id = stamp(t), "base_link"
             add(f"/{topic}", "sensor_msgs/msg/LaserScan", scan, t)
         odom = Odometry(child_frame_id="base_link")
@@ -87,15 +96,30 @@ def synthetic_episode(steps=STEPS):
         command.header.stamp, command.header.frame_id = stamp(t), "base_link"
         command.twist.linear.x, command.twist.angular.z = 0.004, 0.01 * k
         add("/cmd_vel", "geometry_msgs/msg/TwistStamped", command, t)
-        state = EpisodeState(task="T1", seed=7, step=k, max_steps=200, step_duration=5.0,
-                             x=poses[k, 0], y=poses[k, 1], theta=poses[k, 2],
-                             lights_on=[k < 10, k >= 10], lights_reached=int(k >= 10))
+        state = EpisodeState(
+            task="T1",
+            seed=7,
+            step=k,
+            max_steps=200,
+            step_duration=5.0,
+            x=poses[k, 0],
+            y=poses[k, 1],
+            theta=poses[k, 2],
+            lights_on=[k < 10, k >= 10],
+            lights_reached=int(k >= 10),
+        )
         state.header.stamp, state.header.frame_id = stamp(t), "odom"
         state.result.f1_obstacle_avoidance = 0.01 * k
         add("/episode_state", "fb_msgs/msg/EpisodeState", state, t)
     qos = {topic: SCAN_QOS for topic in TOPICS} | {"/arena": ARENA_QOS}
-    metadata = {"genome": json.dumps([0.25] * 55), "seed": "7", "task": "T1", "ancestry": "EMO",
-                "fitness": json.dumps({"target_time": 0.5}), "arena_sha256": "abc"}
+    metadata = {
+        "genome": json.dumps([0.25] * 55),
+        "seed": "7",
+        "task": "T1",
+        "ancestry": "EMO",
+        "fitness": json.dumps({"target_time": 0.5}),
+        "arena_sha256": "abc",
+    }
     return messages, qos, metadata, poses, times
 
 
@@ -118,7 +142,11 @@ def test_rosbags_reads_every_topic_with_the_written_values(bag, episode):
         by_topic.setdefault(topic, []).append((msgtype, log_time, msg))
     assert set(by_topic) == {*TOPICS, "/arena", "/tf", "/path"}
     assert {t: len(v) for t, v in by_topic.items()} == {
-        **{t: STEPS for t in TOPICS}, "/arena": 1, "/tf": STEPS, "/path": 1}
+        **{t: STEPS for t in TOPICS},
+        "/arena": 1,
+        "/tf": STEPS,
+        "/path": 1,
+    }
     log_times = [log_time for _, _, log_time, _ in read]
     assert log_times == sorted(log_times)
 
@@ -136,8 +164,9 @@ def test_rosbags_reads_every_topic_with_the_written_values(bag, episode):
     marker = by_topic["/arena"][0][2].markers[0]
     assert marker.type == Marker.LINE_LIST and marker.points[1].x == 1.2
 
-    for (msgtype, log_time, tf), (_, odom_time, odom) in zip(by_topic["/tf"], by_topic["/odom"],
-                                                            strict=True):
+    for (msgtype, log_time, tf), (_, odom_time, odom) in zip(
+        by_topic["/tf"], by_topic["/odom"], strict=True
+    ):
         (transform,) = tf.transforms
         assert msgtype == "tf2_msgs/msg/TFMessage" and log_time == odom_time
         assert (transform.header.frame_id, transform.child_frame_id) == ("odom", "base_link")
@@ -147,7 +176,8 @@ def test_rosbags_reads_every_topic_with_the_written_values(bag, episode):
     _, path_time, path = by_topic["/path"][0]
     assert path_time == log_times[-1] and path.header.frame_id == "odom"
     assert [(p.pose.position.x, p.pose.position.y) for p in path.poses] == [
-        tuple(xy) for xy in poses[:, :2]]
+        tuple(xy) for xy in poses[:, :2]
+    ]
 
 
 def test_metadata_and_qos_recorded(bag, episode):
@@ -163,9 +193,11 @@ def test_metadata_and_qos_recorded(bag, episode):
     assert arena["offered_qos_profiles"][0]["reliability"] == "reliable"
     assert topics["/odom"]["topic_metadata"]["offered_qos_profiles"][0]["depth"] == 50
     assert topics["/path"]["topic_metadata"]["offered_qos_profiles"][0]["durability"] == (
-        "transient_local")
-    assert all(t["topic_metadata"]["type_description_hash"].startswith("RIHS01_")
-               for t in topics.values())
+        "transient_local"
+    )
+    assert all(
+        t["topic_metadata"]["type_description_hash"].startswith("RIHS01_") for t in topics.values()
+    )
     read_back = read_bag_topics(bag)
     assert {t: read_back[t].qos for t in qos} == qos
     assert read_back["/odom"] == ("nav_msgs/msg/Odometry", SCAN_QOS, STEPS)
@@ -187,8 +219,15 @@ def test_mcap_ros2_decodes_from_the_embedded_schemas(bag, episode):
 
 def test_a_namespaced_odometry_topic_is_found(tmp_path, episode):
     messages, _, metadata, poses, _ = episode
-    renamed = [RecordedMessage(m.topic if m.topic == "/clock" else "/fb_sim_0" + m.topic,
-                               m.msgtype, m.data, m.log_time_ns) for m in messages]
+    renamed = [
+        RecordedMessage(
+            m.topic if m.topic == "/clock" else "/fb_sim_0" + m.topic,
+            m.msgtype,
+            m.data,
+            m.log_time_ns,
+        )
+        for m in messages
+    ]
     bag = write_bag(tmp_path / "bag", renamed, {}, metadata)
     topics = read_bag_topics(bag)
     assert topics["/tf"].message_count == STEPS and topics["/path"].message_count == 1
@@ -221,11 +260,19 @@ def test_bad_input_is_refused_and_leaves_no_bag(tmp_path, episode, bag):
     with pytest.raises(RecordingError, match="not a string"):
         write_bag(tmp_path / "a", messages, qos, {**metadata, "seed": 7})
     with pytest.raises(RecordingError, match="unknown message type foo_msgs/msg/Bar"):
-        write_bag(tmp_path / "b", [*messages, RecordedMessage("/x", "foo_msgs/msg/Bar", b"", 1)],
-                  qos, metadata)
+        write_bag(
+            tmp_path / "b",
+            [*messages, RecordedMessage("/x", "foo_msgs/msg/Bar", b"", 1)],
+            qos,
+            metadata,
+        )
     with pytest.raises(RecordingError, match="two types"):
-        write_bag(tmp_path / "c", [*messages, RecordedMessage("/odom", messages[1].msgtype,
-                                                              messages[1].data, 1)], qos, metadata)
+        write_bag(
+            tmp_path / "c",
+            [*messages, RecordedMessage("/odom", messages[1].msgtype, messages[1].data, 1)],
+            qos,
+            metadata,
+        )
     with pytest.raises(RecordingError, match="reliability"):
         TopicQos(reliability="sometimes")
     assert list(tmp_path.iterdir()) == []

@@ -122,7 +122,8 @@ def test_rank_test_rows():
     data = {"EMO": {"T1": RUNS}, "ESO": {"T1": FAILED}}
     rows = rank_test_rows(data, pairs=[("EMO", "ESO"), ("EMO", "random")])
     assert [(r["task"], r["a"], r["b"], r["metric"]) for r in rows] == [
-        ("T1", "EMO", "ESO", "P"), ("T1", "EMO", "ESO", "B")
+        ("T1", "EMO", "ESO", "P"),
+        ("T1", "EMO", "ESO", "B"),
     ]
     p_row, b_row = rows
     # P per run: EMO 50 25 75 vs ESO 0 0: every EMO run larger -> U = 6, effect +1.

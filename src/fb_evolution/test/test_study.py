@@ -47,10 +47,15 @@ def outcome(trail, start, success, p, best, first=10.0):
 def test_trail_outcome_from_a_results_file_counts_unsolved_runs_as_censored():
     # 4 runs: P 0, 0.5, 1, 0 -> success 2/4, mean P 37.5 %; first solvers 3 and 7, two never:
     # censored at 501 -> median of (3, 7, 501, 501) = (7 + 501) / 2 = 254.
-    result = {"task": "G01", "ancestry": "EMO", "runs": 4, "generations": 500,
-              "solved_fraction_per_run": [0.0, 0.5, 1.0, 0.0],
-              "best_per_run": [1.0, 0.4, 0.3, 1.0],
-              "first_solver_generation_per_run": [None, 7, 3, None]}
+    result = {
+        "task": "G01",
+        "ancestry": "EMO",
+        "runs": 4,
+        "generations": 500,
+        "solved_fraction_per_run": [0.0, 0.5, 1.0, 0.0],
+        "best_per_run": [1.0, 0.4, 0.3, 1.0],
+        "first_solver_generation_per_run": [None, 7, 3, None],
+    }
     o = trail_outcome(result)
     assert (o.trail, o.start, o.runs) == ("G01", "EMO", 4)
     assert o.success_rate == 0.5 and o.mean_P == 37.5 and o.best_time == 0.3
@@ -81,17 +86,24 @@ def test_paired_wilcoxon_across_trails_by_hand():
 
 
 def test_start_summary_and_best_start():
-    per_trail = {"A": outcome("A", "EMO", 1.0, 90.0, 0.4), "B": outcome("B", "EMO", 0.0, 0.0, 1.0),
-                 "C": outcome("C", "EMO", 0.5, 30.0, 0.6)}
+    per_trail = {
+        "A": outcome("A", "EMO", 1.0, 90.0, 0.4),
+        "B": outcome("B", "EMO", 0.0, 0.0, 1.0),
+        "C": outcome("C", "EMO", 0.5, 30.0, 0.6),
+    }
     s = start_summary(per_trail)
     assert s["trails"] == 3 and s["trails_solved_in_some_run"] == 2
     assert s["trails_solved_in_every_run"] == 1
     assert s["success_rate"] == pytest.approx(0.5) and s["mean_P"] == pytest.approx(40.0)
     assert s["median_best_time"] == 0.6
-    outcomes = {"EMO": per_trail,
-                "ESO": {"A": outcome("A", "ESO", 1.0, 95.0, 0.5),  # same runs, more P: ESO
-                        "B": outcome("B", "ESO", 0.0, 0.0, 1.0),   # identical: a tie
-                        "C": outcome("C", "ESO", 0.3, 50.0, 0.2)}}  # fewer runs solving: EMO
+    outcomes = {
+        "EMO": per_trail,
+        "ESO": {
+            "A": outcome("A", "ESO", 1.0, 95.0, 0.5),  # same runs, more P: ESO
+            "B": outcome("B", "ESO", 0.0, 0.0, 1.0),  # identical: a tie
+            "C": outcome("C", "ESO", 0.3, 50.0, 0.2),
+        },
+    }  # fewer runs solving: EMO
     assert best_start(outcomes, "A", ["EMO", "ESO"]) == "ESO"
     assert best_start(outcomes, "B", ["EMO", "ESO"]) is None
     assert best_start(outcomes, "C", ["EMO", "ESO"]) == "EMO"
@@ -112,15 +124,26 @@ def test_spearman_by_hand():
 
 def test_correlation_rows_pair_each_start_with_its_own_set_and_source():
     trails = ["A", "B", "C", "D"]
-    measures = {t: {"structural": {"source": {"route_length_m": 1.0 + i},
-                                   "sparse": {"route_length_m": 4.0 - i}},
-                    "behavioural": {"EMO": {"at_least_3": 0.1 * i}, "ESO": {"at_least_3": 0.0},
-                                    "EMO@sparse": {"at_least_3": 0.3 - 0.1 * i}}}
-                for i, t in enumerate(trails)}
+    measures = {
+        t: {
+            "structural": {
+                "source": {"route_length_m": 1.0 + i},
+                "sparse": {"route_length_m": 4.0 - i},
+            },
+            "behavioural": {
+                "EMO": {"at_least_3": 0.1 * i},
+                "ESO": {"at_least_3": 0.0},
+                "EMO@sparse": {"at_least_3": 0.3 - 0.1 * i},
+            },
+        }
+        for i, t in enumerate(trails)
+    }
     rising = {t: outcome(t, "EMO", 1.0, 10.0 * i, 0.5, first=50 - i) for i, t in enumerate(trails)}
-    outcomes = {"EMO": rising,
-                "ESO": {t: outcome(t, "ESO", 0.0, 0.0, 1.0) for t in trails},
-                "EMO@sparse": rising}
+    outcomes = {
+        "EMO": rising,
+        "ESO": {t: outcome(t, "ESO", 0.0, 0.0, 1.0) for t in trails},
+        "EMO@sparse": rising,
+    }
     sources = {"EMO": "source", "ESO": "source", "EMO@sparse": "sparse"}
     rows = correlation_rows(measures, outcomes, sources)
     by = {(r["start"], r["measure"], r["outcome"]): r for r in rows}
@@ -140,9 +163,14 @@ def test_start_labels_and_pairs():
     assert start_label("random", "sparse", "source") == "random"
     starts = ordered_starts(["ESO@sparse", "random", "EMO@sparse", "ESO", "EMO"])
     assert starts == ["EMO", "ESO", "random", "EMO@sparse", "ESO@sparse"]
-    assert study_pairs(starts) == [("EMO", "ESO"), ("EMO", "random"), ("ESO", "random"),
-                                   ("EMO@sparse", "ESO@sparse"), ("EMO", "EMO@sparse"),
-                                   ("ESO", "ESO@sparse")]
+    assert study_pairs(starts) == [
+        ("EMO", "ESO"),
+        ("EMO", "random"),
+        ("ESO", "random"),
+        ("EMO@sparse", "ESO@sparse"),
+        ("EMO", "EMO@sparse"),
+        ("ESO", "ESO@sparse"),
+    ]
     assert study_pairs(["EMO", "random"]) == [("EMO", "random")]
 
 
@@ -217,8 +245,10 @@ def test_structural_measures_on_the_shipped_family(shipped):
 
 
 def test_prepare_family_generates_with_extra_sources_and_one_experiment_per_source(tmp_path):
-    study = load_study("study-quick", assignments=[
-        "family.trails=2", "family.settings={genomes: 300, max_route_share: 0.4}"])
+    study = load_study(
+        "study-quick",
+        assignments=["family.trails=2", "family.settings={genomes: 300, max_route_share: 0.4}"],
+    )
     files = StudyDirectory(tmp_path)
     path = prepare_family(study, files)
     family = load_arena(path)
@@ -252,23 +282,34 @@ def test_prepare_family_takes_a_given_file_and_refuses_one_without_trails(tmp_pa
     assert np.array_equal(copied.walls, original.walls)
     assert "added the source task(s) source-sparse" in path.read_text()
     assert experiment_configs(study, path, copied)["experiment"].target.tasks == (
-        "T1", "T2", "T3", "T4", "T5", "T6")
+        "T1",
+        "T2",
+        "T3",
+        "T4",
+        "T5",
+        "T6",
+    )
     # a file that already has every extra source is copied byte for byte
     again = StudyDirectory(tmp_path / "again")
     study = load_study("study", assignments=[f"family.file={path}"])
     assert prepare_family(study, again).read_bytes() == path.read_bytes()
     bare = tmp_path / "bare.yaml"
     text = given.read_text()
-    bare.write_text(text[:text.index("  T1:")])
+    bare.write_text(text[: text.index("  T1:")])
     study = load_study("study", assignments=[f"family.file={bare}"])
     with pytest.raises(ConfigError, match="needs a source task and target trails"):
         prepare_family(study, StudyDirectory(tmp_path / "bare"))
 
 
 def test_extra_source_names_must_not_clash(tmp_path):
-    study = load_study("study-quick", assignments=[
-        "family.trails=1", "family.settings={genomes: 300, max_route_share: 0.4}",
-        "extra_sources=[{name: T1, seed: 2}]"])
+    study = load_study(
+        "study-quick",
+        assignments=[
+            "family.trails=1",
+            "family.settings={genomes: 300, max_route_share: 0.4}",
+            "extra_sources=[{name: T1, seed: 2}]",
+        ],
+    )
     with pytest.raises(ConfigError, match=r"extra_sources.*clashes"):
         prepare_family(study, StudyDirectory(tmp_path))
     with pytest.raises(ConfigError, match=r"extra_sources.*twice"):
@@ -300,5 +341,12 @@ def test_a_rule_that_would_spend_the_whole_budget_is_refused_before_anything_run
     short = load_study("study-quick", assignments=["experiment.overrides.target.generations=64"])
     with pytest.raises(ConfigError, match=r"racing rule over 4 ancestor sets costs up to 64"):
         check_rule_budgets(short)
-    check_rule_budgets(load_study("study-quick", assignments=[
-        "experiment.overrides.target.generations=64", "auto_rules=[probe, portfolio]"]))
+    check_rule_budgets(
+        load_study(
+            "study-quick",
+            assignments=[
+                "experiment.overrides.target.generations=64",
+                "auto_rules=[probe, portfolio]",
+            ],
+        )
+    )

@@ -108,8 +108,13 @@ def test_rejects_bad_objectives():
 
 
 @settings(max_examples=60, deadline=None)
-@given(arrays(np.float64, st.tuples(st.integers(1, 30), st.integers(1, 3)),
-              elements=st.integers(0, 5).map(float)))
+@given(
+    arrays(
+        np.float64,
+        st.tuples(st.integers(1, 30), st.integers(1, 3)),
+        elements=st.integers(0, 5).map(float),
+    )
+)
 def test_rank_properties(F):
     """Definition of the fronts: no point is dominated within its front, and every point of
     front r > 0 is dominated by some point of front r - 1 (small integer grid: many ties)."""

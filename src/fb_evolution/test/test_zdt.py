@@ -50,9 +50,12 @@ def theirs(problem, seed):
 @pytest.fixture(scope="module")
 def pymoo_medians():
     """pymoo's median hypervolume per problem (computed once for both tie rules)."""
-    return {name: statistics.median(hypervolume_2d(theirs(get_problem(name, n_var=N_VAR), s),
-                                                   REF) for s in SEEDS)
-            for name in ("zdt1", "zdt2", "zdt3")}
+    return {
+        name: statistics.median(
+            hypervolume_2d(theirs(get_problem(name, n_var=N_VAR), s), REF) for s in SEEDS
+        )
+        for name in ("zdt1", "zdt2", "zdt3")
+    }
 
 
 @pytest.mark.parametrize("ties", ["random", "parents"])
@@ -61,8 +64,10 @@ def test_hypervolume_within_two_percent_of_pymoo(name, ties, pymoo_medians):
     problem = get_problem(name, n_var=N_VAR)
     hv_ours = [hypervolume_2d(ours(problem, s, ties), REF) for s in SEEDS]
     m_ours, m_theirs = statistics.median(hv_ours), pymoo_medians[name]
-    print(f"{name} ({ties} ties): median HV ours {m_ours:.4f}, pymoo {m_theirs:.4f}, "
-          f"ratio {m_ours / m_theirs:.4f}")
+    print(
+        f"{name} ({ties} ties): median HV ours {m_ours:.4f}, pymoo {m_theirs:.4f}, "
+        f"ratio {m_ours / m_theirs:.4f}"
+    )
     assert m_theirs > 0
     assert m_ours >= 0.98 * m_theirs
 

@@ -376,9 +376,7 @@ class TrailSampler:
     distribution, but on the shipped maze 2 of 3 draws fail that way (and max_attempts would
     count them)."""
 
-    def __init__(
-        self, arena: Arena, candidates: np.ndarray, settings: GeneratorSettings
-    ) -> None:
+    def __init__(self, arena: Arena, candidates: np.ndarray, settings: GeneratorSettings) -> None:
         walls = np.asarray(arena.walls, dtype=np.float64)
         k = len(candidates)
         starts = np.repeat(candidates, k, axis=0)
@@ -995,8 +993,10 @@ def _assignments(texts: Sequence[str]) -> dict[str, Any]:
             out[key.strip()] = yaml.safe_load(value) if value.strip() else None
         except yaml.YAMLError as error:
             problem = getattr(error, "problem", None) or error
-            raise ValueError(f"--set {key.strip()}: {value!r} is not a valid YAML value "
-                             f"({_one_line(str(problem))})") from error
+            raise ValueError(
+                f"--set {key.strip()}: {value!r} is not a valid YAML value "
+                f"({_one_line(str(problem))})"
+            ) from error
     return out
 
 

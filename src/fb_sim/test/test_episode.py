@@ -151,4 +151,5 @@ def test_surviving_genomes_keeps_exactly_the_full_episodes_in_order():
     assert 0 < len(kept) < len(pool)
     np.testing.assert_array_equal(kept, pool[lived == arena.max_steps])
     np.testing.assert_array_equal(
-        kept, surviving_genomes(arena, "source", pool, evaluate_genomes_fast))
+        kept, surviving_genomes(arena, "source", pool, evaluate_genomes_fast)
+    )

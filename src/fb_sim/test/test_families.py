@@ -157,8 +157,10 @@ def test_the_sampler_draws_every_sight_constrained_trail_equally_often(shipped_a
     # exact enumeration: the share of sequences starting at each candidate
     k = len(candidates)
     hidden = np.array(
-        [[i != j and segments_cross(candidates[i], candidates[j], walls).any() for j in range(k)]
-         for i in range(k)]
+        [
+            [i != j and segments_cross(candidates[i], candidates[j], walls).any() for j in range(k)]
+            for i in range(k)
+        ]
     )
     first = np.array([segments_cross(start, c, walls).any() for c in candidates])
     ways = first * (hidden.astype(int) @ hidden.astype(int) @ hidden.astype(int) @ np.ones(k))
@@ -238,11 +240,13 @@ def test_parse_arena_accepts_a_generator_mapping_and_nothing_else(shipped_arena,
 
 def test_gives_up_after_max_attempts_with_the_counts(shipped_arena, rover, small):
     with pytest.raises(GenerationError, match=r"gave up after 3 attempts.*found 0 of 2 trails"):
-        generate_family(shipped_arena, 2, 1, dataclasses.replace(small, max_attempts=3),
-                        rover=rover)
+        generate_family(
+            shipped_arena, 2, 1, dataclasses.replace(small, max_attempts=3), rover=rover
+        )
     try:
-        generate_family(shipped_arena, 2, 1, dataclasses.replace(small, max_attempts=3),
-                        rover=rover)
+        generate_family(
+            shipped_arena, 2, 1, dataclasses.replace(small, max_attempts=3), rover=rover
+        )
     except GenerationError as error:
         assert error.found == 0 and error.attempts == 3
         assert sum(error.rejections.values()) == 3
@@ -296,8 +300,9 @@ def test_the_source_layout_covers_every_reachable_free_node(shipped_arena, rover
     assert {tuple(p) for p in layout.tolist()} <= candidates
     assert len({tuple(p) for p in layout.tolist()}) == len(layout) < len(candidates)
     # a given count: exactly that many, the greedy order's first ones
-    assert np.array_equal(generate_source_layout(shipped_arena, seed, s, rover, lights=3),
-                          layout[:3])
+    assert np.array_equal(
+        generate_source_layout(shipped_arena, seed, s, rover, lights=3), layout[:3]
+    )
     more = generate_source_layout(shipped_arena, seed, s, rover, lights=len(layout) + 2)
     assert len(more) == len(layout) + 2 and np.array_equal(more[: len(layout)], layout)
     with pytest.raises(ValueError, match="lights must be in"):
@@ -402,8 +407,17 @@ def test_bad_settings_name_the_file_and_the_field(tmp_path):
 
 def test_generate_then_check_round_trip(tmp_path, capsys):
     out = tmp_path / "fam.yaml"
-    args = ["generate", "--trails", "2", "--seed", "4", "--output", str(out),
-            "--set", f"genomes={GENOMES}"]
+    args = [
+        "generate",
+        "--trails",
+        "2",
+        "--seed",
+        "4",
+        "--output",
+        str(out),
+        "--set",
+        f"genomes={GENOMES}",
+    ]
     assert main(args) == 0
     captured = capsys.readouterr()
     progress = [line for line in captured.err.splitlines() if "accepted at attempt" in line]
@@ -439,8 +453,22 @@ def test_generate_then_check_round_trip(tmp_path, capsys):
 
 def test_generated_source_layout_from_the_command_line(tmp_path, capsys):
     out = tmp_path / "fam.yaml"
-    code = main(["generate", "--trails", "1", "--seed", "2", "--output", str(out), "--quiet",
-                 "--set", f"genomes={GENOMES}", "--source-lights", "11"])
+    code = main(
+        [
+            "generate",
+            "--trails",
+            "1",
+            "--seed",
+            "2",
+            "--output",
+            str(out),
+            "--quiet",
+            "--set",
+            f"genomes={GENOMES}",
+            "--source-lights",
+            "11",
+        ]
+    )
     assert code == 0, capsys.readouterr().err
     family = load_arena(out)
     assert family.task("source").light_count == 11
@@ -451,34 +479,59 @@ def test_generated_source_layout_from_the_command_line(tmp_path, capsys):
 def test_bad_input_exits_2_with_the_message(tmp_path, capsys, shipped_arena):
     out = str(tmp_path / "x.yaml")
     cases = [
-        (["generate", "--trails", "2", "--output", out, "--arena", str(tmp_path / "none.yaml")],
-         "none.yaml"),
+        (
+            ["generate", "--trails", "2", "--output", out, "--arena", str(tmp_path / "none.yaml")],
+            "none.yaml",
+        ),
         (["generate", "--trails", "2", "--output", out, "--set", "genomes=-1"], "'genomes'"),
         (["generate", "--trails", "2", "--output", out, "--set", "colour=red"], "colour"),
         (["generate", "--trails", "2", "--output", out, "--set", "genomes"], "key=value"),
-        (["generate", "--trails", "2", "--output", out, "--source-layout", "arena",
-          "--source-lights", "3"], "--source-layout generated"),
-        (["generate", "--trails", "2", "--output", str(tmp_path / "no" / "x.yaml")],
-         "does not exist"),
+        (
+            [
+                "generate",
+                "--trails",
+                "2",
+                "--output",
+                out,
+                "--source-layout",
+                "arena",
+                "--source-lights",
+                "3",
+            ],
+            "--source-layout generated",
+        ),
+        (
+            ["generate", "--trails", "2", "--output", str(tmp_path / "no" / "x.yaml")],
+            "does not exist",
+        ),
         (["check", shipped_arena.source_file], "not a generated family file"),
         (["check", str(tmp_path / "none.yaml")], "cannot read the file"),
         # argparse's errors: one line too, not the usage text first
-        (["generate", "--trails", "-1", "--output", out],
-         "argument --trails: must be at least 1, got -1 (see `families generate --help`)"),
+        (
+            ["generate", "--trails", "-1", "--output", out],
+            "argument --trails: must be at least 1, got -1 (see `families generate --help`)",
+        ),
         (["generate", "--trails", "0", "--output", out], "must be at least 1, got 0"),
-        (["generate", "--trails", "2", "--seed", "-3", "--output", out],
-         "argument --seed: must be >= 0, got -3"),
+        (
+            ["generate", "--trails", "2", "--seed", "-3", "--output", out],
+            "argument --seed: must be >= 0, got -3",
+        ),
         (["generate", "--trails", "2"], "the following arguments are required: --output"),
         (["check", str(tmp_path / "none.yaml"), "--genomes", "0"], "argument --genomes"),
         (["frob"], "invalid choice: 'frob'"),
-        (["generate", "--trails", "2", "--output", out, "--set", "genomes=[1"],
-         "--set genomes: '[1' is not a valid YAML value (expected ',' or ']'"),
+        (
+            ["generate", "--trails", "2", "--output", out, "--set", "genomes=[1"],
+            "--set genomes: '[1' is not a valid YAML value (expected ',' or ']'",
+        ),
     ]
     not_yaml = tmp_path / "settings.yaml"
     not_yaml.write_text("genomes: 10\nthreshold: 0.5: 1\n")
-    cases.append((["generate", "--trails", "2", "--output", out, "--settings", str(not_yaml)],
-                  f"{not_yaml}: line 2, column 15: not valid YAML: mapping values are not "
-                  f"allowed here"))
+    cases.append(
+        (
+            ["generate", "--trails", "2", "--output", out, "--settings", str(not_yaml)],
+            f"{not_yaml}: line 2, column 15: not valid YAML: mapping values are not allowed here",
+        )
+    )
     not_family = tmp_path / "notes.yaml"
     not_family.write_text("- just\n- a list\n")
     cases.append((["check", str(not_family)], f"{not_family}: top level: must be a mapping"))
@@ -494,8 +547,7 @@ def test_bad_input_exits_2_with_the_message(tmp_path, capsys, shipped_arena):
 
 def test_exhausted_attempts_exit_1(tmp_path, capsys):
     out = tmp_path / "x.yaml"
-    assert main(["generate", "--trails", "2", "--output", str(out),
-                 "--set", "max_attempts=2"]) == 1
+    assert main(["generate", "--trails", "2", "--output", str(out), "--set", "max_attempts=2"]) == 1
     assert "gave up after 2 attempts" in capsys.readouterr().err
     assert not out.exists()
 

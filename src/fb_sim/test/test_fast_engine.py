@@ -48,7 +48,6 @@ def assert_matches_reference(arena, task, genome, fast_result, row):
     return ref
 
 
-
 def hand_made(walls, tasks, start, max_steps=200):
     data = {
         "name": "hand-made",

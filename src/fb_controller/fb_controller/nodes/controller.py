@@ -43,15 +43,26 @@ SCAN_QOS = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 PENDING_STAMPS = 16
 
 PARAMETERS = (
-    ParameterSpec("genome_file", "",
-                  "the genome to start with: JSON or YAML, a list of 55 genes or a mapping with "
-                  "a 'genes' list (evolve's best/<task>-<ancestry>.json); empty: none, zero "
-                  "commands until load_genome gives one"),
-    ParameterSpec("rover_file", "",
-                  "rover YAML whose wheelbase and max wheel speed shape the Twist; empty: "
-                  "fb_controller's config/rover.yaml"),
-    ParameterSpec("base_frame", "base_link", "frame id of the cmd_vel commands",
-                  check=parameters.non_empty, rule="not empty"),
+    ParameterSpec(
+        "genome_file",
+        "",
+        "the genome to start with: JSON or YAML, a list of 55 genes or a mapping with "
+        "a 'genes' list (evolve's best/<task>-<ancestry>.json); empty: none, zero "
+        "commands until load_genome gives one",
+    ),
+    ParameterSpec(
+        "rover_file",
+        "",
+        "rover YAML whose wheelbase and max wheel speed shape the Twist; empty: "
+        "fb_controller's config/rover.yaml",
+    ),
+    ParameterSpec(
+        "base_frame",
+        "base_link",
+        "frame id of the cmd_vel commands",
+        check=parameters.non_empty,
+        rule="not empty",
+    ),
 )
 
 
@@ -70,14 +81,18 @@ class ScanInbox:
     def __init__(self, node: Node, on_scan: Callable[[str, LaserScan], None]) -> None:
         self.on_scan = on_scan
         self.logger = node.get_logger()
-        self.helper = rclpy.create_node("_controller_scans", namespace=node.get_namespace(),
-                                        context=node.context, start_parameter_services=False)
-        self.subscriptions = [self.helper.create_subscription(LaserScan, f"{kind}_scan",
-                                                              lambda msg: None, SCAN_QOS)
-                              for kind in self.KINDS]
+        self.helper = rclpy.create_node(
+            "_controller_scans",
+            namespace=node.get_namespace(),
+            context=node.context,
+            start_parameter_services=False,
+        )
+        self.subscriptions = [
+            self.helper.create_subscription(LaserScan, f"{kind}_scan", lambda msg: None, SCAN_QOS)
+            for kind in self.KINDS
+        ]
         self.wake = _rclpy.GuardCondition(node.context.handle)
-        self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 1, 0, 0, 0, 0,
-                                       node.context.handle)
+        self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 1, 0, 0, 0, 0, node.context.handle)
         self.stopping = False
         self.error: BaseException | None = None
         self.context = node.context
@@ -157,18 +172,22 @@ class ControllerNode(Node):
     def publish_command(self, msg: LaserScan, ir: np.ndarray, light: np.ndarray) -> None:
         if self.network is None:
             left = right = 0.0
-            self.get_logger().warn("no genome loaded: commanding zero wheel speeds",
-                                   throttle_duration_sec=5.0)
+            self.get_logger().warn(
+                "no genome loaded: commanding zero wheel speeds", throttle_duration_sec=5.0
+            )
         else:
             outputs = self.network(np.concatenate([ir, light]))
-            left, right = clamp_wheel_speeds(network_output_to_wheel_speed(outputs),
-                                             self.rover.max_wheel_speed)
-        self.cmd_pub.publish(wheels_command(msg.header.stamp, self.base_frame, left, right,
-                                            self.rover.wheelbase))
+            left, right = clamp_wheel_speeds(
+                network_output_to_wheel_speed(outputs), self.rover.max_wheel_speed
+            )
+        self.cmd_pub.publish(
+            wheels_command(msg.header.stamp, self.base_frame, left, right, self.rover.wheelbase)
+        )
         self.commands_sent += 1
 
-    def on_load_genome(self, request: LoadGenome.Request,
-                       response: LoadGenome.Response) -> LoadGenome.Response:
+    def on_load_genome(
+        self, request: LoadGenome.Request, response: LoadGenome.Response
+    ) -> LoadGenome.Response:
         try:
             network = Network(np.asarray(request.genome.genes, dtype=np.float64))
         except (GenomeError, ValueError) as error:

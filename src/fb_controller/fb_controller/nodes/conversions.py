@@ -34,8 +34,13 @@ def time_nanoseconds(stamp: Time) -> int:
 
 
 def scan_message(
-    stamp: Time, frame_id: str, ranges: np.ndarray, activations: np.ndarray,
-    range_min: float, range_max: float, scan_time: float,
+    stamp: Time,
+    frame_id: str,
+    ranges: np.ndarray,
+    activations: np.ndarray,
+    range_min: float,
+    range_max: float,
+    scan_time: float,
 ) -> LaserScan:
     """One ring of sensors as a LaserScan: ranges (k,) m or +inf, activations (k,) in [0, 1]."""
     count = len(ranges)
@@ -60,8 +65,9 @@ def scan_activations(msg: LaserScan) -> np.ndarray:
     return np.asarray(msg.intensities, dtype=np.float64)
 
 
-def wheels_command(stamp: Time, frame_id: str, left: float, right: float,
-                   wheelbase: float) -> TwistStamped:
+def wheels_command(
+    stamp: Time, frame_id: str, left: float, right: float, wheelbase: float
+) -> TwistStamped:
     """Wheel speeds (m/s) -> the TwistStamped on cmd_vel (linear.x m/s, angular.z rad/s)."""
     linear, angular = wheels_to_twist(float(left), float(right), wheelbase)
     msg = TwistStamped()
@@ -88,8 +94,12 @@ def quaternion_yaw(q: Quaternion) -> float:
 
 
 def odometry_message(
-    stamp: Time, frame_id: str, child_frame_id: str, pose: np.ndarray,
-    linear: float, angular: float,
+    stamp: Time,
+    frame_id: str,
+    child_frame_id: str,
+    pose: np.ndarray,
+    linear: float,
+    angular: float,
 ) -> Odometry:
     """Pose (x m, y m, theta rad) and body twist -> nav_msgs/Odometry (exact, noise-free)."""
     msg = Odometry()

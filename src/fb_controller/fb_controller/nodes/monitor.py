@@ -80,20 +80,30 @@ def scan_view(msg: LaserScan) -> ScanView:
 def episode_view(msg: EpisodeState) -> EpisodeView:
     """An fb_msgs/EpisodeState -> the fields the monitor shows."""
     return EpisodeView(
-        task=msg.task, step=msg.step, max_steps=msg.max_steps, x=msg.x, y=msg.y,
-        theta=msg.theta, left_wheel_speed=msg.left_wheel_speed,
-        right_wheel_speed=msg.right_wheel_speed, lights_on=tuple(bool(b) for b in msg.lights_on),
-        lights_reached=msg.lights_reached, crashed=msg.crashed, done=msg.done,
+        task=msg.task,
+        step=msg.step,
+        max_steps=msg.max_steps,
+        x=msg.x,
+        y=msg.y,
+        theta=msg.theta,
+        left_wheel_speed=msg.left_wheel_speed,
+        right_wheel_speed=msg.right_wheel_speed,
+        lights_on=tuple(bool(b) for b in msg.lights_on),
+        lights_reached=msg.lights_reached,
+        crashed=msg.crashed,
+        done=msg.done,
         f1_obstacle_avoidance=msg.result.f1_obstacle_avoidance,
-        f2_light_reaching=msg.result.f2_light_reaching, target_time=msg.result.target_time,
+        f2_light_reaching=msg.result.f2_light_reaching,
+        target_time=msg.result.target_time,
     )
 
 
 class MonitorNode(Node):
     """Keeps the latest message of each watched topic and its arrival rate."""
 
-    def __init__(self, wheelbase: float, window: float,
-                 clock: Callable[[], float] = time.monotonic) -> None:
+    def __init__(
+        self, wheelbase: float, window: float, clock: Callable[[], float] = time.monotonic
+    ) -> None:
         super().__init__("monitor")
         self.wheelbase = wheelbase
         self.window = window
@@ -104,13 +114,17 @@ class MonitorNode(Node):
         self.rates: dict[str, RateEstimator] = {}
         self.subscriptions_by_key: dict[str, Any] = {}
         for key, msg_type, topic in (
-            ("ir_scan", LaserScan, "ir_scan"), ("light_scan", LaserScan, "light_scan"),
-            ("cmd_vel", TwistStamped, "cmd_vel"), ("odom", Odometry, "odom"),
-            ("episode_state", EpisodeState, "episode_state"), ("clock", Clock, "/clock"),
+            ("ir_scan", LaserScan, "ir_scan"),
+            ("light_scan", LaserScan, "light_scan"),
+            ("cmd_vel", TwistStamped, "cmd_vel"),
+            ("odom", Odometry, "odom"),
+            ("episode_state", EpisodeState, "episode_state"),
+            ("clock", Clock, "/clock"),
         ):
             self.rates[key] = RateEstimator(window)
             self.subscriptions_by_key[key] = self.create_subscription(
-                msg_type, topic, self.receiver(key), MONITOR_QOS)
+                msg_type, topic, self.receiver(key), MONITOR_QOS
+            )
 
     def receiver(self, key: str) -> Callable[[Any], None]:
         def on_message(msg: Any) -> None:
@@ -119,12 +133,16 @@ class MonitorNode(Node):
                 self.first_arrival = arrival
             self.latest[key] = msg
             self.rates[key].add(arrival)
+
         return on_message
 
     def missing_topics(self) -> list[str]:
         """Resolved names of topics with a publisher but no message yet."""
-        return [sub.topic_name for key, sub in self.subscriptions_by_key.items()
-                if key not in self.latest and self.count_publishers(sub.topic_name) > 0]
+        return [
+            sub.topic_name
+            for key, sub in self.subscriptions_by_key.items()
+            if key not in self.latest and self.count_publishers(sub.topic_name) > 0
+        ]
 
     def silence(self) -> str:
         """Why --once is still waiting, in words."""
@@ -132,8 +150,10 @@ class MonitorNode(Node):
         if missing:
             return "published but silent: " + ", ".join(missing)
         if self.first_arrival is None:
-            return ("no publisher on any topic; is the simulator running, in this namespace "
-                    "and ROS domain?")
+            return (
+                "no publisher on any topic; is the simulator running, in this namespace "
+                "and ROS domain?"
+            )
         return "every published topic has sent"
 
     def complete(self) -> bool:
@@ -145,25 +165,38 @@ class MonitorNode(Node):
     def snapshot(self, note: str = "") -> Snapshot:
         now, latest = self.now(), self.latest
         topics = tuple(
-            TopicStatus(name=self.subscriptions_by_key[key].topic_name, count=rate.count,
-                        rate_hz=rate.rate(now),
-                        age=None if rate.last is None else now - rate.last)
-            for key, rate in self.rates.items())
+            TopicStatus(
+                name=self.subscriptions_by_key[key].topic_name,
+                count=rate.count,
+                rate_hz=rate.rate(now),
+                age=None if rate.last is None else now - rate.last,
+            )
+            for key, rate in self.rates.items()
+        )
         odom = latest.get("odom")
-        pose = None if odom is None else Pose(
-            odom.pose.pose.position.x, odom.pose.pose.position.y,
-            quaternion_yaw(odom.pose.pose.orientation))
+        pose = (
+            None
+            if odom is None
+            else Pose(
+                odom.pose.pose.position.x,
+                odom.pose.pose.position.y,
+                quaternion_yaw(odom.pose.pose.orientation),
+            )
+        )
         clock = latest.get("clock")
         command = latest.get("cmd_vel")
         return Snapshot(
             sim_time=None if clock is None else time_nanoseconds(clock.clock) / NANOSECONDS,
-            episode=None if "episode_state" not in latest else episode_view(
-                latest["episode_state"]),
+            episode=None
+            if "episode_state" not in latest
+            else episode_view(latest["episode_state"]),
             pose=pose,
             ir=None if "ir_scan" not in latest else scan_view(latest["ir_scan"]),
             light=None if "light_scan" not in latest else scan_view(latest["light_scan"]),
             command_wheels=None if command is None else command_wheels(command, self.wheelbase),
-            topics=topics, elapsed=now - self.started, note=note,
+            topics=topics,
+            elapsed=now - self.started,
+            note=note,
         )
 
     def title(self) -> str:
@@ -221,23 +254,53 @@ def parse_arguments(argv: Sequence[str]) -> argparse.Namespace:
         "  ros2 run fb_controller monitor --ros-args -r __ns:=/worker1\n"
         "  (without ros2cli: install/fb_controller/lib/fb_controller/monitor ...)",
     )
-    parser.add_argument("--once", action="store_true",
-                        help="print one snapshot once every published topic has sent a message "
-                        "(or after --timeout), then exit 0; for scripts and tests")
-    parser.add_argument("--timeout", type=positive_seconds, default=10.0, metavar="S",
-                        help="with --once: print what has come after S seconds (default: 10)")
-    parser.add_argument("--duration", type=positive_seconds, default=None, metavar="S",
-                        help="exit 0 after S seconds (default: run until Ctrl-C)")
-    parser.add_argument("--plain", action="store_true",
-                        help="no screen redrawing: print snapshots one after another, separated "
-                        "by a line (for logs; automatic when stdout is not a terminal)")
-    parser.add_argument("--interval", type=positive_seconds, default=None, metavar="S",
-                        help="seconds between frames (default: 0.25 on a terminal, 1 with --plain)")
-    parser.add_argument("--window", type=positive_seconds, default=2.0, metavar="S",
-                        help="sliding window of the topic rates, s (default: 2)")
-    parser.add_argument("--rover-file", default=None, metavar="PATH",
-                        help="rover YAML whose wheelbase converts cmd_vel to wheel speeds "
-                        "(default: fb_controller's rover.yaml)")
+    parser.add_argument(
+        "--once",
+        action="store_true",
+        help="print one snapshot once every published topic has sent a message "
+        "(or after --timeout), then exit 0; for scripts and tests",
+    )
+    parser.add_argument(
+        "--timeout",
+        type=positive_seconds,
+        default=10.0,
+        metavar="S",
+        help="with --once: print what has come after S seconds (default: 10)",
+    )
+    parser.add_argument(
+        "--duration",
+        type=positive_seconds,
+        default=None,
+        metavar="S",
+        help="exit 0 after S seconds (default: run until Ctrl-C)",
+    )
+    parser.add_argument(
+        "--plain",
+        action="store_true",
+        help="no screen redrawing: print snapshots one after another, separated "
+        "by a line (for logs; automatic when stdout is not a terminal)",
+    )
+    parser.add_argument(
+        "--interval",
+        type=positive_seconds,
+        default=None,
+        metavar="S",
+        help="seconds between frames (default: 0.25 on a terminal, 1 with --plain)",
+    )
+    parser.add_argument(
+        "--window",
+        type=positive_seconds,
+        default=2.0,
+        metavar="S",
+        help="sliding window of the topic rates, s (default: 2)",
+    )
+    parser.add_argument(
+        "--rover-file",
+        default=None,
+        metavar="PATH",
+        help="rover YAML whose wheelbase converts cmd_vel to wheel speeds "
+        "(default: fb_controller's rover.yaml)",
+    )
     return parser.parse_args(list(argv))
 
 

@@ -60,8 +60,12 @@ INPUT_ERROR = 1
 DEBUG_VARIABLE = "FB_DEBUG"
 
 KIND_NAMES = {bool: "a boolean", int: "an integer", float: "a number", str: "a string"}
-PARAMETER_TYPES = {bool: Parameter.Type.BOOL, int: Parameter.Type.INTEGER,
-                   float: Parameter.Type.DOUBLE, str: Parameter.Type.STRING}
+PARAMETER_TYPES = {
+    bool: Parameter.Type.BOOL,
+    int: Parameter.Type.INTEGER,
+    float: Parameter.Type.DOUBLE,
+    str: Parameter.Type.STRING,
+}
 
 
 class ParameterError(ValueError):
@@ -94,9 +98,12 @@ def shown(value: Any) -> str:
 
 
 TYPE_NAMES = {
-    Parameter.Type.NOT_SET: "not set", Parameter.Type.BOOL: "a boolean",
-    Parameter.Type.INTEGER: "an integer", Parameter.Type.DOUBLE: "a number",
-    Parameter.Type.STRING: "a string", Parameter.Type.BYTE_ARRAY: "a list of bytes",
+    Parameter.Type.NOT_SET: "not set",
+    Parameter.Type.BOOL: "a boolean",
+    Parameter.Type.INTEGER: "an integer",
+    Parameter.Type.DOUBLE: "a number",
+    Parameter.Type.STRING: "a string",
+    Parameter.Type.BYTE_ARRAY: "a list of bytes",
     Parameter.Type.BOOL_ARRAY: "a list of booleans",
     Parameter.Type.INTEGER_ARRAY: "a list of integers",
     Parameter.Type.DOUBLE_ARRAY: "a list of numbers",
@@ -135,10 +142,11 @@ class ParameterSpec:
 
     def __post_init__(self) -> None:
         if type(self.default) not in KIND_NAMES:
-            raise TypeError(f"parameter {self.name}: the default must be a bool, int, float or "
-                            f"str, not {type(self.default).__name__}")
-        if (self.minimum is not None or self.maximum is not None) and self.kind not in (int,
-                                                                                      float):
+            raise TypeError(
+                f"parameter {self.name}: the default must be a bool, int, float or "
+                f"str, not {type(self.default).__name__}"
+            )
+        if (self.minimum is not None or self.maximum is not None) and self.kind not in (int, float):
             raise TypeError(f"parameter {self.name}: a range needs a number")
         if self.choices and self.kind is not str:
             raise TypeError(f"parameter {self.name}: choices need a string")
@@ -175,8 +183,12 @@ class ParameterSpec:
         """`value` as the declared type if it is one a user means by it, else unchanged."""
         if self.kind is float and type(value) is int:
             return float(value)
-        if (self.kind is int and type(value) is float and math.isfinite(value)
-                and value == int(value)):
+        if (
+            self.kind is int
+            and type(value) is float
+            and math.isfinite(value)
+            and value == int(value)
+        ):
             return int(value)
         return value
 
@@ -194,8 +206,9 @@ class ParameterSpec:
             raise refused(f"is {kind_of(value)}")
         if self.kind is float and not math.isfinite(value):
             raise refused("is not finite")
-        if ((self.minimum is not None and value < self.minimum)
-                or (self.maximum is not None and value > self.maximum)):
+        if (self.minimum is not None and value < self.minimum) or (
+            self.maximum is not None and value > self.maximum
+        ):
             raise refused("is out of range")
         if self.choices and value not in self.choices:
             raise refused("is not allowed")
@@ -207,8 +220,11 @@ class ParameterSpec:
         """The descriptor `ros2 param describe` shows: type, description, range, read_only."""
         description = self.description + (f" ({self.unit})" if self.unit else "")
         descriptor = ParameterDescriptor(
-            name=self.name, type=PARAMETER_TYPES[self.kind].value, description=description,
-            read_only=not self.dynamic)
+            name=self.name,
+            type=PARAMETER_TYPES[self.kind].value,
+            description=description,
+            read_only=not self.dynamic,
+        )
         constraints = []
         if self.choices:
             constraints.append("one of: " + ", ".join(self.choices))
@@ -216,13 +232,21 @@ class ParameterSpec:
             constraints.append(self.rule)
         descriptor.additional_constraints = "; ".join(constraints)
         if self.kind is float and (self.minimum is not None or self.maximum is not None):
-            descriptor.floating_point_range = [FloatingPointRange(
-                from_value=-math.inf if self.minimum is None else float(self.minimum),
-                to_value=math.inf if self.maximum is None else float(self.maximum), step=0.0)]
+            descriptor.floating_point_range = [
+                FloatingPointRange(
+                    from_value=-math.inf if self.minimum is None else float(self.minimum),
+                    to_value=math.inf if self.maximum is None else float(self.maximum),
+                    step=0.0,
+                )
+            ]
         if self.kind is int and (self.minimum is not None or self.maximum is not None):
-            descriptor.integer_range = [IntegerRange(
-                from_value=-(2**63) if self.minimum is None else int(self.minimum),
-                to_value=2**63 - 1 if self.maximum is None else int(self.maximum), step=1)]
+            descriptor.integer_range = [
+                IntegerRange(
+                    from_value=-(2**63) if self.minimum is None else int(self.minimum),
+                    to_value=2**63 - 1 if self.maximum is None else int(self.maximum),
+                    step=1,
+                )
+            ]
         return descriptor
 
 
@@ -245,11 +269,14 @@ class NodeParameters:
         """Declare `spec` with the value given at start (or its default), checked and converted;
         ParameterError if it is not allowed."""
         raw = self.node.declare_parameter(
-            spec.name, spec.default,
-            ParameterDescriptor(dynamic_typing=True, description=spec.description)).value
+            spec.name,
+            spec.default,
+            ParameterDescriptor(dynamic_typing=True, description=spec.description),
+        ).value
         value = spec.validate(raw)
-        self.node.set_descriptor(spec.name, spec.descriptor(),
-                                 Parameter(spec.name, value=value).get_parameter_value())
+        self.node.set_descriptor(
+            spec.name, spec.descriptor(), Parameter(spec.name, value=value).get_parameter_value()
+        )
         self.specs[spec.name] = spec
         return value
 
@@ -298,12 +325,16 @@ def refuse_undeclared(node: Node) -> None:
     declared = sorted(node.list_parameters([], 0).names)
     close = difflib.get_close_matches(name, declared, n=1)
     guess = f" (did you mean {close[0]}?)" if close else ""
-    raise ParameterError(name, overrides[name].value,
-                         f"is not a parameter of node {node.get_fully_qualified_name()}{guess}",
-                         ", ".join(declared))
+    raise ParameterError(
+        name,
+        overrides[name].value,
+        f"is not a parameter of node {node.get_fully_qualified_name()}{guess}",
+        ", ".join(declared),
+    )
 
 
 # --- one line instead of a traceback -----------------------------------------------------------
+
 
 def debugging() -> bool:
     """FB_DEBUG=1 (or any value but empty and 0): show tracebacks instead of one-line errors."""
@@ -322,8 +353,9 @@ def fail(prog: str, message: str, status: int) -> NoReturn:
 
 
 @contextmanager
-def exit_on_user_error(prog: str, input_errors: tuple[type[BaseException], ...] = ()
-                       ) -> Iterator[None]:
+def exit_on_user_error(
+    prog: str, input_errors: tuple[type[BaseException], ...] = ()
+) -> Iterator[None]:
     """Run an executable's body so that a user's mistake ends it with one line on stderr:
     a ParameterError or bad ROS arguments (see `init`) exit 2; an InputFileError or one of
     `input_errors` (a file that cannot be read or is not valid) exit 1. Every other exception
@@ -354,7 +386,8 @@ def _ros_arguments() -> Iterator[None]:
     except _rclpy.RCLError as error:
         # rcl's message ends with the C source locations: ", at /path/arguments.c:352, ..."
         raise RosArgumentsError(
-            "bad ROS arguments: " + re.sub(r"(, at \S+:\d+)+", "", str(error))) from error
+            "bad ROS arguments: " + re.sub(r"(, at \S+:\d+)+", "", str(error))
+        ) from error
 
 
 def init(args: Sequence[str] | None = None, **kwargs: Any) -> None:

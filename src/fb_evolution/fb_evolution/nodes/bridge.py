@@ -47,11 +47,21 @@ from fb_evolution.nodes.lockstep import RECORDED_TOPICS
 from fb_evolution.processes import ChildProcess, python_module
 
 PARAMETERS = (
-    ParameterSpec("host", DEFAULT_HOST,
-                  "address the Foxglove WebSocket server binds to (keep 127.0.0.1 unless the "
-                  "viewer is on another host)", check=parameters.non_empty, rule="not empty"),
-    ParameterSpec("port", DEFAULT_PORT, "port of the Foxglove WebSocket server; 0: any free "
-                  "port (the one taken is printed)", minimum=0, maximum=65535),
+    ParameterSpec(
+        "host",
+        DEFAULT_HOST,
+        "address the Foxglove WebSocket server binds to (keep 127.0.0.1 unless the "
+        "viewer is on another host)",
+        check=parameters.non_empty,
+        rule="not empty",
+    ),
+    ParameterSpec(
+        "port",
+        DEFAULT_PORT,
+        "port of the Foxglove WebSocket server; 0: any free port (the one taken is printed)",
+        minimum=0,
+        maximum=65535,
+    ),
 )
 SERVING = "bridge: serving the live view on "
 """The line the bridge prints (stdout) once it serves, followed by its ws:// URL."""
@@ -64,14 +74,16 @@ def build_parser() -> argparse.ArgumentParser:
     parser = parameters.ArgumentParser(
         prog="bridge",
         description="Serve the simulator's topics (scans, odometry, arena, episode state, "
-                    "/clock, cmd_vel, and /tf and /path derived from odometry) to Foxglove over "
-                    "its WebSocket protocol. ROS arguments (--ros-args -r __ns:=/w1, "
-                    "-p port:=9000) apply.")
-    parser.add_argument("--host", help=f"address to bind (default: {DEFAULT_HOST}; parameter "
-                                       "host)")
-    parser.add_argument("--port", type=int,
-                        help=f"port to serve on, 0 for any free one (default: {DEFAULT_PORT}; "
-                             "parameter port)")
+        "/clock, cmd_vel, and /tf and /path derived from odometry) to Foxglove over "
+        "its WebSocket protocol. ROS arguments (--ros-args -r __ns:=/w1, "
+        "-p port:=9000) apply.",
+    )
+    parser.add_argument("--host", help=f"address to bind (default: {DEFAULT_HOST}; parameter host)")
+    parser.add_argument(
+        "--port",
+        type=int,
+        help=f"port to serve on, 0 for any free one (default: {DEFAULT_PORT}; parameter port)",
+    )
     return parser
 
 
@@ -92,16 +104,20 @@ class BridgeNode(Node):
                 profiles[name] = QoSProfile(
                     depth=max(qos.depth, 1) if latched else SUBSCRIPTION_DEPTH,
                     reliability=ReliabilityPolicy.RELIABLE,
-                    durability=(DurabilityPolicy.TRANSIENT_LOCAL if latched
-                                else DurabilityPolicy.VOLATILE))
-            self.view = LiveView(LiveFeed(topics), self.params["host"], self.params["port"],
-                                 on_client=self.on_client)
+                    durability=(
+                        DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE
+                    ),
+                )
+            self.view = LiveView(
+                LiveFeed(topics), self.params["host"], self.params["port"], on_client=self.on_client
+            )
         except BaseException:
             self.destroy_node()
             raise
         for (msg_type, _, _), topic in zip(RECORDED_TOPICS.values(), topics, strict=True):
-            self.create_subscription(msg_type, topic.name, self.forwarder(topic.name),
-                                     profiles[topic.name], raw=True)
+            self.create_subscription(
+                msg_type, topic.name, self.forwarder(topic.name), profiles[topic.name], raw=True
+            )
 
     def forwarder(self, topic: str) -> Callable[[bytes], None]:
         return lambda data: self.view.publish(topic, data)
@@ -121,15 +137,21 @@ def main(args: Sequence[str] | None = None) -> None:
     with parameters.exit_on_user_error("bridge", (LiveViewError,)):
         argv = list(sys.argv if args is None else args)
         options = build_parser().parse_args(parameters.remove_ros_args(argv)[1:])
-        overrides = [Parameter(name, value=value) for name, value in
-                     (("host", options.host), ("port", options.port)) if value is not None]
+        overrides = [
+            Parameter(name, value=value)
+            for name, value in (("host", options.host), ("port", options.port))
+            if value is not None
+        ]
         parameters.init(argv)
         node = None
         try:
             node = BridgeNode(overrides)
             print(f"{SERVING}{node.view.url}", flush=True)
-            print(f"bridge: in Foxglove, Open connection -> Foxglove WebSocket -> "
-                  f"{node.view.url}, with the layout {layout_path()}", flush=True)
+            print(
+                f"bridge: in Foxglove, Open connection -> Foxglove WebSocket -> "
+                f"{node.view.url}, with the layout {layout_path()}",
+                flush=True,
+            )
             executor = SingleThreadedExecutor()
             executor.add_node(node)
             executor.spin()
@@ -145,14 +167,21 @@ class BridgeProcess:
     """A bridge in a child process (what `replay --live` starts; fb_evolution.processes), its
     output in `log_path`; `ros_args` are its ROS arguments (e.g. ["-r", "__ns:=/w1"])."""
 
-    def __init__(self, log_path: Path, host: str = DEFAULT_HOST, port: int = DEFAULT_PORT,
-                 ros_args: Sequence[str] = (), env: dict[str, str] | None = None,
-                 pass_fds: Sequence[int] = ()) -> None:
+    def __init__(
+        self,
+        log_path: Path,
+        host: str = DEFAULT_HOST,
+        port: int = DEFAULT_PORT,
+        ros_args: Sequence[str] = (),
+        env: dict[str, str] | None = None,
+        pass_fds: Sequence[int] = (),
+    ) -> None:
         argv = ["--host", host, "--port", str(port)]
         if ros_args:
             argv += ["--ros-args", *ros_args]
-        self.process = ChildProcess(python_module("fb_evolution.nodes.bridge", *argv),
-                                    log_path, env=env, pass_fds=pass_fds)
+        self.process = ChildProcess(
+            python_module("fb_evolution.nodes.bridge", *argv), log_path, env=env, pass_fds=pass_fds
+        )
         self.temporary: Path | None = None  # removed by stop() (start_beside's log directory)
 
     def _failure(self, what: str) -> LiveViewError:
@@ -198,9 +227,13 @@ def bridge_topics() -> set[str]:
     return {topic if topic.startswith("/") else "/" + topic for topic in RECORDED_TOPICS}
 
 
-def start_beside(node: Node, publishers: Mapping[str, Publisher], port: int = DEFAULT_PORT,
-                 stopped: Callable[[], bool] = lambda: False,
-                 announce: Callable[[str], None] = print) -> BridgeProcess | None:
+def start_beside(
+    node: Node,
+    publishers: Mapping[str, Publisher],
+    port: int = DEFAULT_PORT,
+    stopped: Callable[[], bool] = lambda: False,
+    announce: Callable[[str], None] = print,
+) -> BridgeProcess | None:
     """A bridge beside `node`, which publishes `publishers` (topic -> publisher; `replay
     --live`): started (its log in a temporary directory), serving on `port`, subscribed to
     those of its topics over DDS, and a Foxglove client subscribed to it; None if `stopped()`
@@ -214,8 +247,9 @@ def start_beside(node: Node, publishers: Mapping[str, Publisher], port: int = DE
 
     def matched(topic: str, publisher: Publisher) -> bool:
         subscriptions = node.get_subscriptions_info_by_topic(topic)
-        return (any(info.node_name == name for info in subscriptions)
-                and publisher.get_subscription_count() >= len(subscriptions))
+        return any(
+            info.node_name == name for info in subscriptions
+        ) and publisher.get_subscription_count() >= len(subscriptions)
 
     try:
         url = bridge.wait_until_serving()
@@ -228,8 +262,10 @@ def start_beside(node: Node, publishers: Mapping[str, Publisher], port: int = DE
                 bridge.stop()
                 return None
             time.sleep(0.05)
-        announce(f"live view on {url}: in Foxglove, Open connection -> Foxglove WebSocket -> "
-                 f"{url}, with the layout {layout_path()}")
+        announce(
+            f"live view on {url}: in Foxglove, Open connection -> Foxglove WebSocket -> "
+            f"{url}, with the layout {layout_path()}"
+        )
         announce("waiting for a Foxglove client to subscribe (Ctrl-C to stop)")
         if not bridge.wait_for_client(stopped):
             bridge.stop()

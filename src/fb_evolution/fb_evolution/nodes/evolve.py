@@ -143,14 +143,20 @@ class ServiceEvaluator:
     on the batch it is in, so results do not depend on K or on failures.
     """
 
-    def __init__(self, node: Node, namespaces: list[str], timeout: float,
-                 should_stop: Callable[[], bool] = lambda: False) -> None:
+    def __init__(
+        self,
+        node: Node,
+        namespaces: list[str],
+        timeout: float,
+        should_stop: Callable[[], bool] = lambda: False,
+    ) -> None:
         self.node = node
         self.timeout = timeout
         self.should_stop = should_stop
-        self.clients = {ns: node.create_client(EvaluateBatch,
-                                               f"{ns.rstrip('/')}/evaluate_batch")
-                        for ns in namespaces}
+        self.clients = {
+            ns: node.create_client(EvaluateBatch, f"{ns.rstrip('/')}/evaluate_batch")
+            for ns in namespaces
+        }
         self.dead: set[str] = set()
 
     def wait_for_workers(self, timeout: float) -> None:
@@ -160,8 +166,9 @@ class ServiceEvaluator:
                 if self.should_stop():
                     raise StopRequested("stopped while waiting for the workers")
                 if time.monotonic() > deadline:
-                    raise WorkerError(f"simulator worker {ns!r} has no evaluate_batch service "
-                                      f"after {timeout} s")
+                    raise WorkerError(
+                        f"simulator worker {ns!r} has no evaluate_batch service after {timeout} s"
+                    )
 
     def live(self) -> list[str]:
         return [ns for ns in self.clients if ns not in self.dead]
@@ -174,8 +181,9 @@ class ServiceEvaluator:
         batch meanwhile)."""
         return ServiceBatch(self, task, genomes)
 
-    def send(self, task: str, genomes: np.ndarray, shares: list[tuple[int, int]]
-             ) -> dict[tuple[int, int], tuple[str, Any]]:
+    def send(
+        self, task: str, genomes: np.ndarray, shares: list[tuple[int, int]]
+    ) -> dict[tuple[int, int], tuple[str, Any]]:
         """Each share to a live worker, round robin: share -> (namespace, future)."""
         workers = self.live()
         if not workers:
@@ -183,8 +191,9 @@ class ServiceEvaluator:
         calls = {}
         for i, (start, stop) in enumerate(shares):
             ns = workers[i % len(workers)]
-            request = EvaluateBatch.Request(task=task, genome_length=GENOME_LENGTH,
-                                            genomes=genomes[start:stop].reshape(-1))
+            request = EvaluateBatch.Request(
+                task=task, genome_length=GENOME_LENGTH, genomes=genomes[start:stop].reshape(-1)
+            )
             calls[(start, stop)] = (ns, self.clients[ns].call_async(request))
         return calls
 
@@ -213,8 +222,7 @@ class ServiceBatch:
         parts: dict[int, EvaluateBatch.Response] = {}
         calls = self.calls
         while calls:
-            while (any(not f.done() for _, f in calls.values())
-                   and time.monotonic() < self.deadline):
+            while any(not f.done() for _, f in calls.values()) and time.monotonic() < self.deadline:
                 rclpy.spin_once(ev.node, timeout_sec=0.05)
                 if ev.should_stop():
                     raise StopRequested("stopped while a batch was being evaluated")
@@ -233,8 +241,10 @@ class ServiceBatch:
                 else:
                     future.cancel()
                     ev.dead.add(ns)
-                    ev.node.get_logger().warn(f"worker {ns!r} did not answer; its share of "
-                                              f"{share[1] - share[0]} genomes goes elsewhere")
+                    ev.node.get_logger().warn(
+                        f"worker {ns!r} did not answer; its share of "
+                        f"{share[1] - share[0]} genomes goes elsewhere"
+                    )
                     pending.append(share)
             calls = ev.send(self.task, self.genomes, pending) if pending else {}
             self.deadline = time.monotonic() + ev.timeout
@@ -260,15 +270,25 @@ class Progress:
         self.quiet = quiet
         self.bars: dict[str, Any] = {}
         self.node = node
-        self.publisher = None if node is None else node.create_publisher(
-            GenerationStats, "generation_stats", 100)
+        self.publisher = (
+            None
+            if node is None
+            else node.create_publisher(GenerationStats, "generation_stats", 100)
+        )
 
     def start(self, group: Group, done: int) -> None:
         if group.name in self.bars:
             self.bars.pop(group.name).close()
         self.bars[group.name] = self.tqdm(
-            total=group.generations, initial=done, desc=group.name, unit="gen", file=sys.stderr,
-            disable=self.quiet, leave=True, dynamic_ncols=True)
+            total=group.generations,
+            initial=done,
+            desc=group.name,
+            unit="gen",
+            file=sys.stderr,
+            disable=self.quiet,
+            leave=True,
+            dynamic_ncols=True,
+        )
 
     def generation(self, report: GenerationReport) -> None:
         group = report.group
@@ -276,8 +296,9 @@ class Progress:
         overall = np.where(maximise, report.best.max(axis=0), report.best.min(axis=0))
         bar = self.bars.get(group.name)
         if bar is not None:
-            postfix = {o.split("_")[0]: f"{v:.3f}" for o, v in zip(group.objectives, overall,
-                                                                 strict=True)}
+            postfix = {
+                o.split("_")[0]: f"{v:.3f}" for o, v in zip(group.objectives, overall, strict=True)
+            }
             if group.stage == "target":
                 postfix["solved"] = f"{100 * report.solved_fraction.mean():.0f}%"
             bar.set_postfix(postfix, refresh=False)
@@ -288,14 +309,23 @@ class Progress:
             return
         seconds = time.time()
         for run in range(group.runs):
-            self.publisher.publish(GenerationStats(
-                stamp=Time(sec=int(seconds), nanosec=int((seconds % 1) * 1e9)),
-                stage=group.stage, ancestry=group.ancestry, task=group.task, run=run,
-                generation=report.generation - 1, generations=group.generations,
-                population_size=group.population, objective_names=list(group.objectives),
-                maximise=maximise, best=report.best[run].tolist(),
-                mean=report.mean[run].tolist(),
-                solved_fraction=float(report.solved_fraction[run])))
+            self.publisher.publish(
+                GenerationStats(
+                    stamp=Time(sec=int(seconds), nanosec=int((seconds % 1) * 1e9)),
+                    stage=group.stage,
+                    ancestry=group.ancestry,
+                    task=group.task,
+                    run=run,
+                    generation=report.generation - 1,
+                    generations=group.generations,
+                    population_size=group.population,
+                    objective_names=list(group.objectives),
+                    maximise=maximise,
+                    best=report.best[run].tolist(),
+                    mean=report.mean[run].tolist(),
+                    solved_fraction=float(report.solved_fraction[run]),
+                )
+            )
         rclpy.spin_once(self.node, timeout_sec=0.0)
 
     def close(self) -> None:
@@ -307,92 +337,150 @@ class Progress:
 def add_worker_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of the evaluation session (Session): --workers, --external-workers,
     --worker-timeout; and --scheduler (a Dask cluster instead)."""
-    parser.add_argument("--workers", type=int, default=1, metavar="K",
-                        help="simulator worker processes to start (default 1)")
-    parser.add_argument("--external-workers", metavar="NS[,NS...]",
-                        help="use simulator nodes already running under these namespaces "
-                             "(e.g. /w0,/w1, on any host of the ROS domain) instead of "
-                             "starting workers; a controller is started beside the first")
-    parser.add_argument("--worker-timeout", type=float, default=120.0, metavar="S",
-                        help="seconds a worker may take for one batch before its share is "
-                             "sent elsewhere (default 120)")
-    parser.add_argument("--scheduler", metavar="tcp://HOST:PORT|local[:N]",
-                        help="hand the groups to the Dask cluster of this scheduler (`dask "
-                             "scheduler` on one host, `dask worker tcp://HOST:PORT` on the "
-                             "others; README: several hosts) instead of the local simulator "
-                             "workers; `local` starts a private cluster on this machine, one "
-                             "worker per core (`local:N`: N), bound to 127.0.0.1, for the "
-                             "run's length; the results are the same")
-    parser.add_argument("--segment-seconds", type=float, default=SEGMENT_SECONDS, metavar="S",
-                        help="with --scheduler: seconds of evolution per Dask task, so also how "
-                             "often each group is checkpointed (default %(default)g)")
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=1,
+        metavar="K",
+        help="simulator worker processes to start (default 1)",
+    )
+    parser.add_argument(
+        "--external-workers",
+        metavar="NS[,NS...]",
+        help="use simulator nodes already running under these namespaces "
+        "(e.g. /w0,/w1, on any host of the ROS domain) instead of "
+        "starting workers; a controller is started beside the first",
+    )
+    parser.add_argument(
+        "--worker-timeout",
+        type=float,
+        default=120.0,
+        metavar="S",
+        help="seconds a worker may take for one batch before its share is "
+        "sent elsewhere (default 120)",
+    )
+    parser.add_argument(
+        "--scheduler",
+        metavar="tcp://HOST:PORT|local[:N]",
+        help="hand the groups to the Dask cluster of this scheduler (`dask "
+        "scheduler` on one host, `dask worker tcp://HOST:PORT` on the "
+        "others; README: several hosts) instead of the local simulator "
+        "workers; `local` starts a private cluster on this machine, one "
+        "worker per core (`local:N`: N), bound to 127.0.0.1, for the "
+        "run's length; the results are the same",
+    )
+    parser.add_argument(
+        "--segment-seconds",
+        type=float,
+        default=SEGMENT_SECONDS,
+        metavar="S",
+        help="with --scheduler: seconds of evolution per Dask task, so also how "
+        "often each group is checkpointed (default %(default)g)",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="evolve",
         description="Family Bootstrapping (Moshaiov & Tal): evolve family ancestors on the source "
-                    "task (ESO and EMO), then seed every target task with them; compare with "
-                    "random starts; record best paths to MCAP; write Table 2 and figures.",
+        "task (ESO and EMO), then seed every target task with them; compare with "
+        "random starts; record best paths to MCAP; write Table 2 and figures.",
         epilog="Examples:\n"
-               "  evolve                          the paper's protocol (preset paper)\n"
-               "  evolve --preset smoke           a quick look, under a minute\n"
-               "  evolve --set target.generations=100 --seed 3 --output runs/short\n"
-               "  evolve --resume runs/short      continue an interrupted run\n"
-               "  evolve --library lib.sqlite     ...and store the run's EMO and ESO ancestors\n"
-               "  evolve --ancestors auto --library lib.sqlite --set target.tasks=[T3]\n"
-               "                                  no source stage: seed T3 from the library\n"
-               "Results: RUN_DIR/table2.md, table2.csv, figures/, bags/, best/ (README: "
-               "'Where results go').\n\n"
-               "Ancestor library (`library --help`): an SQLite file of family ancestors with\n"
-               "provenance. --library FILE on a run with a source stage stores its sets after\n"
-               "that stage as <arena name>/<source task>/<EMO|ESO>/seed<seed> (FILE is created\n"
-               "if missing; a name already there from another run is refused). --ancestors auto\n"
-               "replaces the target ancestries with [auto], plus random if the preset's (after\n"
-               "--config and --set) include random: for each task every library set of this\n"
-               "maze is probed at generation 0 and the one whose genomes reach the most trail\n"
-               "lights seeds the runs (RUN_DIR/ancestors/auto-<task>.json shows the probe).",
+        "  evolve                          the paper's protocol (preset paper)\n"
+        "  evolve --preset smoke           a quick look, under a minute\n"
+        "  evolve --set target.generations=100 --seed 3 --output runs/short\n"
+        "  evolve --resume runs/short      continue an interrupted run\n"
+        "  evolve --library lib.sqlite     ...and store the run's EMO and ESO ancestors\n"
+        "  evolve --ancestors auto --library lib.sqlite --set target.tasks=[T3]\n"
+        "                                  no source stage: seed T3 from the library\n"
+        "Results: RUN_DIR/table2.md, table2.csv, figures/, bags/, best/ (README: "
+        "'Where results go').\n\n"
+        "Ancestor library (`library --help`): an SQLite file of family ancestors with\n"
+        "provenance. --library FILE on a run with a source stage stores its sets after\n"
+        "that stage as <arena name>/<source task>/<EMO|ESO>/seed<seed> (FILE is created\n"
+        "if missing; a name already there from another run is refused). --ancestors auto\n"
+        "replaces the target ancestries with [auto], plus random if the preset's (after\n"
+        "--config and --set) include random: for each task every library set of this\n"
+        "maze is probed at generation 0 and the one whose genomes reach the most trail\n"
+        "lights seeds the runs (RUN_DIR/ancestors/auto-<task>.json shows the probe).",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("--preset", choices=PRESETS, default="paper",
-                        help="the experiment's numbers (default: paper, Table 1 of the paper)")
-    parser.add_argument("--config", type=Path, metavar="FILE",
-                        help="a YAML file overriding any part of the preset (same layout)")
-    parser.add_argument("--set", dest="assignments", action="append", default=[],
-                        metavar="KEY=VALUE",
-                        help="override one number, e.g. --set source.runs=3 (repeatable)")
+    parser.add_argument(
+        "--preset",
+        choices=PRESETS,
+        default="paper",
+        help="the experiment's numbers (default: paper, Table 1 of the paper)",
+    )
+    parser.add_argument(
+        "--config",
+        type=Path,
+        metavar="FILE",
+        help="a YAML file overriding any part of the preset (same layout)",
+    )
+    parser.add_argument(
+        "--set",
+        dest="assignments",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override one number, e.g. --set source.runs=3 (repeatable)",
+    )
     parser.add_argument("--seed", type=int, help="master seed (default: the preset's)")
-    parser.add_argument("--output", type=Path, metavar="RUN_DIR",
-                        help="run directory (default: runs/<preset>-seed<seed>-<time>)")
-    parser.add_argument("--resume", type=Path, metavar="RUN_DIR",
-                        help="continue the run in RUN_DIR with its own recorded config")
+    parser.add_argument(
+        "--output",
+        type=Path,
+        metavar="RUN_DIR",
+        help="run directory (default: runs/<preset>-seed<seed>-<time>)",
+    )
+    parser.add_argument(
+        "--resume",
+        type=Path,
+        metavar="RUN_DIR",
+        help="continue the run in RUN_DIR with its own recorded config",
+    )
     add_worker_arguments(parser)
-    parser.add_argument("--library", type=Path, metavar="FILE",
-                        help="an ancestor library (SQLite): store this run's EMO and ESO "
-                             "ancestors in it after the source stage, or, with --ancestors auto, "
-                             "seed from it (recorded in the config as ancestors.library)")
-    parser.add_argument("--ancestors", choices=("auto",),
-                        help="auto: no source stage; seed each target task from the most "
-                             "related set of --library (target ancestries become [auto] or "
-                             "[auto, random])")
-    parser.add_argument("--no-record", action="store_true",
-                        help="skip recording the best paths to MCAP")
+    parser.add_argument(
+        "--library",
+        type=Path,
+        metavar="FILE",
+        help="an ancestor library (SQLite): store this run's EMO and ESO "
+        "ancestors in it after the source stage, or, with --ancestors auto, "
+        "seed from it (recorded in the config as ancestors.library)",
+    )
+    parser.add_argument(
+        "--ancestors",
+        choices=("auto",),
+        help="auto: no source stage; seed each target task from the most "
+        "related set of --library (target ancestries become [auto] or "
+        "[auto, random])",
+    )
+    parser.add_argument(
+        "--no-record", action="store_true", help="skip recording the best paths to MCAP"
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
-    parser.add_argument("--live", action="store_true",
-                        help="start the Foxglove bridge beside the run's nodes (its URL is "
-                             "printed; README: Live view in Foxglove): Foxglove shows each best "
-                             "path as it is driven through the nodes to be recorded")
-    parser.add_argument("--live-port", type=port_number, default=DEFAULT_PORT, metavar="PORT",
-                        help=f"the bridge's port with --live (default: {DEFAULT_PORT}; 0: any "
-                             "free port)")
+    parser.add_argument(
+        "--live",
+        action="store_true",
+        help="start the Foxglove bridge beside the run's nodes (its URL is "
+        "printed; README: Live view in Foxglove): Foxglove shows each best "
+        "path as it is driven through the nodes to be recorded",
+    )
+    parser.add_argument(
+        "--live-port",
+        type=port_number,
+        default=DEFAULT_PORT,
+        metavar="PORT",
+        help=f"the bridge's port with --live (default: {DEFAULT_PORT}; 0: any free port)",
+    )
     return parser
 
 
 class Session:
     """The processes and the ROS node of one evolve invocation."""
 
-    def __init__(self, args: argparse.Namespace, run_dir: Path, arena_file: str | None,
-                 stop: StopSignals) -> None:
+    def __init__(
+        self, args: argparse.Namespace, run_dir: Path, arena_file: str | None, stop: StopSignals
+    ) -> None:
         self.children: list[ChildProcess] = []
         self.claim: DomainClaim | None = None
         self.node: Node | None = None
@@ -402,8 +490,9 @@ class Session:
             self.close()
             raise
 
-    def _start(self, args: argparse.Namespace, run_dir: Path, arena_file: str | None,
-               stop: StopSignals) -> None:
+    def _start(
+        self, args: argparse.Namespace, run_dir: Path, arena_file: str | None, stop: StopSignals
+    ) -> None:
         logs = run_dir / "logs"
         inherit: tuple[int, ...] = ()
         if args.external_workers:
@@ -412,38 +501,62 @@ class Session:
             # A private ROS domain: two evolve runs on one machine never see each other.
             self.claim = claim_domain_id()
             os.environ.update(self.claim.environment())
-            print(f"evolve: nodes on private ROS domain {self.claim.domain_id} (localhost)",
-                  file=sys.stderr)
+            print(
+                f"evolve: nodes on private ROS domain {self.claim.domain_id} (localhost)",
+                file=sys.stderr,
+            )
             namespaces = ["/"] + [f"/worker{k}" for k in range(1, max(1, args.workers))]
             # The children inherit the domain's lock: the id stays claimed while any lives.
             inherit = (self.claim.lock_file.fileno(),)
             arena = ["-p", f"arena_file:={arena_file}"] if arena_file else []
             for k, ns in enumerate(namespaces):
-                self.children.append(ChildProcess(
-                    python_module("fb_sim.nodes.sim", "--ros-args", "-r", f"__ns:={ns}",
-                                  *arena), logs / f"sim{k}.log", pass_fds=inherit))
+                self.children.append(
+                    ChildProcess(
+                        python_module(
+                            "fb_sim.nodes.sim", "--ros-args", "-r", f"__ns:={ns}", *arena
+                        ),
+                        logs / f"sim{k}.log",
+                        pass_fds=inherit,
+                    )
+                )
         self.lockstep_namespace = namespaces[0]
-        self.children.append(ChildProcess(
-            python_module("fb_controller.nodes.controller", "--ros-args", "-r",
-                          f"__ns:={self.lockstep_namespace}"), logs / "controller.log",
-            pass_fds=inherit))
+        self.children.append(
+            ChildProcess(
+                python_module(
+                    "fb_controller.nodes.controller",
+                    "--ros-args",
+                    "-r",
+                    f"__ns:={self.lockstep_namespace}",
+                ),
+                logs / "controller.log",
+                pass_fds=inherit,
+            )
+        )
         bridge = None
         if getattr(args, "live", False):  # evolve's option; study's sessions have no live view
             # on evolve's domain (os.environ), watching the namespace the best paths are driven in
-            bridge = BridgeProcess(logs / "bridge.log", port=args.live_port,
-                                   ros_args=["-r", f"__ns:={self.lockstep_namespace}"],
-                                   pass_fds=inherit)
+            bridge = BridgeProcess(
+                logs / "bridge.log",
+                port=args.live_port,
+                ros_args=["-r", f"__ns:={self.lockstep_namespace}"],
+                pass_fds=inherit,
+            )
             self.children.append(bridge.process)
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node("evolve")
-        self.evaluator = ServiceEvaluator(self.node, namespaces, args.worker_timeout,
-                                          stop.requested)
+        self.evaluator = ServiceEvaluator(
+            self.node, namespaces, args.worker_timeout, stop.requested
+        )
         self.evaluator.wait_for_workers(60.0)
         if bridge is not None:
             url = bridge.wait_until_serving()
-            print(f"evolve: live view on {url}: in Foxglove, Open connection -> Foxglove "
-                  f"WebSocket -> {url}, with the layout {layout_path()}; the best paths show "
-                  f"as they are recorded", file=sys.stderr, flush=True)
+            print(
+                f"evolve: live view on {url}: in Foxglove, Open connection -> Foxglove "
+                f"WebSocket -> {url}, with the layout {layout_path()}; the best paths show "
+                f"as they are recorded",
+                file=sys.stderr,
+                flush=True,
+            )
 
     def close(self) -> None:
         for child in reversed(self.children):
@@ -456,8 +569,7 @@ class Session:
             self.claim.release()
 
 
-def record_best_paths(session: Session, pipeline: Pipeline, quiet: bool,
-                      stop: StopSignals) -> None:
+def record_best_paths(session: Session, pipeline: Pipeline, quiet: bool, stop: StopSignals) -> None:
     """Drive each best genome through the graph in lockstep and write its MCAP bag."""
     arena = load_config_arena(pipeline.config)
     bags = pipeline.files.root / "bags"
@@ -471,33 +583,44 @@ def record_best_paths(session: Session, pipeline: Pipeline, quiet: bool,
         driver.destroy()
 
 
-def _record(driver: LockstepDriver, pipeline: Pipeline, arena: Arena, quiet: bool,
-            stop: StopSignals) -> None:
+def _record(
+    driver: LockstepDriver, pipeline: Pipeline, arena: Arena, quiet: bool, stop: StopSignals
+) -> None:
     for group, genome, target_time in pipeline.best_genomes():
         stop.check()
         files = pipeline.files
         bag = files.bag(group.task, group.ancestry)
-        write_genome_file(files.best_genome(group.task, group.ancestry), genome,
-                          task=group.task, ancestry=group.ancestry, target_time=target_time,
-                          seed=pipeline.config.seed)
+        write_genome_file(
+            files.best_genome(group.task, group.ancestry),
+            genome,
+            task=group.task,
+            ancestry=group.ancestry,
+            target_time=target_time,
+            seed=pipeline.config.seed,
+        )
         if bag.exists():
             continue
         episode = driver.drive(genome, group.task, seed=pipeline.config.seed)
         result = episode.final_state.result
         metadata = {
-            "genome": json.dumps([float(g) for g in genome]), "task": group.task,
-            "ancestry": group.ancestry, "seed": str(pipeline.config.seed),
+            "genome": json.dumps([float(g) for g in genome]),
+            "task": group.task,
+            "ancestry": group.ancestry,
+            "seed": str(pipeline.config.seed),
             "target_time": repr(float(result.target_time)),
             "f1_obstacle_avoidance": repr(float(result.f1_obstacle_avoidance)),
             "f2_light_reaching": repr(float(result.f2_light_reaching)),
-            "lights_reached": str(result.lights_reached), "crashed": str(result.crashed),
+            "lights_reached": str(result.lights_reached),
+            "crashed": str(result.crashed),
             "arena_sha256": arena.sha256,
         }
         bag.parent.mkdir(parents=True, exist_ok=True)
         write_bag(bag, episode.messages, episode.qos, metadata)
         if not quiet:
-            print(f"recorded {bag} ({episode.steps} steps, target time "
-                  f"{result.target_time:.3f})", file=sys.stderr)
+            print(
+                f"recorded {bag} ({episode.steps} steps, target time {result.target_time:.3f})",
+                file=sys.stderr,
+            )
 
 
 def library_config(args: argparse.Namespace) -> ExperimentConfig:
@@ -506,12 +629,18 @@ def library_config(args: argparse.Namespace) -> ExperimentConfig:
     assignments = list(args.assignments)
     if args.ancestors == "auto":
         if args.library is None:
-            raise ConfigError("command line", "--ancestors",
-                              "auto seeds from an ancestor library: add --library FILE")
+            raise ConfigError(
+                "command line",
+                "--ancestors",
+                "auto seeds from an ancestor library: add --library FILE",
+            )
         if not args.library.is_file():
-            raise ConfigError("command line", "--library",
-                              f"{args.library}: no such file; fill a library first (evolve "
-                              f"--library FILE on a normal run, or library add FILE RUN_DIR)")
+            raise ConfigError(
+                "command line",
+                "--library",
+                f"{args.library}: no such file; fill a library first (evolve "
+                f"--library FILE on a normal run, or library add FILE RUN_DIR)",
+            )
         base = load_experiment(args.preset, args.config, assignments, args.seed)
         ancestries = ["auto"] + (["random"] if "random" in base.target.ancestries else [])
         assignments.append(f"target.ancestries=[{', '.join(ancestries)}]")
@@ -521,8 +650,9 @@ def library_config(args: argparse.Namespace) -> ExperimentConfig:
     config = load_experiment(args.preset, args.config, assignments, args.seed)
     if config.ancestor_library is not None and not Path(config.ancestor_library).is_absolute():
         # given by --config or --set: relative to where evolve was started, made absolute
-        config = dataclasses.replace(config,
-                                     ancestor_library=str(Path(config.ancestor_library).resolve()))
+        config = dataclasses.replace(
+            config, ancestor_library=str(Path(config.ancestor_library).resolve())
+        )
     return config
 
 
@@ -536,18 +666,23 @@ def check_library(config: ExperimentConfig, run_dir: Path | None) -> None:
     # A resumed run reuses the choices it wrote: the library may even be gone by then.
     chosen = RunDirectory(run_dir) if run_dir is not None else None
     needs_sets = "auto" in config.target.ancestries and any(
-        chosen is None or not chosen.auto_choice(task).exists()
-        for task in config.target.tasks)
+        chosen is None or not chosen.auto_choice(task).exists() for task in config.target.tasks
+    )
     if not needs_sets and not config.needs_source_stage:
         return
     with AncestorLibrary(config.ancestor_library, create=not needs_sets) as library:
         if needs_sets and not library.names(maze=maze_sha256(arena)):
             raise LibraryError(no_sets_message(library, arena))
-        if needs_sets and config.target.population is not None and not library_candidates(
-                config, config.target.population)[0]:
-            raise LibraryError(f"{library.path}: every ancestor set of this maze has more "
-                               f"genomes than target.population {config.target.population}: "
-                               f"raise it with --set target.population=N")
+        if (
+            needs_sets
+            and config.target.population is not None
+            and not library_candidates(config, config.target.population)[0]
+        ):
+            raise LibraryError(
+                f"{library.path}: every ancestor set of this maze has more "
+                f"genomes than target.population {config.target.population}: "
+                f"raise it with --set target.population=N"
+            )
         if not config.needs_source_stage:
             return
         mine = str(run_dir.resolve()) if run_dir is not None else None
@@ -559,7 +694,8 @@ def check_library(config: ExperimentConfig, run_dir: Path | None) -> None:
                 raise LibraryError(
                     f"{library.path}: a set named {name!r} is already stored (from "
                     f"{held[name]}); remove it (library remove {library.path} {name}) or "
-                    f"choose another --seed")
+                    f"choose another --seed"
+                )
 
 
 def store_source_sets(pipeline: Pipeline, quiet: bool) -> None:
@@ -576,8 +712,11 @@ def store_source_sets(pipeline: Pipeline, quiet: bool) -> None:
                 continue
             library.add(ancestor_set)
             if not quiet:
-                print(f"evolve: stored ancestor set {ancestor_set.name} ({len(ancestor_set)} "
-                      f"genomes) in {library_path}", file=sys.stderr)
+                print(
+                    f"evolve: stored ancestor set {ancestor_set.name} ({len(ancestor_set)} "
+                    f"genomes) in {library_path}",
+                    file=sys.stderr,
+                )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -586,11 +725,20 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(rclpy.utilities.remove_ros_args(raw))
     try:
         if args.resume:
-            if (args.config or args.assignments or args.seed is not None or args.output
-                    or args.library or args.ancestors):
-                raise ConfigError("command line", "--resume",
-                                  "takes the run's recorded config: do not combine it with "
-                                  "--config, --set, --seed, --output, --library or --ancestors")
+            if (
+                args.config
+                or args.assignments
+                or args.seed is not None
+                or args.output
+                or args.library
+                or args.ancestors
+            ):
+                raise ConfigError(
+                    "command line",
+                    "--resume",
+                    "takes the run's recorded config: do not combine it with "
+                    "--config, --set, --seed, --output, --library or --ancestors",
+                )
             run_dir = args.resume
             if not (run_dir / "config.yaml").exists():
                 raise ConfigError(str(run_dir), "config.yaml", "no run to resume here")
@@ -601,14 +749,23 @@ def main(argv: list[str] | None = None) -> int:
             stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
             run_dir = args.output or Path("runs") / f"{args.preset}-seed{config.seed}-{stamp}"
             if run_dir.exists() and any(run_dir.iterdir()):
-                raise ConfigError(str(run_dir), "--output",
-                                  "exists and is not empty: choose another or --resume it")
+                raise ConfigError(
+                    str(run_dir),
+                    "--output",
+                    "exists and is not empty: choose another or --resume it",
+                )
             check_library(config, run_dir)
             run_dir.mkdir(parents=True, exist_ok=True)
-            write_config(config, run_dir, {
-                "command": ["evolve", *raw],
-                "preset": args.preset, "commit": git_commit(),
-                "started": datetime.now(UTC).isoformat()})
+            write_config(
+                config,
+                run_dir,
+                {
+                    "command": ["evolve", *raw],
+                    "preset": args.preset,
+                    "commit": git_commit(),
+                    "started": datetime.now(UTC).isoformat(),
+                },
+            )
         load_config_arena(config)  # fail early on a bad arena file
         if args.scheduler:
             local_workers(args.scheduler)  # a bad local:N is bad usage
@@ -621,22 +778,36 @@ def main(argv: list[str] | None = None) -> int:
     session = None
     progress = None
     client = cluster = None
-    resume = f"evolve --resume {run_dir}" + (f" --scheduler {args.scheduler}" if args.scheduler
-                                             else "")
+    resume = f"evolve --resume {run_dir}" + (
+        f" --scheduler {args.scheduler}" if args.scheduler else ""
+    )
     try:
         if args.scheduler:
             # the groups on a Dask cluster; simulator nodes only to record the best paths
             address, cluster = open_scheduler(args.scheduler, run_dir / "logs" / "dask")
             client = connect(address)
             progress = Progress(None, args.quiet)
-            pipeline = Pipeline(config, run_dir, DaskEvaluator(client, load_config_arena(config)),
-                                progress.generation, progress.start, stop.requested)
-            where = f"a private Dask cluster of {cluster.n_workers} workers at {address}" \
-                if cluster is not None else f"the Dask cluster at {address}"
+            pipeline = Pipeline(
+                config,
+                run_dir,
+                DaskEvaluator(client, load_config_arena(config)),
+                progress.generation,
+                progress.start,
+                stop.requested,
+            )
+            where = (
+                f"a private Dask cluster of {cluster.n_workers} workers at {address}"
+                if cluster is not None
+                else f"the Dask cluster at {address}"
+            )
             print(f"evolve: run directory {run_dir}; groups on {where}", file=sys.stderr)
-            ClusterRunner(client, address, args.segment_seconds,
-                          should_stop=stop.requested,
-                          after_source=lambda p: store_source_sets(p, args.quiet)).run([pipeline])
+            ClusterRunner(
+                client,
+                address,
+                args.segment_seconds,
+                should_stop=stop.requested,
+                after_source=lambda p: store_source_sets(p, args.quiet),
+            ).run([pipeline])
             progress.close()
             if config.record_best_paths and not args.no_record:
                 session = Session(args, run_dir, config.arena_file, stop)
@@ -645,8 +816,14 @@ def main(argv: list[str] | None = None) -> int:
             session = Session(args, run_dir, config.arena_file, stop)
             stop.check()
             progress = Progress(session.node, args.quiet)
-            pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
-                                progress.start, stop.requested)
+            pipeline = Pipeline(
+                config,
+                run_dir,
+                session.evaluator,
+                progress.generation,
+                progress.start,
+                stop.requested,
+            )
             print(f"evolve: run directory {run_dir}", file=sys.stderr)
             pipeline.run_source()
             store_source_sets(pipeline, args.quiet)
@@ -664,11 +841,20 @@ def main(argv: list[str] | None = None) -> int:
         if progress is not None:
             progress.close()
         signum = stop.signum or signal.SIGINT
-        print(f"\nevolve: {signal.Signals(signum).name} received; every group's last checkpoint "
-              f"is saved.\nevolve: resume with: {resume}", file=sys.stderr)
+        print(
+            f"\nevolve: {signal.Signals(signum).name} received; every group's last checkpoint "
+            f"is saved.\nevolve: resume with: {resume}",
+            file=sys.stderr,
+        )
         return 128 + signum
-    except (WorkerError, LockstepError, LibraryError, SchedulerLost, TaskFailed,
-            LiveViewError) as error:
+    except (
+        WorkerError,
+        LockstepError,
+        LibraryError,
+        SchedulerLost,
+        TaskFailed,
+        LiveViewError,
+    ) as error:
         if progress is not None:
             progress.close()
         print(f"evolve: error: {error}\nevolve: resume with: {resume}", file=sys.stderr)

@@ -44,8 +44,11 @@ RECORDED_TOPICS = {
     "odom": (Odometry, "nav_msgs/msg/Odometry", TopicQos(depth=50)),
     "episode_state": (EpisodeState, "fb_msgs/msg/EpisodeState", TopicQos(depth=50)),
     "/clock": (Clock, "rosgraph_msgs/msg/Clock", TopicQos(depth=50)),
-    "arena": (MarkerArray, "visualization_msgs/msg/MarkerArray",
-              TopicQos(durability="transient_local", depth=1)),
+    "arena": (
+        MarkerArray,
+        "visualization_msgs/msg/MarkerArray",
+        TopicQos(durability="transient_local", depth=1),
+    ),
 }
 
 
@@ -103,16 +106,23 @@ class LockstepEpisode:
 class LockstepDriver:
     """Drives episodes on a simulator + controller pair (both under `namespace`)."""
 
-    def __init__(self, node: Node, namespace: str = "/", timeout: float = 30.0,
-                 discovery_timeout: float = 60.0) -> None:
+    def __init__(
+        self,
+        node: Node,
+        namespace: str = "/",
+        timeout: float = 30.0,
+        discovery_timeout: float = 60.0,
+    ) -> None:
         """`timeout`: wall-clock seconds a node may take to answer within an episode;
         `discovery_timeout`: seconds the simulator and controller may take to appear."""
         self.node = node
         self.timeout = timeout
         self.discovery_timeout = discovery_timeout
         prefix = namespace.rstrip("/")
-        self.names = {topic: topic if topic.startswith("/") else f"{prefix}/{topic}"
-                      for topic in RECORDED_TOPICS}
+        self.names = {
+            topic: topic if topic.startswith("/") else f"{prefix}/{topic}"
+            for topic in RECORDED_TOPICS
+        }
         self.load = node.create_client(LoadGenome, f"{prefix}/load_genome")
         self.reset = node.create_client(ResetEpisode, f"{prefix}/reset_episode")
         self.step = node.create_client(StepSimulation, f"{prefix}/step_simulation")
@@ -121,8 +131,9 @@ class LockstepDriver:
         # no CPU from the simulator and controller while they run. They are taken straight from
         # the subscriptions through a wait set, and their stamps read from the CDR bytes: an
         # executor round and a deserialisation per message took a fifth of an episode's time.
-        self.recorder = rclpy.create_node(f"{node.get_name()}_recorder", context=node.context,
-                                          start_parameter_services=False)
+        self.recorder = rclpy.create_node(
+            f"{node.get_name()}_recorder", context=node.context, start_parameter_services=False
+        )
         self.matched = False
         self.captured: dict[str, list[bytes]] = {topic: [] for topic in RECORDED_TOPICS}
         self.subscriptions: dict[str, Subscription] = {}
@@ -131,19 +142,21 @@ class LockstepDriver:
             if qos.durability == "transient_local":
                 profile.durability = DurabilityPolicy.TRANSIENT_LOCAL
             self.subscriptions[topic] = self.recorder.create_subscription(
-                msg_type, self.names[topic], lambda msg: None, profile, raw=True)
-        self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 0, 0, 0, 0, 0,
-                                       node.context.handle)
+                msg_type, self.names[topic], lambda msg: None, profile, raw=True
+            )
+        self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 0, 0, 0, 0, 0, node.context.handle)
 
     def call(self, client: object, request: object, timeout: float) -> object:
         deadline = time.monotonic() + timeout
         while not client.wait_for_service(timeout_sec=0.1):
             if time.monotonic() > deadline:
-                raise LockstepError(f"service {client.srv_name} is not available "
-                                    f"(is the node running?)")
+                raise LockstepError(
+                    f"service {client.srv_name} is not available (is the node running?)"
+                )
         future = client.call_async(request)
-        rclpy.spin_until_future_complete(self.node, future,
-                                         timeout_sec=max(0.0, deadline - time.monotonic()))
+        rclpy.spin_until_future_complete(
+            self.node, future, timeout_sec=max(0.0, deadline - time.monotonic())
+        )
         if not future.done():
             raise LockstepError(f"{client.srv_name} did not answer within {timeout} s")
         response = future.result()
@@ -181,19 +194,27 @@ class LockstepDriver:
         needed = [t for t in self.names if t != "cmd_vel"]
         while any(self.subscriptions[t].get_publisher_count() == 0 for t in needed):
             if time.monotonic() > deadline:
-                missing = [self.names[t] for t in needed
-                           if self.subscriptions[t].get_publisher_count() == 0]
-                raise LockstepError(f"no publisher on {', '.join(missing)} (is the simulator "
-                                    f"running?)")
+                missing = [
+                    self.names[t]
+                    for t in needed
+                    if self.subscriptions[t].get_publisher_count() == 0
+                ]
+                raise LockstepError(
+                    f"no publisher on {', '.join(missing)} (is the simulator running?)"
+                )
             time.sleep(0.05)
         # The controller too: its scan subscriptions and its cmd_vel publisher on the graph (a
         # step whose scans reach no controller waits for a command that never comes).
         scans = [self.names["ir_scan"], self.names["light_scan"]]
-        while (any(self.recorder.count_subscribers(name) < 2 for name in scans)
-               or self.subscriptions["cmd_vel"].get_publisher_count() == 0):
+        while (
+            any(self.recorder.count_subscribers(name) < 2 for name in scans)
+            or self.subscriptions["cmd_vel"].get_publisher_count() == 0
+        ):
             if time.monotonic() > deadline:
-                raise LockstepError(f"no controller subscribed to {', '.join(scans)} and "
-                                    f"publishing {self.names['cmd_vel']} (is it running?)")
+                raise LockstepError(
+                    f"no controller subscribed to {', '.join(scans)} and "
+                    f"publishing {self.names['cmd_vel']} (is it running?)"
+                )
             time.sleep(0.05)
         if task is None:
             time.sleep(0.3)  # let the publishers' side match the new subscriptions
@@ -216,32 +237,46 @@ class LockstepDriver:
             else:
                 return
 
-    def drive(self, genome: np.ndarray, task: str, seed: int = 0,
-              steps: int | None = None) -> LockstepEpisode:
+    def drive(
+        self, genome: np.ndarray, task: str, seed: int = 0, steps: int | None = None
+    ) -> LockstepEpisode:
         """One episode of `genome` on `task`, to its end (or `steps` steps)."""
         self.wait_for_publishers(task)
-        self.call(self.load, LoadGenome.Request(genome=Genome(genes=np.asarray(genome,
-                                                                               float))), 10.0)
+        self.call(
+            self.load, LoadGenome.Request(genome=Genome(genes=np.asarray(genome, float))), 10.0
+        )
         while self.drain(0.0):  # whatever an earlier episode left
             pass
         for queue in self.captured.values():
             queue.clear()
         reset = self.call(self.reset, ResetEpisode.Request(task=task, seed=seed), 10.0)
         max_steps = int(steps or reset.state.max_steps)
-        step = self.call(self.step, StepSimulation.Request(steps=max_steps,
-                                                           timeout=self.timeout),
-                         self.timeout + STEP_ALLOWANCE * max_steps)
+        step = self.call(
+            self.step,
+            StepSimulation.Request(steps=max_steps, timeout=self.timeout),
+            self.timeout + STEP_ALLOWANCE * max_steps,
+        )
         done = int(step.steps_done)
-        expected = {"ir_scan": done, "light_scan": done, "cmd_vel": done, "odom": done + 1,
-                    "episode_state": done + 1, "/clock": done + 1}
+        expected = {
+            "ir_scan": done,
+            "light_scan": done,
+            "cmd_vel": done,
+            "odom": done + 1,
+            "episode_state": done + 1,
+            "/clock": done + 1,
+        }
         deadline = time.monotonic() + self.timeout
-        while any(len(self.captured[t]) < n for t, n in expected.items()) or \
-                not self.captured["arena"]:
+        while (
+            any(len(self.captured[t]) < n for t, n in expected.items())
+            or not self.captured["arena"]
+        ):
             remaining = deadline - time.monotonic()
             if remaining <= 0.0:
                 counts = {t: len(q) for t, q in self.captured.items()}
-                raise LockstepError(f"messages of the episode missing after {self.timeout} s: "
-                                    f"got {counts}, expected {expected}")
+                raise LockstepError(
+                    f"messages of the episode missing after {self.timeout} s: "
+                    f"got {counts}, expected {expected}"
+                )
             self.drain(remaining)
         messages = []
         poses = []
@@ -249,12 +284,18 @@ class LockstepDriver:
             msg_type, type_name, _ = RECORDED_TOPICS[topic]
             name = self.names[topic]
             for data in queue:
-                messages.append(RecordedMessage(name, type_name, bytes(data),
-                                                cdr_stamp_ns(data, msg_type)))
+                messages.append(
+                    RecordedMessage(name, type_name, bytes(data), cdr_stamp_ns(data, msg_type))
+                )
                 if topic == "odom":
                     msg = deserialize_message(data, msg_type)
-                    poses.append((msg.pose.pose.position.x, msg.pose.pose.position.y,
-                                  quaternion_yaw(msg.pose.pose.orientation)))
+                    poses.append(
+                        (
+                            msg.pose.pose.position.x,
+                            msg.pose.pose.position.y,
+                            quaternion_yaw(msg.pose.pose.orientation),
+                        )
+                    )
         messages.sort(key=lambda m: m.log_time_ns)
         qos = {self.names[t]: q for t, (_, _, q) in RECORDED_TOPICS.items()}
         return LockstepEpisode(messages, qos, step.state, np.array(poses))

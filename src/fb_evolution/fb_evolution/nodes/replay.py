@@ -64,35 +64,56 @@ def build_parser() -> argparse.ArgumentParser:
     parser = parameters.ArgumentParser(
         prog="replay",
         description="Play a recorded fb episode (a rosbag2 directory: metadata.yaml + .mcap)\n"
-                    "back onto its topics with the recorded QoS, /clock included, paced by\n"
-                    "the recorded time; and/or draw its path on the arena. ROS arguments\n"
-                    "(--ros-args -r /odom:=/other ...) apply.",
+        "back onto its topics with the recorded QoS, /clock included, paced by\n"
+        "the recorded time; and/or draw its path on the arena. ROS arguments\n"
+        "(--ros-args -r /odom:=/other ...) apply.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog="examples:\n"
-               "  replay BAG_DIR --rate 10                  play ten times as fast\n"
-               "  replay BAG_DIR --png path.png --no-play   only draw the path\n"
-               "  replay BAG_DIR --topics /odom /clock      play two topics only\n"
-               "on a full ROS 2 install, `ros2 bag play BAG_DIR` plays the bag too.")
+        "  replay BAG_DIR --rate 10                  play ten times as fast\n"
+        "  replay BAG_DIR --png path.png --no-play   only draw the path\n"
+        "  replay BAG_DIR --topics /odom /clock      play two topics only\n"
+        "on a full ROS 2 install, `ros2 bag play BAG_DIR` plays the bag too.",
+    )
     parser.add_argument("bag", help="the bag directory (the one holding metadata.yaml)")
-    parser.add_argument("--rate", type=non_negative, default=1.0,
-                        help="speed-up over the recorded time (10: ten times as fast); 0 plays "
-                             "as fast as possible (default: 1.0, the recording's own pace)")
-    parser.add_argument("--topics", nargs="+", metavar="TOPIC",
-                        help="play only these topics (default: every recorded topic)")
+    parser.add_argument(
+        "--rate",
+        type=non_negative,
+        default=1.0,
+        help="speed-up over the recorded time (10: ten times as fast); 0 plays "
+        "as fast as possible (default: 1.0, the recording's own pace)",
+    )
+    parser.add_argument(
+        "--topics",
+        nargs="+",
+        metavar="TOPIC",
+        help="play only these topics (default: every recorded topic)",
+    )
     parser.add_argument("--png", metavar="OUT.png", help="draw the recorded path on the arena")
-    parser.add_argument("--no-play", action="store_true",
-                        help="do not publish (with --png: draw and exit)")
-    parser.add_argument("--wait-for-subscribers", type=non_negative, default=0.0,
-                        metavar="SECONDS",
-                        help="before playing, wait up to SECONDS until every played topic has a "
-                             "subscriber (default: 0, start at once)")
-    parser.add_argument("--live", action="store_true",
-                        help="start the Foxglove bridge beside the replay: play once a "
-                             "Foxglove client subscribes, keep serving after the end until "
-                             "Ctrl-C")
-    parser.add_argument("--live-port", type=port_number, default=DEFAULT_PORT, metavar="PORT",
-                        help=f"the bridge's port with --live (default: {DEFAULT_PORT}; 0: any "
-                             "free port)")
+    parser.add_argument(
+        "--no-play", action="store_true", help="do not publish (with --png: draw and exit)"
+    )
+    parser.add_argument(
+        "--wait-for-subscribers",
+        type=non_negative,
+        default=0.0,
+        metavar="SECONDS",
+        help="before playing, wait up to SECONDS until every played topic has a "
+        "subscriber (default: 0, start at once)",
+    )
+    parser.add_argument(
+        "--live",
+        action="store_true",
+        help="start the Foxglove bridge beside the replay: play once a "
+        "Foxglove client subscribes, keep serving after the end until "
+        "Ctrl-C",
+    )
+    parser.add_argument(
+        "--live-port",
+        type=port_number,
+        default=DEFAULT_PORT,
+        metavar="PORT",
+        help=f"the bridge's port with --live (default: {DEFAULT_PORT}; 0: any free port)",
+    )
     return parser
 
 
@@ -124,9 +145,11 @@ def bag_records(bag: str, topics: Iterable[str]) -> Iterator[RecordedMessage]:
 def qos_profile(qos: TopicQos) -> QoSProfile:
     """The rclpy profile of a recorded QoS."""
     return QoSProfile(
-        history=HistoryPolicy[qos.history.upper()], depth=max(qos.depth, 1),
+        history=HistoryPolicy[qos.history.upper()],
+        depth=max(qos.depth, 1),
         reliability=ReliabilityPolicy[qos.reliability.upper()],
-        durability=DurabilityPolicy[qos.durability.upper()])
+        durability=DurabilityPolicy[qos.durability.upper()],
+    )
 
 
 class ReplayNode(Node):
@@ -140,11 +163,14 @@ class ReplayNode(Node):
         for topic, info in topics.items():
             msg_class = message_class(info.msgtype)
             if msg_class is None:
-                self.get_logger().info(f"skipping {topic}: {info.msgtype} is not installed "
-                                       "(it plays on a full ROS 2 install)")
+                self.get_logger().info(
+                    f"skipping {topic}: {info.msgtype} is not installed "
+                    "(it plays on a full ROS 2 install)"
+                )
                 continue
             self.publishers_by_topic[topic] = self.create_publisher(
-                msg_class, topic, qos_profile(info.qos))
+                msg_class, topic, qos_profile(info.qos)
+            )
             self.total += info.message_count
 
     def wait_for_subscribers(self, timeout: float) -> bool:
@@ -156,8 +182,12 @@ class ReplayNode(Node):
             time.sleep(0.02)
         return True
 
-    def play(self, messages: Iterable[RecordedMessage], rate: float,
-             stopped: Callable[[], bool] = lambda: False) -> bool:
+    def play(
+        self,
+        messages: Iterable[RecordedMessage],
+        rate: float,
+        stopped: Callable[[], bool] = lambda: False,
+    ) -> bool:
         """Publish in order, message i at (log time i - log time 0) / rate after the start;
         False if `stopped()` became true first (checked between messages and while waiting)."""
         start, first = time.monotonic(), None
@@ -196,12 +226,12 @@ def replay(argv: list[str]) -> None:
     if options.topics:
         wanted = [t if t.startswith("/") else "/" + t for t in options.topics]
         if unknown := [t for t in wanted if t not in topics]:
-            raise RecordingError(f"{', '.join(unknown)} not in the bag; it has: "
-                                 f"{', '.join(topics)}")
+            raise RecordingError(
+                f"{', '.join(unknown)} not in the bag; it has: {', '.join(topics)}"
+            )
         topics = {t: topics[t] for t in wanted}
     if options.png:
-        print(f"replay: drew the path to {render_bag_path(options.bag, options.png)}",
-              flush=True)
+        print(f"replay: drew the path to {render_bag_path(options.bag, options.png)}", flush=True)
     if options.no_play:
         return
 
@@ -215,19 +245,26 @@ def replay(argv: list[str]) -> None:
     try:
         node = ReplayNode(topics)
         if options.live:
-            live = start_beside(node, node.publishers_by_topic, options.live_port,
-                                lambda: bool(signals), lambda line: print(f"replay: {line}",
-                                                                           flush=True))
+            live = start_beside(
+                node,
+                node.publishers_by_topic,
+                options.live_port,
+                lambda: bool(signals),
+                lambda line: print(f"replay: {line}", flush=True),
+            )
             if live is None:
                 raise KeyboardInterrupt
         if options.wait_for_subscribers > 0 and not node.wait_for_subscribers(
-                options.wait_for_subscribers):
+            options.wait_for_subscribers
+        ):
             node.get_logger().warning("not every topic has a subscriber; playing anyway")
         pace = f"at rate {options.rate:g}" if options.rate > 0 else "as fast as possible"
-        node.get_logger().info(f"playing {options.bag}: {len(node.publishers_by_topic)} topics, "
-                               f"{pace}")
-        if not node.play(bag_records(options.bag, node.publishers_by_topic), options.rate,
-                         lambda: bool(signals)):
+        node.get_logger().info(
+            f"playing {options.bag}: {len(node.publishers_by_topic)} topics, {pace}"
+        )
+        if not node.play(
+            bag_records(options.bag, node.publishers_by_topic), options.rate, lambda: bool(signals)
+        ):
             raise KeyboardInterrupt
         node.wait_for_acks()
         print(f"replay: played {node.played} messages", flush=True)

@@ -54,38 +54,67 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="study",
         description="Family Bootstrapping across many generated trails: generate a task family "
-                    "that passes the acceptance test, evolve every trail from EMO, ESO and "
-                    "random starts, and report the paired tests across trails, relatedness vs "
-                    "convergence and the automatic choice of ancestors.",
+        "that passes the acceptance test, evolve every trail from EMO, ESO and "
+        "random starts, and report the paired tests across trails, relatedness vs "
+        "convergence and the automatic choice of ancestors.",
         epilog="Examples:\n"
-               "  study                                   N = 30 trails, the paper's numbers\n"
-               "  study --preset study-quick              4 small trails, about a minute\n"
-               "  study --trails 10 --family-seed 3 --output runs/study10\n"
-               "  study --family my-family.yaml           trails from an existing family file\n"
-               "  study --resume runs/study10             continue an interrupted study\n"
-               "Results: STUDY_DIR/summary.md, summary.json, trails/*.md, relatedness.csv, "
-               "figures/ (fb_evolution README: 'The study').",
+        "  study                                   N = 30 trails, the paper's numbers\n"
+        "  study --preset study-quick              4 small trails, about a minute\n"
+        "  study --trails 10 --family-seed 3 --output runs/study10\n"
+        "  study --family my-family.yaml           trails from an existing family file\n"
+        "  study --resume runs/study10             continue an interrupted study\n"
+        "Results: STUDY_DIR/summary.md, summary.json, trails/*.md, relatedness.csv, "
+        "figures/ (fb_evolution README: 'The study').",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("--preset", choices=STUDY_PRESETS, default="study",
-                        help="the study's numbers (default: study, N = 30 on the paper preset)")
-    parser.add_argument("--config", type=Path, metavar="FILE",
-                        help="a YAML file overriding any part of the study preset")
-    parser.add_argument("--set", dest="assignments", action="append", default=[],
-                        metavar="KEY=VALUE",
-                        help="override one value, e.g. --set family.trails=10 or "
-                             "--set experiment.overrides.target.runs=5 (repeatable)")
+    parser.add_argument(
+        "--preset",
+        choices=STUDY_PRESETS,
+        default="study",
+        help="the study's numbers (default: study, N = 30 on the paper preset)",
+    )
+    parser.add_argument(
+        "--config",
+        type=Path,
+        metavar="FILE",
+        help="a YAML file overriding any part of the study preset",
+    )
+    parser.add_argument(
+        "--set",
+        dest="assignments",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override one value, e.g. --set family.trails=10 or "
+        "--set experiment.overrides.target.runs=5 (repeatable)",
+    )
     parser.add_argument("--seed", type=int, help="master seed of the evolution")
     parser.add_argument("--trails", type=int, metavar="N", help="trails to generate")
     parser.add_argument("--family-seed", type=int, metavar="S", help="the generator's seed")
-    parser.add_argument("--family", type=Path, metavar="FILE",
-                        help="use the trails of this family file instead of generating them")
-    parser.add_argument("--output", type=Path, metavar="STUDY_DIR",
-                        help="study directory (default: runs/study-seed<seed>-<time>)")
-    parser.add_argument("--resume", type=Path, metavar="STUDY_DIR",
-                        help="continue the study in STUDY_DIR with its recorded config")
-    parser.add_argument("--analyse", type=Path, metavar="STUDY_DIR",
-                        help="only (re)write the summary, tables and figures of a study")
+    parser.add_argument(
+        "--family",
+        type=Path,
+        metavar="FILE",
+        help="use the trails of this family file instead of generating them",
+    )
+    parser.add_argument(
+        "--output",
+        type=Path,
+        metavar="STUDY_DIR",
+        help="study directory (default: runs/study-seed<seed>-<time>)",
+    )
+    parser.add_argument(
+        "--resume",
+        type=Path,
+        metavar="STUDY_DIR",
+        help="continue the study in STUDY_DIR with its recorded config",
+    )
+    parser.add_argument(
+        "--analyse",
+        type=Path,
+        metavar="STUDY_DIR",
+        help="only (re)write the summary, tables and figures of a study",
+    )
     add_worker_arguments(parser)
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     return parser
@@ -98,11 +127,20 @@ def _say(text: str) -> None:
 def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
     """Validate the command line and create (or reopen) the study directory."""
     if args.resume:
-        if args.config or args.assignments or args.seed is not None or args.output or \
-                args.trails is not None or args.family_seed is not None or args.family:
-            raise ConfigError("command line", "--resume",
-                              "takes the study's recorded config: do not combine it with "
-                              "other settings")
+        if (
+            args.config
+            or args.assignments
+            or args.seed is not None
+            or args.output
+            or args.trails is not None
+            or args.family_seed is not None
+            or args.family
+        ):
+            raise ConfigError(
+                "command line",
+                "--resume",
+                "takes the study's recorded config: do not combine it with other settings",
+            )
         load_study_dir(args.resume)
         return args.resume
     assignments = list(args.assignments)
@@ -121,12 +159,20 @@ def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
     root = args.output or Path("runs") / f"{args.preset}-seed{study.seed}-{stamp}"
     if root.exists() and any(root.iterdir()):
-        raise ConfigError(str(root), "--output",
-                          "exists and is not empty: choose another or --resume it")
+        raise ConfigError(
+            str(root), "--output", "exists and is not empty: choose another or --resume it"
+        )
     root.mkdir(parents=True, exist_ok=True)
-    write_study_config(study, StudyDirectory(root), {
-        "command": ["study", *raw], "preset": args.preset, "commit": git_commit(),
-        "started": datetime.now(UTC).isoformat()})
+    write_study_config(
+        study,
+        StudyDirectory(root),
+        {
+            "command": ["study", *raw],
+            "preset": args.preset,
+            "commit": git_commit(),
+            "started": datetime.now(UTC).isoformat(),
+        },
+    )
     return root
 
 
@@ -158,13 +204,14 @@ def main(argv: list[str] | None = None) -> int:
     stop.install()
     session = progress = client = cluster = None
     timing = SessionTiming(args.scheduler or f"simulator nodes ({args.workers} worker(s))")
-    resume = f"study --resume {root}" + (f" --scheduler {args.scheduler}" if args.scheduler
-                                         else "")
+    resume = f"study --resume {root}" + (f" --scheduler {args.scheduler}" if args.scheduler else "")
     try:
         if not files.family.exists():
-            _say(f"the family of {study.family.file}" if study.family.file else
-                 f"generating {study.family.trails} trails (generator seed "
-                 f"{study.family.seed})")
+            _say(
+                f"the family of {study.family.file}"
+                if study.family.file
+                else f"generating {study.family.trails} trails (generator seed {study.family.seed})"
+            )
         family = prepare_family(study, files, progress=None if args.quiet else _say)
         stop.check()
         arena = load_arena(family)
@@ -175,30 +222,51 @@ def main(argv: list[str] | None = None) -> int:
                 config = load_run_config(run_dir / "config.yaml")
             else:
                 run_dir.mkdir(parents=True, exist_ok=True)
-                write_config(config, run_dir, {"command": ["study", *raw], "study": str(root),
-                                               "commit": git_commit(),
-                                               "started": datetime.now(UTC).isoformat()})
+                write_config(
+                    config,
+                    run_dir,
+                    {
+                        "command": ["study", *raw],
+                        "study": str(root),
+                        "commit": git_commit(),
+                        "started": datetime.now(UTC).isoformat(),
+                    },
+                )
             load_config_arena(config)
             configs[run_dir] = config
         main_config = next(iter(configs.values()))
-        _say(f"{len(main_config.target.tasks)} trails; {len(configs)} source task(s): "
-             + ", ".join(c.source.task for c in configs.values()) + f"; study directory {root}")
+        _say(
+            f"{len(main_config.target.tasks)} trails; {len(configs)} source task(s): "
+            + ", ".join(c.source.task for c in configs.values())
+            + f"; study directory {root}"
+        )
         evolve = None
         if args.scheduler:
             # every experiment's groups at once on the Dask cluster
             address, cluster = open_scheduler(args.scheduler, root / "logs" / "dask")
             client = connect(address)
-            _say(f"groups on a private Dask cluster of {cluster.n_workers} workers at {address}"
-                 if cluster is not None else f"groups on the Dask cluster at {address}")
+            _say(
+                f"groups on a private Dask cluster of {cluster.n_workers} workers at {address}"
+                if cluster is not None
+                else f"groups on the Dask cluster at {address}"
+            )
             progress = Progress(None, args.quiet)
 
             def evolve(configs: dict[Path, ExperimentConfig]) -> None:
-                pipelines = [Pipeline(config, run_dir,
-                                      DaskEvaluator(client, load_config_arena(config)),
-                                      progress.generation, progress.start, stop.requested)
-                             for run_dir, config in configs.items()]
-                ClusterRunner(client, address, args.segment_seconds,
-                              should_stop=stop.requested).run(pipelines)
+                pipelines = [
+                    Pipeline(
+                        config,
+                        run_dir,
+                        DaskEvaluator(client, load_config_arena(config)),
+                        progress.generation,
+                        progress.start,
+                        stop.requested,
+                    )
+                    for run_dir, config in configs.items()
+                ]
+                ClusterRunner(
+                    client, address, args.segment_seconds, should_stop=stop.requested
+                ).run(pipelines)
         else:
             session = Session(args, files.experiment, main_config.arena_file, stop)
             stop.check()
@@ -206,16 +274,30 @@ def main(argv: list[str] | None = None) -> int:
 
             def evolve(configs: dict[Path, ExperimentConfig]) -> None:
                 for run_dir, config in configs.items():
-                    pipeline = Pipeline(config, run_dir, session.evaluator, progress.generation,
-                                        progress.start, stop.requested)
+                    pipeline = Pipeline(
+                        config,
+                        run_dir,
+                        session.evaluator,
+                        progress.generation,
+                        progress.start,
+                        stop.requested,
+                    )
                     pipeline.run()
+
         timing.lap("set-up")
         evolve(configs)
         timing.lap("experiments")
         # then the automatic choice's rules, from the library of the experiments' sets
-        rules = auto_experiment_configs(study, files, {
-            "command": ["study", *raw], "study": str(root), "commit": git_commit(),
-            "started": datetime.now(UTC).isoformat()})
+        rules = auto_experiment_configs(
+            study,
+            files,
+            {
+                "command": ["study", *raw],
+                "study": str(root),
+                "commit": git_commit(),
+                "started": datetime.now(UTC).isoformat(),
+            },
+        )
         if rules:
             _say(f"automatic choice: rules {', '.join(study.auto_rules)} on every trail")
             evolve(rules)

@@ -61,42 +61,79 @@ RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 # evaluate_batch's engines: the compiled one (default) and the plain numpy reference; both give
 # the same numbers (fb_sim's tests).
 ENGINES = {"fast": evaluate_genomes_fast, "numpy": evaluate_genomes}
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+LATCHED = QoSProfile(
+    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+)
 MODES = ("lockstep", "free")
 
 PARAMETERS = (
-    ParameterSpec("arena_file", "",
-                  "the arena and its tasks (YAML, e.g. a family file of `families generate`); "
-                  "empty: fb_sim's config/arena.yaml"),
-    ParameterSpec("mode", "lockstep",
-                  "lockstep: steps happen in step_simulation, each after the controller's "
-                  "cmd_vel for its scans; free: steps at `rate` with the latest cmd_vel",
-                  choices=MODES),
-    ParameterSpec("rate", 10.0, "steps per second in free mode", minimum=0.01, maximum=1000.0,
-                  unit="Hz"),
-    ParameterSpec("step_timeout", 5.0,
-                  "wall-clock time to wait for each step's cmd_vel in lockstep, when the "
-                  "step_simulation request gives none", minimum=0.001, maximum=3600.0, unit="s",
-                  dynamic=True),
-    ParameterSpec("max_batch", 100_000, "most genomes in one evaluate_batch request",
-                  minimum=1, maximum=10_000_000, dynamic=True),
-    ParameterSpec("engine", "fast",
-                  "evaluate_batch's engine: fast (numba, compiled or loaded from its cache at "
-                  "start) or numpy (the reference); the same numbers", choices=tuple(ENGINES)),
-    ParameterSpec("odom_frame", "odom",
-                  "frame id of odom, the arena markers and episode_state",
-                  check=parameters.non_empty, rule="not empty"),
-    ParameterSpec("base_frame", "base_link", "frame id of the rover (odom's child, the scans)",
-                  check=parameters.non_empty, rule="not empty"),
+    ParameterSpec(
+        "arena_file",
+        "",
+        "the arena and its tasks (YAML, e.g. a family file of `families generate`); "
+        "empty: fb_sim's config/arena.yaml",
+    ),
+    ParameterSpec(
+        "mode",
+        "lockstep",
+        "lockstep: steps happen in step_simulation, each after the controller's "
+        "cmd_vel for its scans; free: steps at `rate` with the latest cmd_vel",
+        choices=MODES,
+    ),
+    ParameterSpec(
+        "rate", 10.0, "steps per second in free mode", minimum=0.01, maximum=1000.0, unit="Hz"
+    ),
+    ParameterSpec(
+        "step_timeout",
+        5.0,
+        "wall-clock time to wait for each step's cmd_vel in lockstep, when the "
+        "step_simulation request gives none",
+        minimum=0.001,
+        maximum=3600.0,
+        unit="s",
+        dynamic=True,
+    ),
+    ParameterSpec(
+        "max_batch",
+        100_000,
+        "most genomes in one evaluate_batch request",
+        minimum=1,
+        maximum=10_000_000,
+        dynamic=True,
+    ),
+    ParameterSpec(
+        "engine",
+        "fast",
+        "evaluate_batch's engine: fast (numba, compiled or loaded from its cache at "
+        "start) or numpy (the reference); the same numbers",
+        choices=tuple(ENGINES),
+    ),
+    ParameterSpec(
+        "odom_frame",
+        "odom",
+        "frame id of odom, the arena markers and episode_state",
+        check=parameters.non_empty,
+        rule="not empty",
+    ),
+    ParameterSpec(
+        "base_frame",
+        "base_link",
+        "frame id of the rover (odom's child, the scans)",
+        check=parameters.non_empty,
+        rule="not empty",
+    ),
 )
 
 
 def task_parameter(arena: Arena) -> ParameterSpec:
     """`task`, whose choices are the loaded arena's tasks."""
-    return ParameterSpec("task", "source",
-                         "the task of the first episode (later ones: reset_episode)",
-                         choices=arena.task_names, rule=f"the tasks of {arena.source_file}")
+    return ParameterSpec(
+        "task",
+        "source",
+        "the task of the first episode (later ones: reset_episode)",
+        choices=arena.task_names,
+        rule=f"the tasks of {arena.source_file}",
+    )
 
 
 class CommandInbox:
@@ -110,10 +147,12 @@ class CommandInbox:
 
     def __init__(self, node: Node, wheelbase: float) -> None:
         self.wheelbase = wheelbase
-        self.helper = rclpy.create_node("_sim_cmd_vel", namespace=node.get_namespace(),
-                                        context=node.context)
-        self.subscription = self.helper.create_subscription(TwistStamped, "cmd_vel",
-                                                            lambda msg: None, RELIABLE)
+        self.helper = rclpy.create_node(
+            "_sim_cmd_vel", namespace=node.get_namespace(), context=node.context
+        )
+        self.subscription = self.helper.create_subscription(
+            TwistStamped, "cmd_vel", lambda msg: None, RELIABLE
+        )
         self.wait_set = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, node.context.handle)
         self.latest: tuple[int, float, float] | None = None  # (stamp ns, left, right) m/s
 
@@ -122,8 +161,7 @@ class CommandInbox:
         self.wait_set.clear_entities()
         self.wait_set.add_subscription(self.subscription.handle)
         self.wait_set.wait(max(0, int(timeout * 1e9)))
-        if self.subscription.handle.pointer not in self.wait_set.get_ready_entities(
-                "subscription"):
+        if self.subscription.handle.pointer not in self.wait_set.get_ready_entities("subscription"):
             return False
         taken = self.subscription.handle.take_message(TwistStamped, False)
         if taken is None:
@@ -230,12 +268,28 @@ class SimNode(Node):
         rover = self.episode.rover
         stamp = self.now_stamp()
         duration = self.arena.step_duration
-        self.ir_pub.publish(scan_message(
-            stamp, self.base_frame, observation.ir_range[0], observation.ir[0],
-            rover.radius, rover.radius + rover.ir.range, duration))
-        self.light_pub.publish(scan_message(
-            stamp, self.base_frame, observation.light_range[0], observation.light[0],
-            0.0, rover.light.range, duration))
+        self.ir_pub.publish(
+            scan_message(
+                stamp,
+                self.base_frame,
+                observation.ir_range[0],
+                observation.ir[0],
+                rover.radius,
+                rover.radius + rover.ir.range,
+                duration,
+            )
+        )
+        self.light_pub.publish(
+            scan_message(
+                stamp,
+                self.base_frame,
+                observation.light_range[0],
+                observation.light[0],
+                0.0,
+                rover.light.range,
+                duration,
+            )
+        )
         return self.clock_ns
 
     def advance(self, left: float, right: float, scans: bool = False) -> int | None:
@@ -258,8 +312,11 @@ class SimNode(Node):
         left, right = episode.wheel_speeds[0]
         linear = (left + right) / 2.0
         angular = (right - left) / episode.rover.wheelbase
-        self.odom_pub.publish(odometry_message(stamp, self.odom_frame, self.base_frame,
-                                               episode.pose[0], linear, angular))
+        self.odom_pub.publish(
+            odometry_message(
+                stamp, self.odom_frame, self.base_frame, episode.pose[0], linear, angular
+            )
+        )
         self.state_pub.publish(self.state_message())
 
     def state_message(self) -> EpisodeState:
@@ -274,17 +331,21 @@ class SimNode(Node):
         state.max_steps = int(self.arena.max_steps)
         state.step_duration = float(self.arena.step_duration)
         state.x, state.y, state.theta = (float(v) for v in episode.pose[0])
-        state.left_wheel_speed, state.right_wheel_speed = (float(v)
-                                                           for v in episode.wheel_speeds[0])
+        state.left_wheel_speed, state.right_wheel_speed = (
+            float(v) for v in episode.wheel_speeds[0]
+        )
         state.lights_on = [bool(v) for v in episode.lights_on[0]]
         state.lights_reached = int(episode.lights_reached[0])
         state.crashed = bool(episode.crashed[0])
         state.done = bool(episode.done[0])
         state.result = EpisodeResult(
-            f1_obstacle_avoidance=float(results.f1[0]), f2_light_reaching=float(results.f2[0]),
+            f1_obstacle_avoidance=float(results.f1[0]),
+            f2_light_reaching=float(results.f2[0]),
             target_time=float(results.target_time[0]),
             lights_reached=int(results.lights_reached[0]),
-            steps_survived=int(results.steps_survived[0]), crashed=bool(results.crashed[0]))
+            steps_survived=int(results.steps_survived[0]),
+            crashed=bool(results.crashed[0]),
+        )
         return state
 
     def publish_arena(self) -> None:
@@ -306,15 +367,19 @@ class SimNode(Node):
             light.pose.orientation.w = 1.0
             light.scale.x = light.scale.y = diameter
             light.scale.z = 0.002
-            light.color = (ColorRGBA(r=1.0, g=0.85, b=0.0, a=1.0) if lit[index]
-                           else ColorRGBA(r=0.5, g=0.5, b=0.5, a=0.6))
+            light.color = (
+                ColorRGBA(r=1.0, g=0.85, b=0.0, a=1.0)
+                if lit[index]
+                else ColorRGBA(r=0.5, g=0.5, b=0.5, a=0.6)
+            )
             markers.append(light)
         self.arena_pub.publish(MarkerArray(markers=markers))
 
     # --- callbacks -------------------------------------------------------------------------
 
-    def on_reset(self, request: ResetEpisode.Request,
-                 response: ResetEpisode.Response) -> ResetEpisode.Response:
+    def on_reset(
+        self, request: ResetEpisode.Request, response: ResetEpisode.Response
+    ) -> ResetEpisode.Response:
         try:
             self.reset(request.task, int(request.seed))
         except UnknownTaskError as error:
@@ -325,8 +390,9 @@ class SimNode(Node):
         response.state = self.state_message()
         return response
 
-    def on_step(self, request: StepSimulation.Request,
-                response: StepSimulation.Response) -> StepSimulation.Response:
+    def on_step(
+        self, request: StepSimulation.Request, response: StepSimulation.Response
+    ) -> StepSimulation.Response:
         response.steps_done = 0
         if self.mode != "lockstep":
             response.success = False
@@ -346,7 +412,8 @@ class SimNode(Node):
                     response.success = False
                     response.message = (
                         f"no cmd_vel stamped {stamp / 1e9:.3f} s arrived within {timeout} s "
-                        f"(is a controller subscribed to ir_scan and light_scan?)")
+                        f"(is a controller subscribed to ir_scan and light_scan?)"
+                    )
                     break
                 response.steps_done += 1
                 stamp = self.advance(*command, scans=response.steps_done < request.steps)
@@ -362,14 +429,16 @@ class SimNode(Node):
         if not self.episode.done[0]:
             self.publish_scans()
 
-    def on_evaluate(self, request: EvaluateBatch.Request,
-                    response: EvaluateBatch.Response) -> EvaluateBatch.Response:
+    def on_evaluate(
+        self, request: EvaluateBatch.Request, response: EvaluateBatch.Response
+    ) -> EvaluateBatch.Response:
         response.trajectory_steps = 0
         try:
             genomes = self.batch_genomes(request)
             task = self.arena.task(request.task)
-            results = self.evaluate(self.arena, task, genomes,
-                                    record_trajectories=request.return_trajectories)
+            results = self.evaluate(
+                self.arena, task, genomes, record_trajectories=request.return_trajectories
+            )
         except (GenomeError, UnknownTaskError, ValueError) as error:
             response.success, response.message = False, str(error)
             return response
@@ -389,8 +458,9 @@ class SimNode(Node):
     def batch_genomes(self, request: EvaluateBatch.Request) -> np.ndarray:
         length = int(request.genome_length)
         if length != GENOME_LENGTH:
-            raise GenomeError(f"genome_length must be {GENOME_LENGTH} (the paper's network), "
-                              f"got {length}")
+            raise GenomeError(
+                f"genome_length must be {GENOME_LENGTH} (the paper's network), got {length}"
+            )
         flat = np.asarray(request.genomes, dtype=np.float64)
         if flat.size == 0:
             raise GenomeError("empty batch: no genomes given")
@@ -398,8 +468,7 @@ class SimNode(Node):
             raise GenomeError(f"{flat.size} genes is not a whole number of genomes of {length}")
         n = flat.size // length
         if n > self.max_batch:
-            raise GenomeError(f"batch of {n} genomes exceeds max_batch={self.max_batch}; "
-                              f"split it")
+            raise GenomeError(f"batch of {n} genomes exceeds max_batch={self.max_batch}; split it")
         return validate_genomes(flat.reshape(n, length))
 
 
