@@ -22,9 +22,31 @@ def graph(tmp_path_factory):
     controller = ChildProcess(
         python_module("fb_controller.nodes.controller"), logs / "controller.log"
     )
+    with RosTestClient() as ros:
+        answered(ros)
     yield sim, controller
     assert controller.stop() == 0, controller.output()
     assert sim.stop() == 0, sim.output()
+
+
+def answered(ros, deadline=60.0):
+    """Until a reset and one lockstep step are answered: the simulator and the controller have
+    found each other (a scan published before they matched is lost, and that first step would
+    wait for a command that never comes), as LockstepDriver.probe does before its first
+    episode. Nothing here is timed: the deadline only guards against a hang."""
+    import time
+
+    genome = random_genomes(1, np.random.default_rng(0))[0]
+    ros.call(LoadGenome, "load_genome", LoadGenome.Request(genome=Genome(genes=genome)))
+    until = time.monotonic() + deadline
+    while time.monotonic() < until:
+        ros.call(ResetEpisode, "reset_episode", ResetEpisode.Request(task="source"))
+        step = ros.call(
+            StepSimulation, "step_simulation", StepSimulation.Request(steps=1, timeout=1.0)
+        )
+        if step.success:
+            return
+    raise AssertionError(f"no lockstep step answered within {deadline} s")
 
 
 def drive(ros, odom, task, genome, steps=200):

@@ -110,6 +110,8 @@ def test_the_summary_agrees_with_the_experiments_results(tiny):
         for trail in summary["per_trail"]:
             ancestry, _, source = start.partition("@")
             run = f"experiment-{source}" if source else "experiment"
+            if start.startswith("auto-"):  # a rule's experiment: auto-<rule>/, ancestry auto
+                run, ancestry = start, "auto"
             result = json.loads(
                 (out / run / "results" / f"target-{trail}-{ancestry}.json").read_text()
             )
@@ -125,6 +127,8 @@ def test_the_summary_agrees_with_the_experiments_results(tiny):
         "random",
         "EMO@source-sparse",
         "ESO@source-sparse",
+        "auto-portfolio",
+        "auto-probe",
     ]
     tests = {(r["a"], r["b"], r["metric"]) for r in summary["paired_tests"]}
     assert ("EMO", "ESO", "success_rate") in tests and ("ESO", "random", "best_time") in tests
