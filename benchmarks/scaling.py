@@ -138,6 +138,8 @@ def main() -> None:
             "experiment.overrides.target.generations=1",
             "--set",
             "experiment.overrides.source.generations=1",
+            "--set",
+            "auto_rules=[]",
         )
     family = root / "family" / "family.yaml"
     seconds: dict[int, float] = {}
