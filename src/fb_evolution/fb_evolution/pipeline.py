@@ -552,12 +552,16 @@ def _states_from_npz(data: Any) -> tuple[list[NSGA2State], dict[str, np.ndarray]
         )
         for i in range(len(rng_states))
     ]
-    history = {
+    return states, _history_from_npz(data)
+
+
+def _history_from_npz(data: Any) -> dict[str, np.ndarray]:
+    """A checkpoint's per-generation history (its `history_<name>` arrays), by name."""
+    return {
         k.removeprefix("history_"): np.array(data[k])
         for k in data.files
         if k.startswith("history_")
     }
-    return states, history
 
 
 def _bytes_array(data: bytes) -> np.ndarray:
@@ -603,12 +607,7 @@ def _cma_states_from_npz(data: Any) -> tuple[list[MOCMAState], dict[str, np.ndar
         )
         for i in range(len(rng_states))
     ]
-    history = {
-        k.removeprefix("history_"): np.array(data[k])
-        for k in data.files
-        if k.startswith("history_")
-    }
-    return states, history
+    return states, _history_from_npz(data)
 
 
 # --- the pipeline ------------------------------------------------------------------------------

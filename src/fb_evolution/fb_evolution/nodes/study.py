@@ -240,7 +240,6 @@ def main(argv: list[str] | None = None) -> int:
             + ", ".join(c.source.task for c in configs.values())
             + f"; study directory {root}"
         )
-        evolve = None
         if args.scheduler:
             # every experiment's groups at once on the Dask cluster
             address, cluster = open_scheduler(args.scheduler, root / "logs" / "dask")
