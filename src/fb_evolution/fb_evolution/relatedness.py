@@ -18,7 +18,7 @@ behavioural (one ancestor set, generation 0):
   path_overlap        mean over the set of the share of the trail's route within `radius` of the
                       ancestor's own path on the source task.
 
-Distances are along free space (fb_sim.acceptance.FreeSpace: where the body fits), the same grid
+Distances are along free space (fb_sim.routes.FreeSpace: where the body fits), the same grid
 the acceptance test uses. Pure library: evaluation is the fast engine, in-process.
 """
 
@@ -30,9 +30,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from fb_controller.rover import load_rover
-from fb_sim.acceptance import FreeSpace, Route, trail_route
 from fb_sim.arena import TRAIL_LENGTH, Arena
 from fb_sim.fast import evaluate_genomes_fast
+from fb_sim.routes import FreeSpace, Route, trail_route
 
 DEFAULT_RADIUS = 0.075
 """m: a point of a route counts as covered within this distance (half a 15 cm corridor)."""
@@ -118,7 +118,7 @@ def structural_measures(
     radius: float = DEFAULT_RADIUS,
 ) -> dict[str, float]:
     """The structural measures (module docstring) of a trail, its lights (4, 2) and its route
-    (acceptance.trail_route, every light reachable), against one source task."""
+    (routes.trail_route, every light reachable), against one source task."""
     points = space.points[list(route.nodes)]
     return {
         "light_to_source_m": float(light_to_source_distances(space, lights, source.field).mean()),

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fb_controller.config import ConfigError
+from fb_common.config import ConfigError
 from fb_controller.rover import load_rover
 from fb_evolution.relatedness import (
     covered_share,
@@ -36,8 +36,8 @@ from fb_evolution.study import (
     study_pairs,
     trail_outcome,
 )
-from fb_sim.acceptance import FreeSpace, trail_route
 from fb_sim.arena import default_arena_path, load_arena
+from fb_sim.routes import FreeSpace, trail_route
 
 
 def outcome(trail, start, success, p, best, first=10.0):

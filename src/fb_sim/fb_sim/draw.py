@@ -3,7 +3,7 @@
 `python -m fb_sim.draw OUTPUT.png [ARENA.yaml]` draws one panel per task (the source task, then
 T1..T6), like the paper's figures 2 and 3: walls, the start pose, the lights (numbered in trail
 order for target tasks), and on each source panel the shortest route of the body through all its
-lights (fb_sim.acceptance.source_route, dotted, lights numbered in its order; `--no-route` leaves
+lights (fb_sim.routes.source_route, dotted, lights numbered in its order; `--no-route` leaves
 it out).
 """
 
@@ -24,8 +24,8 @@ import numpy as np
 from matplotlib.patches import Circle, FancyArrow
 
 from fb_controller.rover import RoverSpec, load_rover
-from fb_sim.acceptance import FreeSpace, episode_reach, source_route
 from fb_sim.arena import Arena, Task, load_arena
+from fb_sim.routes import FreeSpace, episode_reach, source_route
 
 WALL_COLOUR = "#222222"
 LIGHT_COLOUR = "#f2b705"

@@ -30,30 +30,27 @@ from typing import Any, NoReturn
 import numpy as np
 import yaml
 
-from fb_controller.config import ConfigError, ConfigReader, field_path, load_yaml
-from fb_controller.files import atomic_write_text
+from fb_common.config import ConfigError, ConfigReader, field_path, load_yaml
+from fb_common.files import atomic_write_text
 from fb_controller.rover import RoverSpec, load_rover
 from fb_sim.acceptance import (
     BOOTSTRAP_LIGHTS,
     CHECKS,
     Evaluator,
-    FreeSpace,
-    Route,
     Verdict,
     bootstrap_verdict,
     coverage_verdict,
-    episode_reach,
     feasibility_verdict,
-    hand_written,
     pick_engine,
     positive_int,
     random_reach_fractions,
     seed_value,
     task_rng,
-    trail_route,
 )
 from fb_sim.arena import TRAIL_LENGTH, Arena, Task, load_arena
+from fb_sim.baselines import hand_written
 from fb_sim.geometry import point_segment_distances, segments_cross
+from fb_sim.routes import FreeSpace, Route, episode_reach, trail_route
 
 SOURCE_TASK = "source"
 """Name of the source task in a written family file."""
@@ -782,7 +779,7 @@ def family_text(family: GeneratedFamily) -> str:
 
 
 def write_family(path: Path, family: GeneratedFamily) -> Path:
-    """Write the family file atomically (fb_controller.files); the same family gives the same
+    """Write the family file atomically (fb_common.files); the same family gives the same
     bytes. Returns the path."""
     path = Path(path)
     atomic_write_text(path, family_text(family))

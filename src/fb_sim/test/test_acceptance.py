@@ -12,20 +12,19 @@ import yaml
 
 from fb_sim.acceptance import (
     DEFAULT_THRESHOLD,
-    FreeSpace,
     ReachFractions,
     bootstrap_passes,
     bootstrap_verdict,
     check_family,
     coverage_verdict,
-    hand_written,
     main,
     pick_engine,
     task_rng,
-    trail_route,
 )
 from fb_sim.arena import default_arena_path, load_arena
+from fb_sim.baselines import hand_written
 from fb_sim.engine import evaluate_genomes
+from fb_sim.routes import FreeSpace, trail_route
 
 EPISODE = {"step_duration": 5.0, "max_steps": 200, "light_reward": 50.0}
 

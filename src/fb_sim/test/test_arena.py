@@ -8,7 +8,7 @@ import pytest
 import yaml
 from sim_fixtures import arena_data
 
-from fb_controller.config import ConfigError
+from fb_common.config import ConfigError
 from fb_sim.arena import TRAIL_LENGTH, UnknownTaskError, default_arena_path, load_arena
 from fb_sim.geometry import point_segment_distances
 
@@ -211,7 +211,8 @@ def test_source_lights_cover_every_room_and_corridor(family):
     """13 source lights; each narrow room and the large room has one, and no position the body
     can reach is more than 30 cm along free space from one of them."""
     from fb_controller.rover import load_rover
-    from fb_sim.acceptance import DEFAULT_COVERAGE_RADIUS, FreeSpace
+    from fb_sim.acceptance import DEFAULT_COVERAGE_RADIUS
+    from fb_sim.routes import FreeSpace
 
     lights = family.task("source").lights
     assert lights.shape == (13, 2)

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from fb_sim.acceptance import hand_written, random_reach_fractions
+from fb_sim.acceptance import random_reach_fractions
+from fb_sim.baselines import hand_written
 
 GENOMES = 2000
 TASKS = ("T1", "T2", "T3", "T4", "T5", "T6")

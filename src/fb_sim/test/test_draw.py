@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from fb_sim.acceptance import FreeSpace, source_route
 from fb_sim.draw import ROUTE_COLOUR, draw_arena, draw_family, draw_source_route, main
+from fb_sim.routes import FreeSpace, source_route
 
 
 def test_the_source_route_is_drawn_through_the_route_s_nodes(shipped_arena, rover):

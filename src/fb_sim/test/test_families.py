@@ -17,15 +17,10 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import fb_controller.files
-from fb_controller.config import ConfigError
+import fb_common.files
+from fb_common.config import ConfigError
 from fb_sim import families
-from fb_sim.acceptance import (
-    FreeSpace,
-    check_family,
-    episode_reach,
-    trail_route,
-)
+from fb_sim.acceptance import check_family
 from fb_sim.acceptance import main as acceptance_main
 from fb_sim.arena import Task, default_arena_path, load_arena, parse_arena
 from fb_sim.families import (
@@ -43,6 +38,7 @@ from fb_sim.families import (
     write_family,
 )
 from fb_sim.geometry import point_segment_distances, segments_cross
+from fb_sim.routes import FreeSpace, episode_reach, trail_route
 
 GENOMES = 300
 """Random genomes per trail in these tests (the default is 10,000)."""
@@ -567,7 +563,7 @@ def test_a_failed_write_leaves_no_file(tmp_path, family_seed5, monkeypatch):
     def broken(*args):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(fb_controller.files.os, "replace", broken)
+    monkeypatch.setattr(fb_common.files.os, "replace", broken)
     with pytest.raises(KeyboardInterrupt):
         write_family(tmp_path / "f.yaml", family_seed5)
     assert list(tmp_path.iterdir()) == []

@@ -13,19 +13,14 @@ from sim_fixtures import box, make_arena
 from fb_sim.acceptance import (
     DEFAULT_SOURCE_MIN_LIGHTS,
     DEFAULT_SOURCE_ROUTE_SHARE,
-    HANDS,
-    FreeSpace,
     check_family,
     check_source,
-    episode_reach,
-    hand_written_source,
     main,
-    open_path_tsp,
-    run_plans,
-    source_route,
     source_verdict,
 )
 from fb_sim.arena import default_arena_path, load_arena
+from fb_sim.baselines import HANDS, hand_written_source, run_plans
+from fb_sim.routes import FreeSpace, episode_reach, open_path_tsp, source_route
 
 FAMILY_1 = default_arena_path().with_name("fb-family-1.yaml")
 
