@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import rclpy
 
+from fb_common.isolation import isolated_ros_domain
 from fb_controller.genome import random_genomes
-from fb_controller.isolation import isolated_ros_domain
 from fb_evolution.nodes.evolve import ServiceEvaluator
 from fb_evolution.processes import ChildProcess, python_module
 from fb_sim.arena import load_arena

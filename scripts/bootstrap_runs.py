@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from fb_controller.files import atomic_write_text
+from fb_common.files import atomic_write_text
 from fb_evolution.bootstrap_check import random_start_runs
 from fb_sim.arena import load_arena
 

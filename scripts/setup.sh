@@ -89,10 +89,11 @@ pkg_sha() { # content hash of a package's tracked and untracked (non-ignored) fi
   (cd "$ROOT" && git ls-files -co --exclude-standard -- "$1" 2>/dev/null | sort |
      xargs -r sha256sum 2>/dev/null; echo "$lock_sha") | sha256sum | cut -d' ' -f1
 }
-declare -A pkg_dir=([fb_msgs]=src/fb_msgs [fb_controller]=src/fb_controller [fb_sim]=src/fb_sim
+declare -A pkg_dir=([fb_msgs]=src/fb_msgs [fb_common]=src/fb_common
+                    [fb_controller]=src/fb_controller [fb_sim]=src/fb_sim
                     [fb_evolution]=src/fb_evolution [fb_system_tests]=tests)
 declare -A pkg_hash
-for pkg in fb_msgs fb_controller fb_sim fb_evolution fb_system_tests; do
+for pkg in fb_msgs fb_common fb_controller fb_sim fb_evolution fb_system_tests; do
   pkg_hash[$pkg]="$(pkg_sha "${pkg_dir[$pkg]}")"
   if [ "$(cat "$STAMPS/$pkg" 2>/dev/null)" != "${pkg_hash[$pkg]}" ] || [ ! -d "install/$pkg" ]; then
     changed+=("$pkg")

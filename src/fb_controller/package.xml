@@ -9,6 +9,7 @@
 
   <!-- the workspace's own packages -->
   <depend>fb_msgs</depend>
+  <depend>fb_common</depend>
 
   <!-- ROS 2 packages -->
   <exec_depend>rclpy</exec_depend>

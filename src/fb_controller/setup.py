@@ -24,7 +24,6 @@ setup(
     entry_points={
         "console_scripts": [
             "controller = fb_controller.nodes.controller:main",
-            "monitor = fb_controller.nodes.monitor:main",
         ]
     },
 )

@@ -9,6 +9,7 @@
 
   <!-- the workspace's own packages -->
   <depend>fb_msgs</depend>
+  <depend>fb_common</depend>
   <depend>fb_controller</depend>
 
   <!-- ROS 2 packages -->

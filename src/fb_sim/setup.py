@@ -24,8 +24,9 @@ setup(
     entry_points={
         "console_scripts": [
             "sim = fb_sim.nodes.sim:main",
-            "acceptance = fb_sim.acceptance:main",
-            "families = fb_sim.families:main",
+            "acceptance = fb_sim.acceptance_cli:main",
+            "families = fb_sim.families_cli:main",
+            "monitor = fb_sim.nodes.monitor:main",
         ]
     },
 )

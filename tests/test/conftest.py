@@ -1,8 +1,8 @@
-"""Each test session here gets its own ROS domain, host-local (fb_controller.isolation)."""
+"""Each test session here gets its own ROS domain, host-local (fb_common.isolation)."""
 
 import pytest
 
-from fb_controller.isolation import isolated_ros_domain
+from fb_common.isolation import isolated_ros_domain
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -162,7 +162,9 @@ def ros_packages():
 
 
 def test_every_python_package_of_the_workspace_is_checked():
-    assert {"fb_controller", "fb_sim", "fb_evolution", "fb_system_tests"} <= set(PYTHON_PACKAGES)
+    assert {"fb_common", "fb_controller", "fb_sim", "fb_evolution", "fb_system_tests"} <= set(
+        PYTHON_PACKAGES
+    )
 
 
 @pytest.mark.parametrize("package", PYTHON_PACKAGES)

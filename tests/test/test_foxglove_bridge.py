@@ -22,8 +22,8 @@ import rclpy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import LaserScan
 
+from fb_common.nodes.parameters import DEBUG_VARIABLE
 from fb_controller.genome import random_genomes
-from fb_controller.nodes.parameters import DEBUG_VARIABLE
 from fb_controller.rover import load_rover
 from fb_evolution.nodes.bridge import SERVING, SUBSCRIBED
 from fb_evolution.nodes.lockstep import LockstepDriver

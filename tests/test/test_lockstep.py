@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from nav_msgs.msg import Odometry
 
+from fb_common.conversions import quaternion_yaw
 from fb_controller.genome import random_genomes
-from fb_controller.nodes.conversions import quaternion_yaw
 from fb_msgs.msg import Genome
 from fb_msgs.srv import LoadGenome, ResetEpisode, StepSimulation
 from fb_sim.arena import load_arena

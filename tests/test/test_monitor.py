@@ -15,7 +15,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 
-from fb_controller.nodes.conversions import (
+from fb_common.conversions import (
     odometry_message,
     scan_message,
     time_message,
@@ -96,7 +96,7 @@ def test_once_prints_a_snapshot_of_the_published_topics(simulator, tmp_path):
     started = time.monotonic()
     monitor = ChildProcess(
         python_module(
-            "fb_controller.nodes.monitor",
+            "fb_sim.nodes.monitor",
             "--once",
             "--timeout",
             "10",
@@ -135,7 +135,7 @@ def test_once_prints_a_snapshot_of_the_published_topics(simulator, tmp_path):
 def test_once_without_publishers_times_out_with_exit_zero(tmp_path):
     monitor = ChildProcess(
         python_module(
-            "fb_controller.nodes.monitor",
+            "fb_sim.nodes.monitor",
             "--once",
             "--timeout",
             "1",
@@ -155,7 +155,7 @@ def test_once_without_publishers_times_out_with_exit_zero(tmp_path):
 def test_ctrl_c_ends_a_running_monitor_cleanly(tmp_path):
     monitor = ChildProcess(
         python_module(
-            "fb_controller.nodes.monitor",
+            "fb_sim.nodes.monitor",
             "--interval",
             "0.1",
             "--ros-args",

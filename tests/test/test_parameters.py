@@ -14,7 +14,7 @@ from ament_index_python.packages import get_package_prefix
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 
-from fb_controller.nodes.parameters import DEBUG_VARIABLE
+from fb_common.nodes.parameters import DEBUG_VARIABLE
 from fb_msgs.msg import EpisodeState
 from fb_msgs.srv import StepSimulation
 from fb_system_tests.processes import REPO_ROOT, ChildProcess
@@ -118,13 +118,13 @@ def test_controller_with_a_bad_parameter_or_missing_file_exits_with_one_line(tmp
 
 def test_monitor_with_a_bad_option_or_rover_file_exits_with_one_line(not_a_genome):
     assert_one_line(
-        run("fb_controller", "monitor", "--timeout", "-1"),
+        run("fb_sim", "monitor", "--timeout", "-1"),
         2,
         "monitor: error: argument --timeout:",
         "-1",
     )
     assert_one_line(
-        run("fb_controller", "monitor", "--rover-file", str(not_a_genome)),
+        run("fb_sim", "monitor", "--rover-file", str(not_a_genome)),
         1,
         "monitor: error: --rover-file:",
         str(not_a_genome),

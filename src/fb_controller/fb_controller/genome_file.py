@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from fb_controller.files import atomic_write_text
+from fb_common.files import atomic_write_text
 from fb_controller.genome import GENOME_LENGTH, GenomeError, validate_genomes
 
 EXPECTED = f"expected a list of {GENOME_LENGTH} genes or a mapping with a 'genes' list"

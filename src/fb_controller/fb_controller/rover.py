@@ -9,8 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fb_controller.config import ConfigReader, load_yaml
-from fb_controller.units import DEG
+from fb_common.config import ConfigReader, load_yaml
+from fb_common.units import DEG
 
 
 @dataclass(frozen=True)

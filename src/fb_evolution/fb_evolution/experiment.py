@@ -12,7 +12,7 @@ from typing import Any
 
 import yaml
 
-from fb_controller.config import ConfigError, ConfigReader, load_yaml
+from fb_common.config import ConfigError, ConfigReader, load_yaml
 from fb_evolution.survival import TIE_RULES
 
 PRESETS = ("paper", "smoke")

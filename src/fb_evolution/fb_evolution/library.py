@@ -32,7 +32,7 @@ from typing import Any, NoReturn
 import numpy as np
 import yaml
 
-from fb_controller.config import ConfigError
+from fb_common.config import ConfigError
 from fb_controller.genome import GENOME_LENGTH
 from fb_sim.arena import TRAIL_LENGTH, Arena, load_arena
 from fb_sim.engine import EpisodeResults

@@ -33,7 +33,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 import yaml
 
-from fb_controller.files import atomic_write_bytes, atomic_write_text
+from fb_common.files import atomic_write_bytes, atomic_write_text
 from fb_controller.genome import GENE_LOWER, GENE_UPPER
 from fb_evolution.ancestors import emo_ancestors, eso_ancestors, union_fronts
 from fb_evolution.batch import RunStack, ask_stack, tell_stack

@@ -20,7 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from fb_controller.files import atomic_write_text
+from fb_common.files import atomic_write_text
 from fb_evolution.ancestors import union_fronts
 from fb_evolution.experiment import load_run_config
 from fb_evolution.pipeline import OBJECTIVES, Pipeline, load_config_arena, reported_objectives

@@ -36,8 +36,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from fb_controller.config import ConfigError, ConfigReader, load_yaml
-from fb_controller.files import atomic_write_text
+from fb_common.config import ConfigError, ConfigReader, load_yaml
+from fb_common.files import atomic_write_text
 from fb_evolution.experiment import ExperimentConfig, layered, merge, parse_experiment
 from fb_evolution.experiment import preset_path as experiment_preset_path
 from fb_evolution.pipeline import Pipeline

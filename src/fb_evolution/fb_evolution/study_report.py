@@ -19,7 +19,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from fb_controller.files import atomic_write_text
+from fb_common.files import atomic_write_text
 from fb_evolution.experiment import load_run_config
 from fb_evolution.library import (
     AncestorLibrary,

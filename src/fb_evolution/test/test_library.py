@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import yaml
 
-from fb_controller.config import ConfigError
+from fb_common.config import ConfigError
 from fb_controller.genome import GENE_LOWER, GENE_UPPER
 from fb_controller.rover import load_rover
 from fb_evolution import library as library_module

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 pytest.importorskip("deap")
-from fb_controller.config import ConfigError
+from fb_common.config import ConfigError
 from fb_evolution.experiment import load_experiment, load_run_config
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, plan, write_config
 from fb_evolution.report import write_report

@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from fb_controller.config import ConfigError
+from fb_common.config import ConfigError
 from fb_evolution.experiment import load_experiment, parse_assignment, parse_experiment
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, plan, write_config
 from fb_sim.arena import default_arena_path, load_arena

@@ -16,7 +16,7 @@ from typing import Literal
 
 import numpy as np
 
-from fb_controller.config import ConfigError, ConfigReader, field_path, load_yaml
+from fb_common.config import ConfigError, ConfigReader, field_path, load_yaml
 from fb_controller.rover import RoverSpec, load_rover
 from fb_sim.geometry import point_segment_distances
 

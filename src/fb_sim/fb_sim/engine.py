@@ -1,20 +1,16 @@
-"""The batched engine: N rovers on one task, stepped together with numpy.
+"""The engine: N rovers on one task, by the rules of fb_sim.rules (compiled, one rover at a
+time), in two schedules.
 
-One step of a running episode (the rules, decided in the README):
-  1. sense at the current pose (fb_sim.sensors) -> the policy -> wheel speeds, clamped to
-     +-max_wheel_speed;
-  2. f1 = V (1 - sqrt(dv)) (1 - I) from this step's wheel speeds and IR readings;
-  3. move: exact arc integration over step_duration (straight when the wheels are equal);
-  4. collision: the body touching a wall (centre-to-wall distance <= radius) at the new pose ends
-     the episode; that step scores nothing and is not survived; the pose stays the touching pose;
-  5. lights: every lit light within the body radius of the centre goes off (target: the next
-     trail light comes on); f2 = H if a light was reached, else 1 / (1 + d), d in cm to the
-     closest lit light (0 if none is lit);
-  6. the episode ends on the last trail light, on the last source light, or at max_steps.
-Ended episodes stop changing. F1 = sum f1 / max_steps and F2 = sum f2 / max_steps.
+- `evaluate_genomes`: one episode per genome with the paper's network, run to its end in
+  compiled code, in parallel (fb_sim.fast). This is the one evaluation function: evolution, the
+  studies, the simulator node's evaluate_batch and the acceptance checks all run it.
+- `BatchEpisode`: N episodes stepped from Python, one call per step (`observe`, then `advance`
+  with wheel speeds from any policy): the simulator node's lockstep and free modes, the wall
+  follower, `run_episodes`. Each call runs the same compiled rule functions over its rows, so
+  an episode stepped here equals the same genome's episode in evaluate_genomes bit for bit.
 
-The per-step work lives in small array functions (`integrate_arc`, `touching_walls`, ...) so that
-a compiled engine can replace them one by one and be checked against this one.
+The rules themselves (what one step does) are described once, in fb_sim.rules (and the
+package README); fb_sim.reference is the independent oracle both schedules are tested against.
 """
 
 from __future__ import annotations
@@ -23,15 +19,17 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
-from fb_controller.drive import clamp_wheel_speeds, network_output_to_wheel_speed
-from fb_controller.genome import GENOME_LENGTH, validate_genomes
-from fb_controller.network import BatchedNetwork
-from fb_controller.rover import RoverSpec, load_rover
-from fb_controller.units import CM
+from fb_common.drive import network_output_to_wheel_speed
+from fb_controller.genome import GENOME_LENGTH, INPUT_COUNT, validate_genomes
+from fb_controller.rover import RoverSpec
+from fb_sim import fast
 from fb_sim.arena import Arena, Task
-from fb_sim.geometry import norm, point_segment_distances
-from fb_sim.sensors import Observation, sense_ir, sense_light
+from fb_sim.rules.ir import sense_ir
+from fb_sim.rules.light import sense_light
+from fb_sim.rules.step import Rovers, advance_rover, heading, new_scratch
+from fb_sim.rules.world import World, default_rover, world_for
 
 Policy = Callable[[np.ndarray], np.ndarray]
 """Network inputs (N, 16) -> network outputs (N, 2) in (-0.5, 0.5), read as wheel speeds in cm/s."""
@@ -63,55 +61,61 @@ class EpisodeResults:
         return int(self.f1.shape[0])
 
 
-def integrate_arc(
-    poses: np.ndarray, left: np.ndarray, right: np.ndarray, wheelbase: float, duration: float
-) -> np.ndarray:
-    """Poses after driving the wheels for `duration` s: poses (N, 3), left, right (N,) m/s
-    -> (N, 3). Exact for constant wheel speeds; theta is not wrapped.
+@dataclass(frozen=True)
+class Observation:
+    """Sensor readings of N rovers. ir, light: activations (N, K), (N, C) in [0, 1] (float32
+    values); ir_range, light_range: m from the rover centre, inf where nothing is sensed."""
 
-    The centre moves along a circular arc of turn phi = omega * duration; its chord has length
-    v * duration * sin(phi/2) / (phi/2) at heading theta + phi/2 (a straight line when phi = 0),
-    which stays accurate for tiny phi, unlike R (sin(theta + phi) - sin(theta)).
-    """
-    linear = (left + right) / 2.0
-    angular = (right - left) / wheelbase
-    turn = angular * duration
-    half = turn / 2.0
-    straight = half == 0.0
-    sinc = np.where(straight, 1.0, np.sin(half) / np.where(straight, 1.0, half))
-    chord = linear * duration * sinc
-    direction = poses[:, 2] + half
-    out = np.empty_like(poses)
-    out[:, 0] = poses[:, 0] + chord * np.cos(direction)
-    out[:, 1] = poses[:, 1] + chord * np.sin(direction)
-    out[:, 2] = poses[:, 2] + turn
-    return out
+    ir: np.ndarray
+    light: np.ndarray
+    ir_range: np.ndarray
+    light_range: np.ndarray
+
+    @property
+    def inputs(self) -> np.ndarray:
+        """Network inputs (N, K + C): the IR activations, then the light activations."""
+        return np.concatenate([self.ir, self.light], axis=1)
 
 
-def touching_walls(points: np.ndarray, walls: np.ndarray, radius: float) -> np.ndarray:
-    """Whether a body of `radius` at each point touches a wall: points (N, 2) -> bool (N,)."""
-    return (point_segment_distances(points, walls) <= radius).any(axis=1)
+# --------------------------------------------------------------------------- stepping
 
 
-def f1_obstacle_avoidance(
-    left: np.ndarray, right: np.ndarray, ir_max: np.ndarray, max_speed: float
-) -> np.ndarray:
-    """The paper's per-step f1 = V (1 - sqrt(dv)) (1 - I): wheel speeds (N,) m/s, ir_max (N,)."""
-    speed = np.abs(left + right) / (2.0 * max_speed)
-    turning = np.abs(left - right) / (2.0 * max_speed)
-    return speed * (1.0 - np.sqrt(turning)) * (1.0 - ir_max)
+@njit(cache=True, nogil=True, error_model="numpy")
+def _sense_rows(  # pragma: no cover - compiled
+    w: World,
+    rows: np.ndarray,
+    pose: np.ndarray,
+    lights_on: np.ndarray,
+    ir: np.ndarray,
+    light: np.ndarray,
+    ir_range: np.ndarray,
+    light_range: np.ndarray,
+) -> None:
+    """The readings of rovers `rows` (M,) into ir, ir_range (M, K) and light, light_range (M, C)."""
+    scratch = new_scratch(w)
+    for j in range(rows.shape[0]):
+        i = rows[j]
+        x = pose[i, 0]
+        y = pose[i, 1]
+        th = pose[i, 2]
+        c, s = heading(th)
+        sense_ir(w, x, y, th, c, s, False, ir[j], ir_range[j], scratch.t_lo, scratch.t_hi, scratch.state)
+        sense_light(
+            w, x, y, th, c, s, lights_on[i], False, light[j], light_range[j], scratch.order, scratch.cand
+        )
 
 
-def closest_lit_distance(
-    points: np.ndarray, lights: np.ndarray, lights_on: np.ndarray
-) -> np.ndarray:
-    """Distance (m) from each point to its closest lit light, 0 where none is lit:
-    points (N, 2), lights (L, 2), lights_on bool (N, L) -> (N,)."""
-    distance = norm(
-        lights[np.newaxis, :, 0] - points[:, 0:1], lights[np.newaxis, :, 1] - points[:, 1:2]
-    )
-    closest = np.where(lights_on, distance, np.inf).min(axis=1)
-    return np.where(np.isfinite(closest), closest, 0.0)
+@njit(cache=True, nogil=True, error_model="numpy")
+def _advance_rows(  # pragma: no cover - compiled
+    w: World,
+    rows: np.ndarray,
+    speeds: np.ndarray,
+    ir_max: np.ndarray,
+    r: Rovers,
+) -> None:
+    """One step of rovers `rows` (M,) with wheel speeds (M, 2) m/s and ir_max (M,)."""
+    for j in range(rows.shape[0]):
+        advance_rover(w, r, rows[j], speeds[j, 0], speeds[j, 1], ir_max[j])
 
 
 class BatchEpisode:
@@ -132,7 +136,7 @@ class BatchEpisode:
             raise ValueError(f"a batch needs at least one episode, got n={n}")
         self.arena = arena
         self.task = task
-        self.rover = load_rover() if rover is None else rover
+        self.rover = default_rover() if rover is None else rover
         self.n = n
         self.walls = np.asarray(arena.walls, dtype=np.float64)
         self.lights = np.asarray(task.lights, dtype=np.float64)
@@ -149,6 +153,7 @@ class BatchEpisode:
         self.f2_sum = np.zeros(n)
         self.finish_step = np.zeros(n, dtype=np.intp)
         self.wheel_speeds = np.zeros((n, 2))
+        self._world = world_for(arena, task, self.rover)
         self._observation: Observation | None = None
 
     @property
@@ -160,12 +165,13 @@ class BatchEpisode:
         return np.flatnonzero(~self.done)
 
     def sense(self, rows: np.ndarray) -> Observation:
-        """Sensor readings of the episodes `rows` (M,) at their current poses, (M, 8) each."""
-        poses = self.pose[rows]
-        ir, ir_range = sense_ir(poses, self.walls, self.rover)
-        light, light_range = sense_light(
-            poses, self.lights, self.lights_on[rows], self.walls, self.rover
-        )
+        """Sensor readings of the episodes `rows` (M,) at their current poses, (M, K) and (M, C)."""
+        rows = np.ascontiguousarray(rows, dtype=np.intp).reshape(-1)
+        m = rows.shape[0]
+        k, c = self.rover.ir.count, self.rover.light.count
+        ir, ir_range = np.empty((m, k)), np.empty((m, k))
+        light, light_range = np.empty((m, c)), np.empty((m, c))
+        _sense_rows(self._world, rows, self.pose, self.lights_on, ir, light, ir_range, light_range)
         return Observation(ir=ir, light=light, ir_range=ir_range, light_range=light_range)
 
     def observe(self) -> Observation:
@@ -192,57 +198,26 @@ class BatchEpisode:
     def advance_rows(self, rows: np.ndarray, wheel_speeds: np.ndarray, ir_max: np.ndarray) -> None:
         """One step of the running episodes `rows` (M,): wheel_speeds (M, 2) m/s (clamped here),
         ir_max (M,) the largest IR activation each sensed before this step."""
-        rover = self.rover
-        speeds = clamp_wheel_speeds(wheel_speeds, rover.max_wheel_speed)
-        left, right = speeds[:, 0], speeds[:, 1]
-        self.wheel_speeds[rows] = speeds
-        f1 = f1_obstacle_avoidance(left, right, ir_max, rover.max_wheel_speed)
-
-        poses = integrate_arc(
-            self.pose[rows], left, right, rover.wheelbase, self.arena.step_duration
+        rows = np.ascontiguousarray(rows, dtype=np.intp).reshape(-1)
+        speeds = np.ascontiguousarray(wheel_speeds, dtype=np.float64).reshape(-1, 2)
+        ir_max = np.ascontiguousarray(ir_max, dtype=np.float64).reshape(-1)
+        state = Rovers(
+            self.pose,
+            self.lights_on,
+            self.next_light,
+            self.steps,
+            self.done,
+            self.crashed,
+            self.finished,
+            self.lights_reached,
+            self.f1_sum,
+            self.f2_sum,
+            self.finish_step,
+            self.wheel_speeds,
         )
-        self.pose[rows] = poses
-        self.steps[rows] += 1
+        _advance_rows(self._world, rows, speeds, ir_max, state)
         self.step += 1
         self._observation = None
-
-        hit = touching_walls(poses[:, :2], self.walls, rover.radius)
-        self.crashed[rows[hit]] = True
-        self.done[rows[hit]] = True
-
-        safe = ~hit
-        ok = rows[safe]
-        points = poses[safe, :2]
-        lit = self.lights_on[ok]
-        gap = norm(
-            self.lights[np.newaxis, :, 0] - points[:, 0:1],
-            self.lights[np.newaxis, :, 1] - points[:, 1:2],
-        )
-        reached = lit & (gap <= rover.radius)
-        any_reached = reached.any(axis=1)
-        lit &= ~reached
-        self.lights_reached[ok] += reached.sum(axis=1)
-        if self.task.is_source:
-            finished = ~lit.any(axis=1)
-        else:
-            advanced = ok[any_reached]
-            following = self.next_light[advanced] + 1
-            more = following < self.task.light_count
-            lit[np.flatnonzero(any_reached)[more], following[more]] = True
-            self.next_light[advanced] = np.where(more, following, -1)
-            finished = any_reached & (self.next_light[ok] == -1)
-        self.lights_on[ok] = lit
-
-        d_cm = closest_lit_distance(points, self.lights, lit) / CM
-        f2 = np.where(any_reached, self.arena.light_reward, 1.0 / (1.0 + d_cm))
-        self.f1_sum[ok] += f1[safe]
-        self.f2_sum[ok] += f2
-
-        done_now = ok[finished]
-        self.finished[done_now] = True
-        self.finish_step[done_now] = self.steps[done_now]
-        self.done[done_now] = True
-        self.done[rows[self.steps[rows] >= self.arena.max_steps]] = True
 
     def results(self, trajectories: np.ndarray | None = None) -> EpisodeResults:
         """The episodes' outcome so far (final once all are done)."""
@@ -300,6 +275,43 @@ def run_episodes(
     return episode.results(trajectories)
 
 
+# --------------------------------------------------------------------------- evaluation
+
+
+def _evaluate(
+    arena: Arena,
+    task: Task | str,
+    genomes: np.ndarray,
+    record_trajectories: bool,
+    rover: RoverSpec | None,
+    exact_only: bool,
+) -> tuple[EpisodeResults, np.ndarray]:
+    """evaluate_genomes' work, plus the steps each episode computed (N,) int (an episode at rest
+    repeats its last step without computing it). exact_only: no IR or cone shortcut, every beam
+    and cone the oracle's way (for tests)."""
+    array = np.ascontiguousarray(validate_genomes(genomes, GENOME_LENGTH))
+    if isinstance(task, str):
+        task = arena.task(task)
+    rover = default_rover() if rover is None else rover
+    if rover.input_count != INPUT_COUNT:
+        raise ValueError(
+            f"the paper's network needs {INPUT_COUNT} inputs, the rover has {rover.input_count}"
+        )
+    out_f, out_i, traj = fast.run_batch(
+        world_for(arena, task, rover), array, record_trajectories, exact_only
+    )
+    results = EpisodeResults(
+        f1=out_f[:, 0].copy(),
+        f2=out_f[:, 1].copy(),
+        target_time=out_f[:, 2].copy(),
+        lights_reached=out_i[:, 0].astype(np.intp),
+        steps_survived=out_i[:, 1].astype(np.intp),
+        crashed=out_i[:, 2].astype(bool),
+        trajectories=traj,
+    )
+    return results, out_i[:, 3].copy()
+
+
 def evaluate_genomes(
     arena: Arena,
     task: Task | str,
@@ -307,29 +319,17 @@ def evaluate_genomes(
     record_trajectories: bool = False,
     rover: RoverSpec | None = None,
 ) -> EpisodeResults:
-    """One episode per genome (N, 55) on a task with the paper's network (fb_controller.network).
+    """One episode per genome (N, 55) (or one genome (55,)) on a task with the paper's network.
 
-    Raises GenomeError for malformed genomes, UnknownTaskError for an unknown task name."""
-    array = validate_genomes(genomes, GENOME_LENGTH)
-    if isinstance(task, str):
-        task = arena.task(task)
-    rover = load_rover() if rover is None else rover
-    if rover.input_count != 16:
-        raise ValueError(f"the paper's network needs 16 inputs, the rover has {rover.input_count}")
-    network = BatchedNetwork(array)
-    return run_episodes(arena, task, network, array.shape[0], record_trajectories, rover)
+    Raises GenomeError for malformed genomes, UnknownTaskError for an unknown task name,
+    ValueError for a rover without 16 inputs."""
+    return _evaluate(arena, task, genomes, record_trajectories, rover, exact_only=False)[0]
 
 
-def surviving_genomes(
-    arena: Arena,
-    task: Task | str,
-    genomes: np.ndarray,
-    evaluate: Callable[[Arena, Task | str, np.ndarray], EpisodeResults] | None = None,
-) -> np.ndarray:
+def surviving_genomes(arena: Arena, task: Task | str, genomes: np.ndarray) -> np.ndarray:
     """The genomes (N, 55) whose episode on `task` lasts all max_steps steps, in their order,
-    (K, 55): long-lived rovers for benchmarks and tests. `evaluate` defaults to
-    evaluate_genomes (fb_sim.fast.evaluate_genomes_fast gives the same)."""
-    results = (evaluate_genomes if evaluate is None else evaluate)(arena, task, genomes)
+    (K, 55): long-lived rovers for benchmarks and tests."""
+    results = evaluate_genomes(arena, task, genomes)
     return genomes[results.steps_survived == arena.max_steps]
 
 
@@ -339,11 +339,7 @@ __all__ = [
     "EpisodeResults",
     "Observation",
     "Policy",
-    "closest_lit_distance",
     "evaluate_genomes",
-    "f1_obstacle_avoidance",
-    "integrate_arc",
     "run_episodes",
     "surviving_genomes",
-    "touching_walls",
 ]

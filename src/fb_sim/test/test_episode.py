@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from sim_fixtures import make_arena
 
-from fb_controller.drive import network_output_to_wheel_speed
+from fb_common.drive import network_output_to_wheel_speed
 from fb_controller.genome import random_genomes
 from fb_controller.network import Network
 from fb_sim.arena import load_arena

@@ -26,14 +26,14 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import LaserScan
 
-from fb_controller.config import ConfigError
-from fb_controller.drive import clamp_wheel_speeds, network_output_to_wheel_speed
+from fb_common.config import ConfigError
+from fb_common.conversions import scan_activations, time_nanoseconds, wheels_command
+from fb_common.drive import clamp_wheel_speeds, network_output_to_wheel_speed
+from fb_common.nodes import parameters
+from fb_common.nodes.parameters import InputFileError, NodeParameters, ParameterSpec
 from fb_controller.genome import GenomeError
 from fb_controller.genome_file import load_genome_file
 from fb_controller.network import Network
-from fb_controller.nodes import parameters
-from fb_controller.nodes.conversions import scan_activations, time_nanoseconds, wheels_command
-from fb_controller.nodes.parameters import InputFileError, NodeParameters, ParameterSpec
 from fb_controller.rover import load_rover
 from fb_msgs.srv import LoadGenome
 

@@ -32,8 +32,8 @@ from rclpy.parameter import Parameter
 from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from fb_controller.nodes import parameters
-from fb_controller.nodes.parameters import ParameterSpec
+from fb_common.nodes import parameters
+from fb_common.nodes.parameters import ParameterSpec
 from fb_evolution.live import (
     DEFAULT_HOST,
     DEFAULT_PORT,

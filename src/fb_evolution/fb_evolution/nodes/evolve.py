@@ -39,9 +39,9 @@ from builtin_interfaces.msg import Time
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
+from fb_common.isolation import DomainClaim, claim_domain_id
 from fb_controller.genome import GENOME_LENGTH
 from fb_controller.genome_file import write_genome_file
-from fb_controller.isolation import DomainClaim, claim_domain_id
 from fb_evolution.distributed import (
     SEGMENT_SECONDS,
     ClusterRunner,

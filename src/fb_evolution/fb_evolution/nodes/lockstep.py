@@ -26,7 +26,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from visualization_msgs.msg import MarkerArray
 
-from fb_controller.nodes.conversions import quaternion_yaw, time_nanoseconds
+from fb_common.conversions import quaternion_yaw, time_nanoseconds
 from fb_evolution.recording import RecordedMessage, TopicQos
 from fb_msgs.msg import EpisodeState, Genome
 from fb_msgs.srv import LoadGenome, ResetEpisode, StepSimulation

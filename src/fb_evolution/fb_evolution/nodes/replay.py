@@ -31,7 +31,7 @@ from rclpy.signals import SignalHandlerOptions
 from rosbags.highlevel import AnyReaderError
 from rosbags.rosbag2 import ReaderError
 
-from fb_controller.nodes import parameters
+from fb_common.nodes import parameters
 from fb_evolution.live import DEFAULT_PORT
 from fb_evolution.nodes.bridge import start_beside
 from fb_evolution.recording import (

@@ -39,17 +39,17 @@ from sensor_msgs.msg import LaserScan
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from fb_controller.config import ConfigError
-from fb_controller.genome import GENOME_LENGTH, GenomeError, validate_genomes
-from fb_controller.nodes import parameters
-from fb_controller.nodes.conversions import (
+from fb_common.config import ConfigError
+from fb_common.conversions import (
     command_wheels,
     odometry_message,
     scan_message,
     time_message,
     time_nanoseconds,
 )
-from fb_controller.nodes.parameters import InputFileError, NodeParameters, ParameterSpec
+from fb_common.nodes import parameters
+from fb_common.nodes.parameters import InputFileError, NodeParameters, ParameterSpec
+from fb_controller.genome import GENOME_LENGTH, GenomeError, validate_genomes
 from fb_controller.rover import load_rover
 from fb_msgs.msg import EpisodeResult, EpisodeState
 from fb_msgs.srv import EvaluateBatch, ResetEpisode, StepSimulation

@@ -17,7 +17,7 @@ from geometry_msgs.msg import Quaternion, TwistStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 
-from fb_controller.drive import twist_to_wheels, wheels_to_twist
+from fb_common.drive import twist_to_wheels, wheels_to_twist
 
 NANOSECONDS = 1_000_000_000
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fb_controller.drive import (
+from fb_common.drive import (
     clamp_wheel_speeds,
     network_output_to_wheel_speed,
     twist_to_wheels,

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from fb_controller.monitor_view import (
+from fb_sim.monitor_view import (
     BAR_WIDTH,
     NO_MESSAGES,
     EpisodeView,

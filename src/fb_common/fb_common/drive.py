@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from fb_controller.units import CM
+from fb_common.units import CM
 
 NETWORK_OUTPUT_UNIT = CM
 """Network outputs in (-0.5, 0.5) are wheel speeds in cm/s (DESIGN): output * CM is m/s."""

@@ -4,9 +4,9 @@ Subscribes (relative names, so `--ros-args -r __ns:=/x` watches the simulator in
 `light_scan` (sensor_msgs/LaserScan), `cmd_vel` (geometry_msgs/TwistStamped), `odom`
 (nav_msgs/Odometry), `episode_state` (fb_msgs/EpisodeState) and `/clock` (rosgraph_msgs/Clock),
 and redraws step, sim time, pose, sensor bars, wheel speeds, fitness so far and topic rates a few
-times a second. The view is fb_controller.monitor_view; this module only adapts messages to it.
+times a second. The view is fb_sim.monitor_view; this module only adapts messages to it.
 
-    ros2 run fb_controller monitor [--once] [--plain] [--duration S] [--ros-args ...]
+    ros2 run fb_sim monitor [--once] [--plain] [--duration S] [--ros-args ...]
 
 The monitor has no ROS parameters: its settings are the options above. An option that is not
 allowed exits 2, a rover file that cannot be read or is not valid exits 1, each with one line
@@ -32,8 +32,17 @@ from rclpy.qos import qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 
-from fb_controller.config import ConfigError
-from fb_controller.monitor_view import (
+from fb_common.config import ConfigError
+from fb_common.conversions import (
+    NANOSECONDS,
+    command_wheels,
+    quaternion_yaw,
+    time_nanoseconds,
+)
+from fb_common.nodes import parameters
+from fb_controller.rover import load_rover
+from fb_msgs.msg import EpisodeState
+from fb_sim.monitor_view import (
     EpisodeView,
     Pose,
     RateEstimator,
@@ -42,15 +51,6 @@ from fb_controller.monitor_view import (
     TopicStatus,
     render,
 )
-from fb_controller.nodes import parameters
-from fb_controller.nodes.conversions import (
-    NANOSECONDS,
-    command_wheels,
-    quaternion_yaw,
-    time_nanoseconds,
-)
-from fb_controller.rover import load_rover
-from fb_msgs.msg import EpisodeState
 
 # Best effort matches reliable and best-effort publishers alike, and a slow terminal never holds
 # back a simulator in lockstep: the monitor may miss a message, the simulator never waits for it.
@@ -249,10 +249,10 @@ def parse_arguments(argv: Sequence[str]) -> argparse.Namespace:
         "episode_state, /clock). Names are relative: a namespaced simulator is watched\n"
         "with --ros-args -r __ns:=/NAME. Ctrl-C exits.",
         epilog="examples:\n"
-        "  ros2 run fb_controller monitor\n"
-        "  ros2 run fb_controller monitor --once --timeout 5 --plain > snapshot.txt\n"
-        "  ros2 run fb_controller monitor --ros-args -r __ns:=/worker1\n"
-        "  (without ros2cli: install/fb_controller/lib/fb_controller/monitor ...)",
+        "  ros2 run fb_sim monitor\n"
+        "  ros2 run fb_sim monitor --once --timeout 5 --plain > snapshot.txt\n"
+        "  ros2 run fb_sim monitor --ros-args -r __ns:=/worker1\n"
+        "  (without ros2cli: install/fb_sim/lib/fb_sim/monitor ...)",
     )
     parser.add_argument(
         "--once",
@@ -333,7 +333,7 @@ def run(node: MonitorNode, options: argparse.Namespace, screen: Screen) -> None:
 
 
 def main(args: list[str] | None = None) -> None:
-    """Entry point of `ros2 run fb_controller monitor`."""
+    """Entry point of `ros2 run fb_sim monitor`."""
     argv = sys.argv if args is None else args
     with parameters.exit_on_user_error("monitor"):
         options = parse_arguments(parameters.remove_ros_args(argv)[1:])

@@ -1,6 +1,6 @@
 """The monitor's terminal view: a snapshot of a simulator's topics rendered as text (no rclpy).
 
-The monitor node (fb_controller.nodes.monitor) fills a `Snapshot` from the latest message of each
+The monitor node (fb_sim.nodes.monitor) fills a `Snapshot` from the latest message of each
 topic and the arrival times it measured; everything here is plain values and pure functions, so the
 view is tested without a ROS graph. Units shown: pose in m and degrees, sensor ranges in cm and
 wheel speeds in cm/s (the paper's units for a 5.5 cm rover), rates in Hz of wall-clock arrivals.
@@ -13,7 +13,7 @@ from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from fb_controller.units import CM
+from fb_common.units import CM
 
 BAR_WIDTH = 10
 """Characters of one activation bar (an activation of 1 fills them all)."""

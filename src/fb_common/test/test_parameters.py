@@ -1,4 +1,4 @@
-"""fb_controller.nodes.parameters: what users type is accepted as they mean it, what is not
+"""fb_common.nodes.parameters: what users type is accepted as they mean it, what is not
 allowed is refused with one line naming parameter, value and rule, at start and at run time,
 and executables turn those errors into one line and an exit status."""
 
@@ -10,8 +10,8 @@ from rcl_interfaces.msg import ParameterType
 from rclpy.context import Context
 from rclpy.parameter import Parameter
 
-from fb_controller.nodes import parameters
-from fb_controller.nodes.parameters import (
+from fb_common.nodes import parameters
+from fb_common.nodes.parameters import (
     InputFileError,
     NodeParameters,
     ParameterError,
@@ -239,23 +239,6 @@ def test_a_parameter_the_node_does_not_declare_is_refused_with_the_closest_name(
         parameters.refuse_undeclared(node)  # every one declared (use_sim_time by rclpy)
     finally:
         node.destroy_node()
-
-
-def test_the_controller_exits_2_with_one_line_for_a_misspelled_parameter(capsys, monkeypatch):
-    from fb_controller.nodes import controller
-
-    monkeypatch.delenv(parameters.DEBUG_VARIABLE, raising=False)
-    with pytest.raises(SystemExit) as caught:
-        controller.main(["controller", "--ros-args", "-p", "genome_fle:=g.yaml"])
-    assert caught.value.code == 2
-    assert capsys.readouterr().err == (
-        "controller: error: parameter genome_fle:='g.yaml' is not a parameter of node "
-        "/controller (did you mean genome_file?); allowed: base_frame, genome_file, rover_file, "
-        "start_type_description_service, use_sim_time\n"
-    )
-
-
-# --- one line instead of a traceback -----------------------------------------------------------
 
 
 def exit_status(capsys, error, input_errors=()):
