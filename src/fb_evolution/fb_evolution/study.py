@@ -456,8 +456,8 @@ def prepare_family(
         generate_source_layout,
         load_generator_settings,
         trail_names,
-        write_family,
     )
+    from fb_sim.family_file import write_family
 
     if study.family.file is not None:
         arena = load_arena(study.family.file)  # validates it

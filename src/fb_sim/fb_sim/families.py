@@ -8,30 +8,26 @@ reachable, a shortest free route neither too short nor too long. Then the three 
 verdicts (coverage, feasibility, bootstrap; the cheapest first): random genomes essentially
 never reach 3 lights, the hand-written wall follower finishes, the source lights cover the route.
 
-`families generate --trails 30 --seed 1 --output FILE` writes the family; the file is an arena
-file (load_arena, `evolve --set arena_file=FILE`, `acceptance --arena FILE`) with a top-level
-`generator` mapping recording the seed, the settings and every verdict. `families check FILE`
-re-verifies it. Same seed, same settings, same base arena: the same file, byte for byte.
+The family file (an arena file with a top-level `generator` mapping recording the seed, the
+settings and every verdict) is written and re-verified by fb_sim.family_file; the `families`
+command (`families generate ...`, `families check FILE`) is fb_sim.families_cli. Same seed, same
+settings, same base arena: the same file, byte for byte.
 """
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import math
-import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any
 
 import numpy as np
-import yaml
 
-from fb_common.config import ConfigError, ConfigReader, field_path, load_yaml
-from fb_common.files import atomic_write_text
+from fb_common.config import ConfigReader, field_path, load_yaml
 from fb_controller.rover import RoverSpec, load_rover
 from fb_sim.acceptance import (
     BOOTSTRAP_LIGHTS,
@@ -42,12 +38,10 @@ from fb_sim.acceptance import (
     coverage_verdict,
     feasibility_verdict,
     pick_engine,
-    positive_int,
     random_reach_fractions,
-    seed_value,
     task_rng,
 )
-from fb_sim.arena import TRAIL_LENGTH, Arena, Task, load_arena
+from fb_sim.arena import TRAIL_LENGTH, Arena, Task
 from fb_sim.baselines import hand_written
 from fb_sim.geometry import point_segment_distances, segments_cross
 from fb_sim.routes import FreeSpace, Route, episode_reach, trail_route
@@ -210,7 +204,7 @@ def _trail_arena(
     return dataclasses.replace(arena, tasks=tasks, generator=None)
 
 
-def _structure(
+def trail_structure(
     arena: Arena,
     space: FreeSpace,
     lights: np.ndarray,
@@ -305,7 +299,7 @@ def trail_violations(
     out of the start's line of sight (if hidden_from_start); every light reachable in `space`
     (built on `arena` with the rover's radius); the shortest free route start -> l1 -> ... -> l4
     in [min_route_m, max_route_share * episode_reach]."""
-    return [sentence for _, sentence in _structure(arena, space, lights, settings, rover)[0]]
+    return [sentence for _, sentence in trail_structure(arena, space, lights, settings, rover)[0]]
 
 
 # --------------------------------------------------------------------------- source layout
@@ -460,7 +454,7 @@ def trail_names(count: int) -> list[str]:
     return [f"{TRAIL_PREFIX}{k:0{width}d}" for k in range(1, count + 1)]
 
 
-def _verdicts(
+def acceptance_verdicts(
     arena: Arena,
     name: str,
     space: FreeSpace,
@@ -570,14 +564,14 @@ def generate_family(
             continue
         seen.add(picks)
         lights = candidates[list(picks)]
-        violations, route = _structure(arena, space, lights, settings, rover, first_only=True)
+        violations, route = trail_structure(arena, space, lights, settings, rover, first_only=True)
         if violations:
             rejections[violations[0][0]] += 1
             continue
         assert route is not None
         name = names[len(found)]
         trail_arena = _trail_arena(arena, name, lights, source_lights)
-        verdicts = _verdicts(
+        verdicts = acceptance_verdicts(
             trail_arena,
             name,
             space,
@@ -627,488 +621,17 @@ def generate_family(
     )
 
 
-# --------------------------------------------------------------------------- the file
-
-
-def _round(value: float, digits: int = 6) -> float:
-    return float(round(float(value), digits))
-
-
-def _plain(value: Any) -> Any:
-    """Plain YAML-able data: numpy scalars and arrays to Python, floats rounded to 6 digits."""
-    if isinstance(value, Mapping):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, list | tuple | np.ndarray):
-        return [_plain(v) for v in value]
-    if isinstance(value, bool | np.bool_):
-        return bool(value)
-    if isinstance(value, int | np.integer):
-        return int(value)
-    if isinstance(value, float | np.floating):
-        return _round(value) if math.isfinite(value) else None
-    return value
-
-
-FILE_ONLY_DROPPED = ("seconds", "reason", "at_least_fractions")
-"""Verdict fields left out of the file's summary (timing, prose, and what the counts give)."""
-
-
-def _acceptance_summary(acceptance: Mapping[str, Mapping[str, Any]]) -> dict:
-    return {
-        check: _plain({k: v for k, v in acceptance[check].items() if k not in FILE_ONLY_DROPPED})
-        for check in CHECKS
-        if check in acceptance
-    }
-
-
-def _lights(lights: np.ndarray) -> list[list[float]]:
-    return [[float(round(float(v), LATTICE_DECIMALS)) for v in row] for row in lights]
-
-
-def family_document(family: GeneratedFamily) -> dict:
-    """The plain data of the family file: an arena file (name, walls, start, episode, tasks)
-    plus the `generator` mapping. No timing: the same family gives the same document."""
-    base = family.base
-    x, y, theta = (float(v) for v in base.start)
-    tasks: dict[str, dict] = {
-        family.source_task: {
-            "kind": "source",
-            "description": f"{len(family.source_lights)} lights on"
-            + (
-                f" (the source task of {base.name})"
-                if _same_as_base(family)
-                else f" (generated layout, seed {family.seed})"
-            ),
-            "lights": _lights(family.source_lights),
-        }
-    }
-    for name, lights in family.extra_sources:
-        tasks[name] = {
-            "kind": "source",
-            "description": f"{len(lights)} lights on (a further generated source layout)",
-            "lights": _lights(lights),
-        }
-    for trail in family.trails:
-        tasks[trail.name] = {
-            "kind": "target",
-            "description": f"generated trail (seed {family.seed}, attempt {trail.attempt}): "
-            f"shortest free route {trail.route_length:.2f} m",
-            "trail": _lights(trail.lights),
-        }
-    found = len(family.trails)
-    generator = {
-        "seed": family.seed,
-        "base_arena": {
-            "name": base.name,
-            "file": Path(base.source_file).name if base.source_file else None,
-            "sha256": base.sha256 or None,
-        },
-        "source_layout": "base arena" if _same_as_base(family) else "generated",
-        "settings": _plain(dataclasses.asdict(family.settings)),
-        "attempts": family.attempts,
-        "attempts_per_trail": _round(family.attempts / found, 3) if found else None,
-        "rejections": {k: family.rejections[k] for k in REJECTION_ORDER if k in family.rejections},
-        "bootstrap_genomes": "task_rng(seed, trail name) of fb_sim.acceptance",
-        "trails": {
-            trail.name: {
-                "attempt": trail.attempt,
-                "route_length_m": _round(trail.route_length, 4),
-                "acceptance": _acceptance_summary(trail.acceptance),
-            }
-            for trail in family.trails
-        },
-    }
-    return {
-        "name": f"{base.name}-generated-seed{family.seed}",
-        "walls": [[float(v) for v in row] for row in base.walls],
-        "start": {"x": x, "y": y, "theta": theta},
-        "episode": {
-            "step_duration": float(base.step_duration),
-            "max_steps": int(base.max_steps),
-            "light_reward": float(base.light_reward),
-        },
-        "tasks": tasks,
-        "generator": generator,
-    }
-
-
-def _same_as_base(family: GeneratedFamily) -> bool:
-    base = family.base
-    if not base.source_task_names:
-        return False
-    lights = base.task(base.source_task_names[0]).lights
-    return lights.shape == family.source_lights.shape and bool(
-        np.array_equal(lights, family.source_lights)
-    )
-
-
-FILE_HEADER = """\
-# A task family made by the generator (fb_sim.families):
-#   families generate --trails {trails} --seed {seed} ...
-# An arena file (fb_sim.arena.load_arena): walls, start and episode of the base arena {base},
-# the source task, and the generated target trails. `generator` records the seed, the settings
-# and every trail's acceptance verdicts; re-verify with `families check FILE`.
-# Do not edit by hand: the file is the family's identity (its sha256 is recorded with every run).
-"""
-
-
-class _FamilyDumper(yaml.SafeDumper):
-    """Block mappings; lists of plain values (points, walls, counts) on one line each."""
-
-
-def _represent_list(dumper: yaml.SafeDumper, data: list) -> yaml.Node:
-    flat = all(v is None or isinstance(v, bool | int | float | str) for v in data)
-    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flat)
-
-
-_FamilyDumper.add_representer(list, _represent_list)
-
-
-def family_text(family: GeneratedFamily) -> str:
-    """The family file's text: a comment header, then family_document as YAML."""
-    header = FILE_HEADER.format(trails=len(family.trails), seed=family.seed, base=family.base.name)
-    body = yaml.dump(
-        family_document(family),
-        Dumper=_FamilyDumper,
-        sort_keys=False,
-        default_flow_style=False,
-        allow_unicode=True,
-        width=100,
-    )
-    return header + body
-
-
-def write_family(path: Path, family: GeneratedFamily) -> Path:
-    """Write the family file atomically (fb_common.files); the same family gives the same
-    bytes. Returns the path."""
-    path = Path(path)
-    atomic_write_text(path, family_text(family))
-    return path
-
-
-# --------------------------------------------------------------------------- check
-
-
-@dataclass(frozen=True)
-class TrailCheck:
-    """One trail of a family file re-verified: structural violations and acceptance verdicts."""
-
-    name: str
-    violations: list[str]
-    verdicts: dict[str, Verdict]
-    route_length: float
-
-    @property
-    def passed(self) -> bool:
-        return not self.violations and all(v.passed for v in self.verdicts.values())
-
-    def line(self) -> str:
-        if self.passed:
-            b = self.verdicts["bootstrap"].data
-            f = self.verdicts["feasibility"].data
-            c = self.verdicts["coverage"].data
-            return (
-                f"{self.name:>6}  PASS  route {self.route_length:.2f} m; "
-                f"{b['at_least_counts'][BOOTSTRAP_LIGHTS - 1]} of {b['genomes']} random genomes "
-                f"reach {BOOTSTRAP_LIGHTS} lights; wall follower finishes at "
-                f"{f['controller_time']:.3f}; farthest route point "
-                f"{c['max_distance_m'] * 100:.1f} cm from a source light"
-            )
-        problems = [f"structure: {v}" for v in self.violations]
-        problems += [f"{k}: {v.reason}" for k, v in self.verdicts.items() if not v.passed]
-        return f"{self.name:>6}  FAIL  " + "; ".join(problems)
-
-
-def check_family_file(
-    path: Path, genomes: int | None = None, rover: RoverSpec | None = None
-) -> tuple[Arena, GeneratorSettings, list[TrailCheck]]:
-    """Re-verify every target trail of a family file with its recorded settings (genomes:
-    override of the recorded count) and seed; ConfigError for a file that is not a family."""
-    rover = load_rover() if rover is None else rover
-    arena = load_arena(path, rover)
-    check = ConfigReader(str(path))
-    if arena.generator is None:
-        raise check.error(
-            "",
-            "no top-level 'generator' mapping: not a generated family file (check an arena "
-            "file with the acceptance command)",
-        )
-    generator = check.mapping(
-        arena.generator, "generator", required=("seed", "settings"), any_keys=True
-    )
-    seed = check.integer(generator["seed"], "generator.seed", minimum=0)
-    settings = parse_generator_settings(generator["settings"], str(path), "generator.settings")
-    if genomes is not None:
-        settings = dataclasses.replace(settings, genomes=genomes)
-    if not arena.source_task_names:
-        raise check.error("tasks", "a family file needs a source task")
-    source_lights = np.concatenate([arena.task(n).lights for n in arena.source_task_names])
-    space = FreeSpace(arena, rover.radius, settings.grid_step)
-    source_distance = space.distance_to_points(source_lights)
-    evaluate = pick_engine()[0]
-    results = []
-    for name in arena.target_task_names:
-        lights = arena.task(name).lights
-        violations, route = _structure(arena, space, lights, settings, rover)
-        if route is None:  # pragma: no cover - full structure checks always compute the route
-            route = trail_route(space, arena, name)
-        verdicts = _verdicts(
-            arena,
-            name,
-            space,
-            route,
-            source_distance,
-            settings,
-            rover,
-            task_rng(seed, name),
-            evaluate,
-            settings.genomes,
-            stop_early=False,
-        )
-        results.append(
-            TrailCheck(
-                name,
-                [s for _, s in violations],
-                {c: verdicts[c] for c in CHECKS},
-                route.length,
-            )
-        )
-    return arena, settings, results
-
-
-# --------------------------------------------------------------------------- command line
-
-
-EPILOG = """\
-examples:
-  families generate --trails 30 --seed 1 --output family-seed1.yaml
-  families generate --trails 6 --seed 7 --output f.yaml --set genomes=2000 --set min_route_m=1.0
-  families generate --trails 10 --seed 2 --output f.yaml --source-lights 13  # generated source
-  families check family-seed1.yaml
-  acceptance --arena family-seed1.yaml     # the family file is an arena file: so do
-  evolve --set arena_file=$PWD/family-seed1.yaml --set 'target.tasks=[G01, G02, G03]'
-  sim --ros-args -p arena_file:=$PWD/family-seed1.yaml -p task:=G01
-
-exit status: 0 done / every trail passes; 1 gave up after max_attempts / a trail fails;
-2 bad usage or input; 130 interrupted (nothing written)
-"""
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse whose errors (of every subcommand) are one line, `families: error: ... (see
-    `families generate --help`)`, exit 2, instead of the usage text followed by the error."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(2, f"families: error: {_one_line(message)} (see `{self.prog} --help`)\n")
-
-
-def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(
-        prog="families",
-        description="Generate task families (target trails that meet the structural "
-        "constraints and pass\nthe acceptance test) as arena files, and re-check them. "
-        "`families COMMAND --help` for each.",
-        epilog=EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    gen = commands.add_parser(
-        "generate",
-        help="sample trails and write a family file",
-        description="Sample target trails under the constraints, keep those passing the "
-        "acceptance test, and write\nthe family (an arena file) with its seed and settings; "
-        "the same seed gives the same file.\nProgress: one line per accepted trail on stderr.",
-        epilog=EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    gen.add_argument("--trails", type=positive_int, required=True, help="trails to generate")
-    gen.add_argument("--seed", type=seed_value, default=1, help="generator seed (default 1)")
-    gen.add_argument("--output", required=True, metavar="FILE", help="family file to write")
-    gen.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
-    gen.add_argument(
-        "--arena",
-        default=None,
-        metavar="BASE",
-        help="base arena file: walls, start, episode, source task (default: the shipped one)",
-    )
-    gen.add_argument(
-        "--settings",
-        default=None,
-        metavar="YAML",
-        help="generator settings file, any subset of the keys of the shipped "
-        "fb_sim/config/family_generator.yaml",
-    )
-    gen.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        dest="assignments",
-        help=f"override one setting (repeatable); keys: {', '.join(SETTING_NAMES)}",
-    )
-    gen.add_argument(
-        "--source-layout",
-        choices=("arena", "generated"),
-        default=None,
-        help="source task: the base arena's (default) or a generated greedy cover of free space",
-    )
-    gen.add_argument(
-        "--source-lights",
-        type=positive_int,
-        default=None,
-        metavar="N",
-        help="with a generated source layout: exactly N lights (default: as many as covering "
-        "free space takes)",
-    )
-    gen.add_argument("--quiet", action="store_true", help="no progress lines")
-    chk = commands.add_parser(
-        "check",
-        help="re-verify every trail of a family file",
-        description="Re-verify every target trail of a family file against the structural "
-        "constraints and the\nacceptance test, with the settings and seed the file records "
-        "(the same random genomes).\nOne line per trail; exit 0 when all pass, 1 otherwise, "
-        "2 for a file that is not a family.",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    chk.add_argument("file", metavar="FILE", help="family file written by `families generate`")
-    chk.add_argument(
-        "--genomes",
-        type=positive_int,
-        default=None,
-        help="random genomes per trail (default: the recorded setting)",
-    )
-    return parser
-
-
-def _assignments(texts: Sequence[str]) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for text in texts:
-        key, sep, value = text.partition("=")
-        if not sep or not key.strip():
-            raise ValueError(f"--set takes key=value (e.g. genomes=2000), got {text!r}")
-        try:
-            out[key.strip()] = yaml.safe_load(value) if value.strip() else None
-        except yaml.YAMLError as error:
-            problem = getattr(error, "problem", None) or error
-            raise ValueError(
-                f"--set {key.strip()}: {value!r} is not a valid YAML value "
-                f"({_one_line(str(problem))})"
-            ) from error
-    return out
-
-
-def _one_line(text: str) -> str:
-    return " ".join(text.split())
-
-
-def _error(message: str) -> int:
-    print(f"families: error: {_one_line(message)}", file=sys.stderr)
-    return 2
-
-
-def _generate(args: argparse.Namespace) -> int:
-    output = Path(args.output)
-    if output.is_dir():
-        return _error(f"{output} is a directory; --output names the family file to write")
-    if output.exists() and not args.force:
-        return _error(f"{output} exists; refusing to overwrite it (use --force)")
-    if not output.parent.is_dir():
-        return _error(f"the directory of {output} does not exist")
-    layout = args.source_layout or ("generated" if args.source_lights is not None else "arena")
-    if layout == "arena" and args.source_lights is not None:
-        return _error("--source-lights needs --source-layout generated")
-    try:
-        rover = load_rover()
-        arena = load_arena(args.arena, rover)
-        settings = load_generator_settings(
-            None if args.settings is None else Path(args.settings), _assignments(args.assignments)
-        )
-        source = None
-        if layout == "generated":
-            source = generate_source_layout(arena, args.seed, settings, rover, args.source_lights)
-    except (ConfigError, ValueError) as error:
-        return _error(str(error))
-    except KeyboardInterrupt:
-        print("families: interrupted; nothing written", file=sys.stderr)
-        return 130
-    accepted = [0]
-
-    def progress(line: str) -> None:
-        accepted[0] += 1
-        if not args.quiet:
-            print(f"families: {line}", file=sys.stderr, flush=True)
-
-    try:
-        family = generate_family(arena, args.trails, args.seed, settings, source, rover, progress)
-        if output.exists() and not args.force:
-            return _error(f"{output} appeared while generating; refusing to overwrite it")
-        write_family(output, family)
-    except KeyboardInterrupt:
-        print(
-            f"families: interrupted after {accepted[0]} accepted trails; nothing written",
-            file=sys.stderr,
-        )
-        return 130
-    except GenerationError as error:
-        print(f"families: {error}", file=sys.stderr)
-        return 1
-    except ValueError as error:
-        return _error(str(error))
-    print(
-        f"wrote {output}: {len(family.trails)} trails, {family.attempts} attempts "
-        f"({family.attempts / len(family.trails):.1f} per trail), seed {family.seed}, "
-        f"{family.seconds:.1f} s"
-    )
-    return 0
-
-
-def _check(args: argparse.Namespace) -> int:
-    try:
-        arena, settings, results = check_family_file(Path(args.file), args.genomes)
-    except (ConfigError, ValueError) as error:
-        return _error(str(error))
-    print(
-        f"family {arena.name} ({arena.source_file}, sha256 {arena.sha256}): {len(results)} "
-        f"trails, {settings.genomes} genomes each, threshold {settings.threshold:g}"
-    )
-    for result in results:
-        print(result.line())
-    failed = [r.name for r in results if not r.passed]
-    if failed:
-        print(f"FAIL: {len(failed)} of {len(results)} trails fail: {', '.join(failed)}")
-        return 1
-    print(f"PASS: all {len(results)} trails")
-    return 0
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Command line `families generate ...` / `families check FILE`; returns the exit status."""
-    parser = build_parser()
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as stop:  # --help (0) or bad usage (2, message printed by argparse)
-        return int(stop.code or 0)
-    if args.command == "generate":
-        return _generate(args)
-    return _check(args)
-
-
 __all__ = [
     "GeneratedFamily",
     "GeneratedTrail",
     "GenerationError",
     "GeneratorSettings",
-    "family_document",
+    "acceptance_verdicts",
     "generate_family",
     "generate_source_layout",
     "light_candidates",
     "load_generator_settings",
-    "main",
     "parse_generator_settings",
+    "trail_structure",
     "trail_violations",
-    "write_family",
 ]
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

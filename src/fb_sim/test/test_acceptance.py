@@ -17,10 +17,10 @@ from fb_sim.acceptance import (
     bootstrap_verdict,
     check_family,
     coverage_verdict,
-    main,
     pick_engine,
     task_rng,
 )
+from fb_sim.acceptance_cli import main
 from fb_sim.arena import default_arena_path, load_arena
 from fb_sim.baselines import hand_written
 from fb_sim.engine import evaluate_genomes

@@ -19,24 +19,23 @@ from hypothesis import strategies as st
 
 import fb_common.files
 from fb_common.config import ConfigError
-from fb_sim import families
+from fb_sim import families_cli
 from fb_sim.acceptance import check_family
-from fb_sim.acceptance import main as acceptance_main
+from fb_sim.acceptance_cli import main as acceptance_main
 from fb_sim.arena import Task, default_arena_path, load_arena, parse_arena
 from fb_sim.families import (
     GenerationError,
     GeneratorSettings,
     TrailSampler,
-    family_document,
     generate_family,
     generate_source_layout,
     light_candidates,
     load_generator_settings,
-    main,
     parse_generator_settings,
     trail_violations,
-    write_family,
 )
+from fb_sim.families_cli import main
+from fb_sim.family_file import family_document, write_family
 from fb_sim.geometry import point_segment_distances, segments_cross
 from fb_sim.routes import FreeSpace, episode_reach, trail_route
 
@@ -552,7 +551,7 @@ def test_ctrl_c_exits_130_and_writes_nothing(tmp_path, capsys, monkeypatch):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(families, "generate_family", interrupted)
+    monkeypatch.setattr(families_cli, "generate_family", interrupted)
     out = tmp_path / "x.yaml"
     assert main(["generate", "--trails", "2", "--output", str(out)]) == 130
     assert "interrupted" in capsys.readouterr().err

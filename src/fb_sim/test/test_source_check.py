@@ -15,9 +15,9 @@ from fb_sim.acceptance import (
     DEFAULT_SOURCE_ROUTE_SHARE,
     check_family,
     check_source,
-    main,
     source_verdict,
 )
+from fb_sim.acceptance_cli import main
 from fb_sim.arena import default_arena_path, load_arena
 from fb_sim.baselines import HANDS, hand_written_source, run_plans
 from fb_sim.routes import FreeSpace, episode_reach, open_path_tsp, source_route
