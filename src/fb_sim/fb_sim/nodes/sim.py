@@ -47,6 +47,7 @@ from fb_common.conversions import (
     time_message,
     time_nanoseconds,
 )
+from fb_common.drive import wheels_to_twist
 from fb_common.nodes import parameters
 from fb_common.nodes.parameters import InputFileError, NodeParameters, ParameterSpec
 from fb_controller.genome import GENOME_LENGTH, GenomeError, validate_genomes
@@ -310,8 +311,7 @@ class SimNode(Node):
         stamp = self.now_stamp()
         self.clock_pub.publish(Clock(clock=stamp))
         left, right = episode.wheel_speeds[0]
-        linear = (left + right) / 2.0
-        angular = (right - left) / episode.rover.wheelbase
+        linear, angular = wheels_to_twist(left, right, episode.rover.wheelbase)
         self.odom_pub.publish(
             odometry_message(
                 stamp, self.odom_frame, self.base_frame, episode.pose[0], linear, angular
