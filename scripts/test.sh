@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The whole test suite, in the environment ./run sets up: ruff over the repository, then
+# The whole test suite, in the environment ./run sets up: ruff over the repository, mypy over the
+# packages' libraries and nodes (mypy.ini: strict on the pure libraries), then
 # `colcon test` over every package (each package's pytest suite; tests/ holds the system tests as
 # the package fb_system_tests), then one closing line that adds up every package's results.
 # Extra arguments go to colcon test, e.g. scripts/test.sh --packages-select fb_sim
@@ -12,6 +13,9 @@ echo "== ruff check"
 if ! ruff check .; then status=1; fi
 echo "== ruff format --check"
 if ! ruff format --check .; then status=1; fi
+echo "== mypy"
+# mypy.ini says what is checked and how strictly; its last line is the one-line summary.
+if ! mypy; then status=1; fi
 
 echo "== colcon test"
 rm -rf "$ROOT"/build/*/pytest.xml
