@@ -27,7 +27,7 @@ setup(
             "evolve = fb_evolution.nodes.evolve:main",
             "replay = fb_evolution.nodes.replay:main",
             "report = fb_evolution.report:main",
-            "library = fb_evolution.library:main",
+            "library = fb_evolution.library_cli:main",
             "study = fb_evolution.nodes.study:main",
             "bridge = fb_evolution.nodes.bridge:main",
         ]

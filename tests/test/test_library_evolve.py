@@ -34,7 +34,7 @@ def evolve(*args, timeout=300):
 
 def library_command(*args):
     return subprocess.run(
-        [sys.executable, "-m", "fb_evolution.library", *args],
+        [sys.executable, "-m", "fb_evolution.library_cli", *args],
         capture_output=True,
         text=True,
         timeout=120,

@@ -8,8 +8,8 @@ What a rule costs is known before it runs (`rule_evaluations`: it depends on the
 the population only), so a run can be given the same total budget as a fixed choice: with
 `ancestors.charge` it evolves `charged_generations` fewer generations.
 
-- `probe` (the baseline of fb_evolution.library): every set's genomes once on the task; the set
-  whose genomes reach the most trail lights (`library.choose`) seeds the run.
+- `probe` (the baseline): every set's genomes once on the task (`probe_sets`); the set whose
+  genomes get furthest along the trail (`Probe.score`, `choose`) seeds the run.
 - `racing`: successive halving. Every set seeds a short NSGA-II run on the task (one run of
   `population`, its generator from the rule's seed and the set's place); after RACE_GENERATIONS
   generations the better half (at least one) by the probe score of the last generation's
@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from fb_evolution.library import AncestorSet, Probe, choose
+from fb_evolution.library import AncestorSet
 from fb_evolution.nsga2 import NSGA2Config, NSGA2State, ask, initialize, tell
 from fb_sim.arena import TRAIL_LENGTH
 from fb_sim.engine import EpisodeResults
@@ -45,6 +45,97 @@ RACE_GENERATIONS = 8
 """racing: generations of the first round (then 16, 32, ...: successive halving)."""
 
 Evaluate = Callable[[str, np.ndarray], EpisodeResults]
+
+
+# --- the generation-0 probe: which stored set is most related to a task ---------------------
+
+
+@dataclass(frozen=True)
+class Probe:
+    """How far one set's genomes get on a task at generation 0.
+
+    at_least: share of the set's genomes reaching >= k trail lights, k = 1..4; best_time: the
+    best target time in the set (1: nobody finished)."""
+
+    name: str
+    task: str
+    at_least: tuple[float, ...]
+    best_time: float
+
+    @property
+    def score(self) -> tuple[float, ...]:
+        """The relatedness key, larger = more related: the share finishing (>= 4 lights), then
+        >= 3, >= 2, >= 1, then the best time (lower is better): a seeded run succeeds when some
+        ancestors already get far along the trail (DESIGN.md), so depth outranks breadth."""
+        a = self.at_least
+        return (a[3], a[2], a[1], a[0], -self.best_time)
+
+
+def probes_of(
+    results: EpisodeResults, names: Sequence[str], sizes: Sequence[int], task: str
+) -> list[Probe]:
+    """One Probe per part of a batch's results (the parts' sizes in order), as `probe_sets`
+    makes them."""
+    reached = np.asarray(results.lights_reached)
+    times = np.asarray(results.target_time, dtype=np.float64)
+    if reached.shape != (sum(sizes),) or times.shape != (sum(sizes),):
+        raise ValueError(f"the evaluator gave {reached.shape[0]} results for {sum(sizes)} genomes")
+    probes, start = [], 0
+    for name, size in zip(names, sizes, strict=True):
+        r, t = reached[start : start + size], times[start : start + size]
+        probes.append(
+            Probe(
+                name,
+                task,
+                tuple(float(np.mean(r >= k)) for k in range(1, TRAIL_LENGTH + 1)),
+                float(t.min()),
+            )
+        )
+        start += size
+    return probes
+
+
+def probe_sets(sets: Sequence[AncestorSet], task: str, evaluate: Evaluate) -> list[Probe]:
+    """Probe every set on `task` with one batch evaluation of all their genomes (sum of n_i,
+    55); `evaluate(task, genomes)` -> EpisodeResults (lights_reached, target_time used).
+    -> one Probe per set, in the sets' order."""
+    if not sets:
+        return []
+    results = evaluate(task, np.vstack([s.X for s in sets]))
+    return probes_of(results, [s.name for s in sets], [len(s) for s in sets], task)
+
+
+def choose(probes: Sequence[Probe]) -> Probe:
+    """The most related probe: the largest `score`, the earliest one on ties. ValueError if
+    there is none."""
+    if not probes:
+        raise ValueError("no probes to choose from: the library holds no set for this maze")
+    best = probes[0]
+    for probe in probes[1:]:
+        if probe.score > best.score:
+            best = probe
+    return best
+
+
+def probe_table(probes: Sequence[Probe], sizes: Sequence[int] | None = None) -> str:
+    """The probes as an aligned text table (name, n, shares >= 1..4 lights, best time)."""
+    width = max([len("set"), *(len(p.name) for p in probes)])
+    lines = [
+        f"{'set':<{width}}  {'n':>4}  "
+        + "  ".join(f"{f'>={k}':>6}" for k in range(1, 5))
+        + "  best time"
+    ]
+    for i, p in enumerate(probes):
+        n = "" if sizes is None else str(sizes[i])
+        lines.append(
+            f"{p.name:<{width}}  {n:>4}  "
+            + "  ".join(f"{v:6.3f}" for v in p.at_least)
+            + f"  {p.best_time:9.3f}"
+        )
+    return "\n".join(lines)
+
+
+# --- the rules -------------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
@@ -84,30 +175,6 @@ def charged_generations(rule: str, sizes: Sequence[int], population: int) -> int
     return math.ceil(rule_evaluations(rule, sizes, population) / population)
 
 
-def probes_of(
-    results: EpisodeResults, names: Sequence[str], sizes: Sequence[int], task: str
-) -> list[Probe]:
-    """One Probe per part of a batch's results (the parts' sizes in order), as
-    fb_evolution.library.probe_sets makes them."""
-    reached = np.asarray(results.lights_reached)
-    times = np.asarray(results.target_time, dtype=np.float64)
-    if reached.shape != (sum(sizes),) or times.shape != (sum(sizes),):
-        raise ValueError(f"the evaluator gave {reached.shape[0]} results for {sum(sizes)} genomes")
-    probes, start = [], 0
-    for name, size in zip(names, sizes, strict=True):
-        r, t = reached[start : start + size], times[start : start + size]
-        probes.append(
-            Probe(
-                name,
-                task,
-                tuple(float(np.mean(r >= k)) for k in range(1, TRAIL_LENGTH + 1)),
-                float(t.min()),
-            )
-        )
-        start += size
-    return probes
-
-
 def _probe_record(probes: Sequence[Probe], sets: Sequence[AncestorSet]) -> list[dict[str, Any]]:
     return [
         {
@@ -126,12 +193,7 @@ def choose_probe(
     sets: Sequence[AncestorSet], task: str, evaluate: Evaluate, population: int
 ) -> Choice:
     """The generation-0 probe's most related set."""
-    probes = probes_of(
-        evaluate(task, np.vstack([s.X for s in sets])),
-        [s.name for s in sets],
-        [len(s) for s in sets],
-        task,
-    )
+    probes = probe_sets(sets, task, evaluate)
     chosen = choose(probes)
     chosen_set = sets[probes.index(chosen)]
     return Choice(

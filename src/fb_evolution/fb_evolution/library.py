@@ -4,38 +4,34 @@ A finished source stage leaves two *ancestor sets* in its run directory (`ancest
 `ancestors/ESO.npz`: genomes X (n, 55) and fitness F (n, m) in the paper's sign). The library
 keeps such sets with their provenance (arena file and maze hashes, source task and its lights,
 seed, commit, run directory, the run's config), so that a later target stage on a new task can
-be seeded from the most related stored set (`evolve --ancestors auto`): every candidate set is
-*probed* by one generation-0 evaluation on the task, and the set whose genomes get furthest along
-the task's trail wins (`Probe.score`).
+be seeded from the most related stored set (`evolve --ancestors auto`; the rules that choose it,
+the generation-0 probe among them, are fb_evolution.choice).
 
 Only the standard library's sqlite3. Genomes and fitness are float64 little-endian BLOBs (an
 exact round trip), lights and config JSON; every write is one transaction, so an interrupted
 `add` leaves nothing half-written. The schema (version `SCHEMA_VERSION`) is in the package
-README and in `_SCHEMA` below. The `library` executable (`main`) lists, adds, shows, probes and
-removes sets.
+README and in `_SCHEMA` below. The `library` executable (fb_evolution.library_cli) lists, adds,
+shows, probes and removes sets.
 """
 
 from __future__ import annotations
 
-import argparse
 import hashlib
 import json
 import sqlite3
-import sys
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any
 
 import numpy as np
 import yaml
 
 from fb_common.config import ConfigError
 from fb_controller.genome import GENOME_LENGTH
-from fb_sim.arena import TRAIL_LENGTH, Arena, load_arena
-from fb_sim.engine import EpisodeResults
+from fb_sim.arena import Arena, load_arena
 
 SCHEMA_VERSION = 1
 APPLICATION = "fb ancestor library"
@@ -502,223 +498,6 @@ def sets_from_run(run_dir: Path, prefix: str | None = None) -> list[AncestorSet]
     return found
 
 
-# --- probing: which stored set is most related to a task -----------------------------------
-
-
-@dataclass(frozen=True)
-class Probe:
-    """How far one set's genomes get on a task at generation 0.
-
-    at_least: share of the set's genomes reaching >= k trail lights, k = 1..4; best_time: the
-    best target time in the set (1: nobody finished)."""
-
-    name: str
-    task: str
-    at_least: tuple[float, ...]
-    best_time: float
-
-    @property
-    def score(self) -> tuple[float, ...]:
-        """The relatedness key, larger = more related: the share finishing (>= 4 lights), then
-        >= 3, >= 2, >= 1, then the best time (lower is better): a seeded run succeeds when some
-        ancestors already get far along the trail (DESIGN.md), so depth outranks breadth."""
-        a = self.at_least
-        return (a[3], a[2], a[1], a[0], -self.best_time)
-
-
-def probe_sets(
-    sets: Sequence[AncestorSet], task: str, evaluate: Callable[[str, np.ndarray], EpisodeResults]
-) -> list[Probe]:
-    """Probe every set on `task` with one batch evaluation of all their genomes (sum of n_i,
-    55); `evaluate(task, genomes)` -> EpisodeResults (lights_reached, target_time used).
-    -> one Probe per set, in the sets' order."""
-    if not sets:
-        return []
-    batch = np.vstack([s.X for s in sets])
-    results = evaluate(task, batch)
-    reached = np.asarray(results.lights_reached)
-    times = np.asarray(results.target_time, dtype=np.float64)
-    if reached.shape != (len(batch),) or times.shape != (len(batch),):
-        raise ValueError(f"the evaluator gave {reached.shape[0]} results for {len(batch)} genomes")
-    probes = []
-    start = 0
-    for s in sets:
-        stop = start + len(s)
-        r = reached[start:stop]
-        probes.append(
-            Probe(
-                s.name,
-                task,
-                tuple(float(np.mean(r >= k)) for k in range(1, TRAIL_LENGTH + 1)),
-                float(times[start:stop].min()),
-            )
-        )
-        start = stop
-    return probes
-
-
-def choose(probes: Sequence[Probe]) -> Probe:
-    """The most related probe: the largest `score`, the earliest one on ties. ValueError if
-    there is none."""
-    if not probes:
-        raise ValueError("no probes to choose from: the library holds no set for this maze")
-    best = probes[0]
-    for probe in probes[1:]:
-        if probe.score > best.score:
-            best = probe
-    return best
-
-
-def probe_table(probes: Sequence[Probe], sizes: Sequence[int] | None = None) -> str:
-    """The probes as an aligned text table (name, n, shares >= 1..4 lights, best time)."""
-    width = max([len("set"), *(len(p.name) for p in probes)])
-    lines = [
-        f"{'set':<{width}}  {'n':>4}  "
-        + "  ".join(f"{f'>={k}':>6}" for k in range(1, 5))
-        + "  best time"
-    ]
-    for i, p in enumerate(probes):
-        n = "" if sizes is None else str(sizes[i])
-        lines.append(
-            f"{p.name:<{width}}  {n:>4}  "
-            + "  ".join(f"{v:6.3f}" for v in p.at_least)
-            + f"  {p.best_time:9.3f}"
-        )
-    return "\n".join(lines)
-
-
-# --- the `library` executable --------------------------------------------------------------
-
-
-class _Parser(argparse.ArgumentParser):
-    """Errors of every subcommand as one line, `library: error: ... (see `library show
-    --help`)` (exit 2), without the usage text before it."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(2, f"library: error: {_one_line(message)} (see `{self.prog} --help`)\n")
-
-
-def _one_line(text: str) -> str:
-    return " ".join(text.split())
-
-
-def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(
-        prog="library",
-        description="The ancestor library: family ancestors (EMO and ESO sets of finished "
-        "source stages) stored in one SQLite file with their provenance, for "
-        "`evolve --ancestors auto --library DB` to seed a new target task from the "
-        "most related set.",
-        epilog="Examples:\n"
-        "  library add lib.sqlite runs/paper-seed2015-...   store a run's EMO and ESO sets\n"
-        "  library list lib.sqlite\n"
-        "  library show lib.sqlite fb-family-1/source/EMO/seed2015\n"
-        "  library probe lib.sqlite --task T3               which set auto would choose\n"
-        "  library remove lib.sqlite fb-family-1/source/ESO/seed2015\n"
-        "Set names: <arena name>/<source task>/<ancestry>/seed<seed>; --prefix replaces\n"
-        "the '<arena name>/<source task>' part.",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    p = commands.add_parser("list", help="the stored sets and their provenance")
-    p.add_argument("db", type=Path, metavar="DB", help="the library file")
-    p = commands.add_parser(
-        "add", help="store the EMO and ESO sets of a finished source stage (creates DB if missing)"
-    )
-    p.add_argument("db", type=Path, metavar="DB", help="the library file")
-    p.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run directory of evolve")
-    p.add_argument(
-        "--prefix",
-        metavar="P",
-        help="names P/<ancestry>/seed<seed> (default: <arena name>/<source task>)",
-    )
-    p.add_argument("--replace", action="store_true", help="replace sets of the same name")
-    p = commands.add_parser("show", help="one set: provenance, fitness summary, config")
-    p.add_argument("db", type=Path, metavar="DB", help="the library file")
-    p.add_argument("name", metavar="NAME", help="the set's name (see `library list`)")
-    p = commands.add_parser(
-        "probe",
-        help="probe every set of the arena's maze on a task "
-        "(generation 0, fast engine) and print the choice",
-    )
-    p.add_argument("db", type=Path, metavar="DB", help="the library file")
-    p.add_argument("--task", required=True, metavar="T", help="the target task, e.g. T3")
-    p.add_argument(
-        "--arena",
-        type=Path,
-        metavar="FILE",
-        help="the arena (family) file defining the task (default: the shipped one)",
-    )
-    p = commands.add_parser("remove", help="delete one set")
-    p.add_argument("db", type=Path, metavar="DB", help="the library file")
-    p.add_argument("name", metavar="NAME", help="the set's name")
-    return parser
-
-
-def _list(library: AncestorLibrary) -> None:
-    records = library.info()
-    if not records:
-        print(f"{library.path}: no ancestor sets")
-        return
-    width = max(len(r["name"]) for r in records)
-    print(
-        f"{'name':<{width}}  ancestry  {'n':>4}  source  maze          seed        created"
-        "                    run_dir"
-    )
-    for r in records:
-        print(
-            f"{r['name']:<{width}}  {r['ancestry']:<8}  {r['count']:>4}  "
-            f"{r['source_task']:<6}  {r['maze_sha256'][:12]}  {r['seed']:<10}  "
-            f"{r['created'][:25]:<25}  {r['run_dir']}"
-        )
-
-
-def _show(library: AncestorLibrary, name: str) -> None:
-    s = library.load(name)
-    print(f"name:          {s.name}")
-    for key in (
-        "ancestry",
-        "stage",
-        "source_task",
-        "arena_name",
-        "arena_sha256",
-        "maze_sha256",
-        "seed",
-        "commit",
-        "run_dir",
-        "created",
-    ):
-        print(f"{key + ':':<15}{getattr(s, key)}")
-    print(f"{'genomes:':<15}{len(s)} x {s.X.shape[1]}")
-    print(f"{'source lights:':<15}{len(s.source_lights)}")
-    for j, objective in enumerate(s.objectives):
-        column = s.F[:, j]
-        print(
-            f"  {objective}: min {column.min():.4f}  median {np.median(column):.4f}  "
-            f"max {column.max():.4f}"
-        )
-    print("config:")
-    print("  " + yaml.safe_dump(s.config, sort_keys=False).rstrip().replace("\n", "\n  "))
-
-
-def _probe(library: AncestorLibrary, task: str, arena_file: Path | None) -> None:
-    from fb_sim.fast import evaluate_genomes_fast
-
-    arena = load_arena(arena_file) if arena_file else load_arena()
-    arena.task(task)  # an unknown task fails here, before any evaluation
-    maze = maze_sha256(arena)
-    sets = library.load_all(maze=maze)
-    if not sets:
-        raise LibraryError(no_sets_message(library, arena))
-    probes = probe_sets(sets, task, lambda t, X: evaluate_genomes_fast(arena, t, X))
-    print(
-        f"probe of {len(sets)} sets on task {task} of {arena.name} (maze {maze[:12]}), "
-        f"generation 0: share reaching >= k lights, best target time"
-    )
-    print(probe_table(probes, [len(s) for s in sets]))
-    print(f"choice: {choose(probes).name}")
-
-
 def no_sets_message(library: AncestorLibrary, arena: Arena) -> str:
     """Why a library has nothing for an arena: its maze hash, and the mazes it does hold."""
     mazes: dict[str, int] = {}
@@ -732,52 +511,13 @@ def no_sets_message(library: AncestorLibrary, arena: Arena) -> str:
     )
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Entry point of `ros2 run fb_evolution library`."""
-    parser = _parser()
-    args = parser.parse_args(argv)
-    try:
-        if args.command == "add":
-            sets = sets_from_run(args.run_dir, args.prefix)
-            with AncestorLibrary(args.db) as library:
-                for s in sets:
-                    library.add(s, replace=args.replace)
-                    print(f"added {s.name} ({len(s)} genomes, {s.ancestry})")
-            return 0
-        with AncestorLibrary(args.db, create=False) as library:
-            if args.command == "list":
-                _list(library)
-            elif args.command == "show":
-                _show(library, args.name)
-            elif args.command == "probe":
-                _probe(library, args.task, args.arena)
-            elif args.command == "remove":
-                library.remove(args.name)
-                print(f"removed {args.name}")
-        return 0
-    except (LibraryError, ConfigError, KeyError, OSError) as error:
-        print(f"library: error: {_one_line(str(error))}", file=sys.stderr)
-        return 2
-    except sqlite3.Error as error:  # at run time, e.g. a library another process keeps locked
-        print(f"library: error: {args.db}: {_one_line(str(error))}", file=sys.stderr)
-        return 1
-
-
 __all__ = [
     "SCHEMA_VERSION",
     "AncestorLibrary",
     "AncestorSet",
     "LibraryError",
-    "Probe",
-    "choose",
     "maze_sha256",
     "no_sets_message",
-    "probe_sets",
-    "probe_table",
     "set_name",
     "sets_from_run",
 ]
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -991,7 +991,7 @@ class Pipeline:
     def ensure_auto_ancestors(self, group: Group) -> dict[str, Any]:
         """The library set seeding an `auto` group: the one written before (a resume: not
         probed again), or probe every set of the run's maze in the library on the task with
-        this pipeline's evaluator, choose the most related (fb_evolution.library.choose) and
+        this pipeline's evaluator, choose the most related (fb_evolution.choice.choose) and
         write ancestors/auto-<task>.npz (X, F, objectives) and then auto-<task>.json (every
         probe, the choice, the library and its sha256), each atomically. -> the JSON's data.
         LibraryError if the library is missing, holds no set of this maze, or the chosen set is

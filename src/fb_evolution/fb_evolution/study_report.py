@@ -20,14 +20,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from fb_common.files import atomic_write_text
+from fb_evolution.choice import choose, probe_sets
 from fb_evolution.experiment import load_run_config
-from fb_evolution.library import (
-    AncestorLibrary,
-    AncestorSet,
-    choose,
-    probe_sets,
-    sets_from_run,
-)
+from fb_evolution.library import AncestorLibrary, AncestorSet, sets_from_run
 from fb_evolution.pipeline import Pipeline, file_sha256, load_config_arena
 from fb_evolution.relatedness import trail_measures
 from fb_evolution.study import (

@@ -13,19 +13,17 @@ from fb_common.config import ConfigError
 from fb_controller.genome import GENE_LOWER, GENE_UPPER
 from fb_controller.rover import load_rover
 from fb_evolution import library as library_module
+from fb_evolution.choice import Probe, choose, probe_sets
 from fb_evolution.experiment import load_experiment, parse_experiment
 from fb_evolution.library import (
     SCHEMA_VERSION,
     AncestorLibrary,
     AncestorSet,
     LibraryError,
-    Probe,
-    choose,
-    main,
     maze_sha256,
-    probe_sets,
     sets_from_run,
 )
+from fb_evolution.library_cli import main
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, plan, write_config
 from fb_sim.arena import default_arena_path, load_arena, parse_arena
 from fb_sim.engine import evaluate_genomes
