@@ -68,7 +68,7 @@ def yaml_problem(error: yaml.YAMLError, text: str) -> tuple[str, str]:
             text.count("\n", 0, error.position),
             error.position - (text.rfind("\n", 0, error.position) + 1),
             None,
-            None,
+            0,  # no buffer, so no pointer into it (only line and column are read)
         )
         problem = f"unacceptable character #x{error.character:04x}: {error.reason}"
     where = "" if mark is None else f"line {mark.line + 1}, column {mark.column + 1}"

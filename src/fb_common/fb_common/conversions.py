@@ -12,6 +12,7 @@ import math
 from array import array
 
 import numpy as np
+import numpy.typing as npt
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Quaternion, TwistStamped
 from nav_msgs.msg import Odometry
@@ -30,14 +31,14 @@ def time_message(nanoseconds: int) -> Time:
 
 def time_nanoseconds(stamp: Time) -> int:
     """builtin_interfaces/Time -> integer nanoseconds (exact)."""
-    return stamp.sec * NANOSECONDS + stamp.nanosec
+    return int(stamp.sec) * NANOSECONDS + int(stamp.nanosec)
 
 
 def scan_message(
     stamp: Time,
     frame_id: str,
-    ranges: np.ndarray,
-    activations: np.ndarray,
+    ranges: npt.NDArray[np.float64],
+    activations: npt.NDArray[np.float64],
     range_min: float,
     range_max: float,
     scan_time: float,
@@ -60,7 +61,7 @@ def scan_message(
     return msg
 
 
-def scan_activations(msg: LaserScan) -> np.ndarray:
+def scan_activations(msg: LaserScan) -> npt.NDArray[np.float64]:
     """The activations (k,) float64 of a scan (its intensities)."""
     return np.asarray(msg.intensities, dtype=np.float64)
 
@@ -97,7 +98,7 @@ def odometry_message(
     stamp: Time,
     frame_id: str,
     child_frame_id: str,
-    pose: np.ndarray,
+    pose: npt.NDArray[np.float64],
     linear: float,
     angular: float,
 ) -> Odometry:

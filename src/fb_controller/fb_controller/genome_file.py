@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 import yaml
 
 from fb_common.files import atomic_write_text
@@ -40,7 +41,7 @@ def _held(data: Any) -> str:
     )
 
 
-def load_genome_file(path: Path) -> np.ndarray:
+def load_genome_file(path: Path) -> npt.NDArray[np.float64]:
     """Read and validate one genome, (55,) float64; GenomeError (one line, naming the file)."""
     path = Path(path)
     try:
@@ -79,12 +80,13 @@ def load_genome_file(path: Path) -> np.ndarray:
             f"{path}: not a genome file: the genes are not a flat list of numbers; {EXPECTED}"
         )
     try:
-        return validate_genomes(array)[0]
+        genome: npt.NDArray[np.float64] = validate_genomes(array)[0]
     except GenomeError as error:
         raise GenomeError(f"{path}: not a valid genome: {error}") from error
+    return genome
 
 
-def write_genome_file(path: Path, genome: np.ndarray, **metadata: Any) -> None:
+def write_genome_file(path: Path, genome: npt.NDArray[np.float64], **metadata: Any) -> None:
     """Write one genome as JSON (`genes` plus any metadata), atomically."""
     atomic_write_text(
         Path(path), json.dumps({**metadata, "genes": [float(g) for g in genome]}, indent=1)

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import numpy.typing as npt
 
 from fb_controller.genome import (
     HIDDEN_COUNT,
@@ -30,7 +31,7 @@ from fb_controller.genome import (
 )
 
 
-def libm_tanh(values: np.ndarray) -> np.ndarray:
+def libm_tanh(values: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """tanh of every element with the C library's tanh (math.tanh); same shape, float64."""
     array = np.asarray(values, dtype=np.float64)
     flat = np.fromiter(map(math.tanh, array.ravel().tolist()), dtype=np.float64, count=array.size)
@@ -46,7 +47,7 @@ class BatchedNetwork:
     def __len__(self) -> int:
         return len(self.weights)
 
-    def __call__(self, inputs: np.ndarray) -> np.ndarray:
+    def __call__(self, inputs: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Inputs (N, 16): 8 IR then 8 light activations -> outputs (N, 2): (left, right)."""
         x = np.asarray(inputs, dtype=np.float64)
         n = len(self)
@@ -63,7 +64,7 @@ class BatchedNetwork:
         return 0.5 * libm_tanh(0.5 * (self.weights.slope[:, np.newaxis] * pre))
 
 
-def forward(genomes: object, inputs: np.ndarray) -> np.ndarray:
+def forward(genomes: object, inputs: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """One forward pass of N networks: genomes (N, 55), inputs (N, 16) -> outputs (N, 2)."""
     return BatchedNetwork(genomes)(inputs)
 
@@ -85,9 +86,10 @@ class Network:
         """The decoded weights, as a batch of one."""
         return self._batch.weights
 
-    def __call__(self, inputs: np.ndarray) -> np.ndarray:
+    def __call__(self, inputs: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Inputs (16,) -> outputs (2,)."""
         x = np.asarray(inputs, dtype=np.float64)
         if x.shape != (INPUT_COUNT,):
             raise ValueError(f"inputs must have shape ({INPUT_COUNT},), got {x.shape}")
-        return self._batch(x[np.newaxis, :])[0]
+        outputs: npt.NDArray[np.float64] = self._batch(x[np.newaxis, :])[0]
+        return outputs

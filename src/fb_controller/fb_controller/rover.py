@@ -6,8 +6,10 @@ import math
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from fb_common.config import ConfigReader, load_yaml
 from fb_common.units import DEG
@@ -25,9 +27,9 @@ class SensorRing:
     fov: float
 
     @property
-    def angles(self) -> np.ndarray:
+    def angles(self) -> npt.NDArray[np.float64]:
         """Sensor directions relative to the heading, rad: k * 2 pi / count, shape (count,)."""
-        return np.arange(self.count) * (2.0 * math.pi / self.count)
+        return np.arange(self.count, dtype=np.float64) * (2.0 * math.pi / self.count)
 
 
 @dataclass(frozen=True)
@@ -69,7 +71,7 @@ def load_rover(path: str | Path | None = None) -> RoverSpec:
         "",
         required=("body_diameter", "wheel_diameter", "wheelbase", "max_wheel_speed", "ir", "light"),
     )
-    positive = {"minimum": 0.0, "min_inclusive": False}
+    positive: dict[str, Any] = {"minimum": 0.0, "min_inclusive": False}
     rings = {}
     for name in ("ir", "light"):
         ring = check.mapping(data[name], name, required=("count", "range", "fov_deg"))

@@ -12,9 +12,10 @@ import math
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal, cast
 
 import numpy as np
+import numpy.typing as npt
 
 from fb_common.config import ConfigError, ConfigReader, field_path, load_yaml
 from fb_controller.rover import RoverSpec, load_rover
@@ -47,7 +48,7 @@ class Task:
 
     name: str
     kind: TaskKind
-    lights: np.ndarray
+    lights: npt.NDArray[np.float64]
     description: str = ""
 
     @property
@@ -58,7 +59,7 @@ class Task:
     def light_count(self) -> int:
         return int(self.lights.shape[0])
 
-    def initial_lights_on(self) -> np.ndarray:
+    def initial_lights_on(self) -> npt.NDArray[np.bool_]:
         """Lights lit at the start of an episode, bool (L,)."""
         lit = np.zeros(self.light_count, dtype=bool)
         if self.is_source:
@@ -74,7 +75,7 @@ class Arena:
     in m and rad; step_duration s; light_reward is F2's H."""
 
     name: str
-    walls: np.ndarray
+    walls: npt.NDArray[np.float64]
     start: tuple[float, float, float]
     step_duration: float
     max_steps: int
@@ -83,7 +84,7 @@ class Arena:
     source_file: str = ""
     sha256: str = ""
     """Digest of the file's bytes, to record which family a run used."""
-    generator: dict | None = field(default=None, repr=False)
+    generator: dict[str, Any] | None = field(default=None, repr=False)
     """The optional top-level `generator` mapping of a generated family file (fb_sim.families):
     plain data, not validated here (`families check` reads it); None when the file has none."""
 
@@ -200,7 +201,11 @@ def parse_arena(data: object, source: str, rover: RoverSpec) -> Arena:
         spec = check.mapping(
             spec, tpath, required=("kind",), optional=("lights", "trail", "description")
         )
-        kind = check.string(spec["kind"], field_path(tpath, "kind"), choices=("source", "target"))
+        # One of TaskKind's values: check.string has checked it against them.
+        kind = cast(
+            TaskKind,
+            check.string(spec["kind"], field_path(tpath, "kind"), choices=("source", "target")),
+        )
         key = "lights" if kind == "source" else "trail"
         other = "trail" if kind == "source" else "lights"
         if other in spec:
