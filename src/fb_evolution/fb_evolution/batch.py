@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -28,6 +29,8 @@ from fb_evolution.operators import polynomial_mutation_from_draws, sbx_from_draw
 from fb_evolution.survival import check_ties
 
 __all__ = ["RunStack", "ask_stack", "rank_and_crowding_stack", "ranked_order_stack", "tell_stack"]
+
+_Scalar = TypeVar("_Scalar", bound=np.generic)
 
 
 @dataclass
@@ -60,12 +63,13 @@ class RunStack:
         if len(evaluated) != 1:
             raise NSGA2Error("a stack needs every run evaluated, or none")
         X = np.stack([s.X for s in states])
-        if evaluated == {True}:
-            F = np.stack([s.F for s in states])
-            rank = np.stack([s.rank for s in states])
-            crowding = np.stack([s.crowding for s in states])
-        else:
-            F = rank = crowding = None
+        F: NDArray[np.float64] | None = None
+        rank: NDArray[np.intp] | None = None
+        crowding: NDArray[np.float64] | None = None
+        if evaluated == {True}:  # every run's F, rank and crowding, none left out
+            F = np.stack([s.F for s in states if s.F is not None])
+            rank = np.stack([s.rank for s in states if s.rank is not None])
+            crowding = np.stack([s.crowding for s in states if s.crowding is not None])
         return cls(
             states[0].generation, X, F, rank, crowding, [_generator(s.rng_state) for s in states]
         )
@@ -85,12 +89,13 @@ class RunStack:
         ]
 
 
-def _take(a: NDArray, index: NDArray) -> NDArray:
+def _take(a: NDArray[_Scalar], index: NDArray[np.intp]) -> NDArray[_Scalar]:
     """a[r, index[r, i]] for every row r: (r, N, ...) by (r, k) -> (r, k, ...)."""
-    return a[np.arange(a.shape[0])[:, None], index]
+    taken: NDArray[_Scalar] = a[np.arange(a.shape[0])[:, None], index]
+    return taken
 
 
-def _put(out: NDArray, index: NDArray, values: NDArray) -> None:
+def _put(out: NDArray[_Scalar], index: NDArray[np.intp], values: NDArray[_Scalar]) -> None:
     """out[r, index[r, i]] = values[r, i] for every row r."""
     out[np.arange(out.shape[0])[:, None], index] = values
 
@@ -107,6 +112,8 @@ def ask_stack(stack: RunStack, config: NSGA2Config) -> NDArray[np.float64]:
     """
     if stack.F is None:
         return np.array(stack.X)
+    # F, rank and crowding are None together (from_states and tell_stack set them together).
+    assert stack.rank is not None and stack.crowding is not None
     r, n, n_var = stack.X.shape
     n_children = config.pop_size
     n_pairs = -(-n_children // 2)

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import dataclasses
 import pickle
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -40,14 +41,16 @@ from fb_evolution.nsga2 import _generator, _make_rng
 __all__ = ["MOCMAConfig", "MOCMAState", "ask", "initialize", "tell"]
 
 
-class _Fitness(base.Fitness):
+class _Fitness(base.Fitness):  # type: ignore[misc]  # DEAP has no type information
     """DEAP fitness of minimised objectives (weights -1 each, set per number of objectives)."""
 
     weights = (-1.0, -1.0)
 
 
-class _Individual(list):
+class _Individual(list[float]):
     """A DEAP individual: a genome (list of floats) with a fitness."""
+
+    objectives: tuple[float, ...]  # the objectives as evaluated, set by tell
 
     def __init__(self, genes: ArrayLike) -> None:
         super().__init__(float(g) for g in np.asarray(genes, dtype=np.float64))
@@ -107,7 +110,7 @@ class MOCMAState:
     F: NDArray[np.float64] | None
     strategy: bytes | None
     asked: bytes | None
-    rng_state: dict[str, Any]
+    rng_state: Mapping[str, Any]
 
 
 def initialize(
@@ -124,7 +127,10 @@ def initialize(
 
 def _penalised(config: MOCMAConfig, raw: NDArray[np.float64], F: ArrayLike) -> NDArray[np.float64]:
     outside = raw - np.clip(raw, config.lower, config.upper)
-    return np.asarray(F, dtype=np.float64) + config.penalty * (outside**2).sum(axis=1)[:, None]
+    penalised: NDArray[np.float64] = (
+        np.asarray(F, dtype=np.float64) + config.penalty * (outside**2).sum(axis=1)[:, None]
+    )
+    return penalised
 
 
 def ask(state: MOCMAState, config: MOCMAConfig) -> tuple[NDArray[np.float64], MOCMAState]:

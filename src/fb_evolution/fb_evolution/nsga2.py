@@ -163,10 +163,10 @@ class NSGA2Config:
         return cls(**dict(data))
 
 
-def _readonly(a: ArrayLike | None, dtype: type) -> NDArray | None:
+def _readonly(a: ArrayLike | None, dtype: type) -> NDArray[Any] | None:
     if a is None:
         return None
-    arr = np.array(a, dtype=dtype, copy=True)
+    arr: NDArray[Any] = np.array(a, dtype=dtype, copy=True)
     arr.flags.writeable = False
     return arr
 
@@ -225,7 +225,7 @@ class NSGA2State:
     F: NDArray[np.float64] | None
     rank: NDArray[np.intp] | None
     crowding: NDArray[np.float64] | None
-    rng_state: dict[str, Any]
+    rng_state: Mapping[str, Any]
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "X", _readonly(self.X, np.float64))
@@ -392,6 +392,8 @@ def ask(state: NSGA2State, config: NSGA2Config) -> tuple[NDArray[np.float64], NS
     """
     if state.F is None:
         return np.array(state.X), state
+    # F, rank and crowding are None together (tell sets them together, from_dict checks it).
+    assert state.rank is not None and state.crowding is not None
     rng = _generator(state.rng_state)
     children = make_offspring(state.X, state.rank, state.crowding, config, rng)
     return children, dataclasses.replace(state, rng_state=rng.bit_generator.state)

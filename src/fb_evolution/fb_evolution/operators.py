@@ -45,7 +45,9 @@ P_SWAP = 0.5
 _EPS = 1.0e-14  # parents closer than this in a variable are copied, as in Deb's code
 
 
-def _bounds(xl: ArrayLike, xu: ArrayLike, n_var: int) -> tuple[NDArray, NDArray]:
+def _bounds(
+    xl: ArrayLike, xu: ArrayLike, n_var: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     lo = np.broadcast_to(np.asarray(xl, dtype=np.float64), (n_var,))
     hi = np.broadcast_to(np.asarray(xu, dtype=np.float64), (n_var,))
     if np.any(lo > hi):
@@ -60,14 +62,18 @@ def _population(X: ArrayLike, name: str) -> NDArray[np.float64]:
     return arr
 
 
-def _check_inside(X: NDArray, lo: NDArray, hi: NDArray, name: str) -> None:
+def _check_inside(
+    X: NDArray[np.float64], lo: NDArray[np.float64], hi: NDArray[np.float64], name: str
+) -> None:
     if not np.all(np.isfinite(X)):
         raise ValueError(f"{name} must be finite")
     if np.any(X < lo) or np.any(X > hi):
         raise ValueError(f"{name} must lie within the bounds [xl, xu]")
 
 
-def _sbx_betaq(beta: NDArray, u: NDArray, eta: float) -> NDArray:
+def _sbx_betaq(
+    beta: NDArray[np.float64], u: NDArray[np.float64], eta: float
+) -> NDArray[np.float64]:
     """Deb's bounded spread factor for one side, from beta = 1 + 2 * (room to bound) / delta."""
     alpha = 2.0 - np.power(beta, -(eta + 1.0))
     inner = u <= 1.0 / alpha
@@ -75,7 +81,8 @@ def _sbx_betaq(beta: NDArray, u: NDArray, eta: float) -> NDArray:
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         low = np.power(u * alpha, 1.0 / (eta + 1.0))
         high = np.power(1.0 / (2.0 - u * alpha), 1.0 / (eta + 1.0))
-    return np.where(inner, low, high)
+    betaq: NDArray[np.float64] = np.where(inner, low, high)
+    return betaq
 
 
 def sbx_from_draws(
@@ -158,7 +165,7 @@ def sbx(
     -> (children_a (n_pairs, n_var), children_b (n_pairs, n_var)), inside [xl, xu].
     """
     pa = _population(parents_a, "parents_a")
-    n_pairs, n_var = pa.shape
+    n_pairs, n_var = int(pa.shape[0]), int(pa.shape[1])  # ints, not numpy's Any: a shape
     pair = rng.random(n_pairs) < p_crossover
     var = rng.random((n_pairs, n_var)) < p_var
     u = rng.random((n_pairs, n_var))

@@ -66,7 +66,8 @@ def dominates(F: ArrayLike) -> NDArray[np.bool_]:
     arr = _as_objectives(F)
     a = arr[:, None, :]
     b = arr[None, :, :]
-    return np.all(a <= b, axis=2) & np.any(a < b, axis=2)
+    dominance: NDArray[np.bool_] = np.all(a <= b, axis=2) & np.any(a < b, axis=2)
+    return dominance
 
 
 def non_dominated_fronts(F: ArrayLike) -> list[NDArray[np.intp]]:
