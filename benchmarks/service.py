@@ -18,7 +18,7 @@ import rclpy
 
 from fb_common.isolation import isolated_ros_domain
 from fb_controller.genome import random_genomes
-from fb_evolution.nodes.evolve import ServiceEvaluator
+from fb_evolution.nodes.workers import ServiceEvaluator
 from fb_evolution.processes import ChildProcess, python_module
 from fb_sim.arena import load_arena
 from fb_sim.fast import evaluate_genomes_fast as evaluate

@@ -227,7 +227,8 @@ def test_library_errors_exit_2_before_any_node_starts(library, tmp_path):
 def test_a_library_path_given_by_set_is_made_absolute(tmp_path, monkeypatch):
     """--set ancestors.library=relative.sqlite names a file relative to where evolve starts;
     the recorded config holds it absolute, so --resume works from anywhere."""
-    from fb_evolution.nodes.evolve import build_parser, library_config
+    from fb_evolution.library_runs import library_config
+    from fb_evolution.nodes.evolve import build_parser
 
     monkeypatch.chdir(tmp_path)
     args = build_parser().parse_args(["--preset", "smoke", "--set", "ancestors.library=lib.sqlite"])

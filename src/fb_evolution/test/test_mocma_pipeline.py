@@ -210,7 +210,7 @@ def test_evolve_refuses_a_library_whose_emo_cma_name_another_run_holds(whole, tm
     import dataclasses
 
     from fb_evolution.library import AncestorLibrary, LibraryError, sets_from_run
-    from fb_evolution.nodes.evolve import check_library
+    from fb_evolution.library_runs import check_library
 
     run_dir, _, _ = whole
     cma = next(s for s in sets_from_run(run_dir) if s.ancestry == "EMO-CMA")

@@ -20,21 +20,16 @@ import rclpy
 from fb_evolution.distributed import (
     ClusterRunner,
     DaskEvaluator,
-    close_client,
     connect,
     local_workers,
     open_scheduler,
 )
 from fb_evolution.experiment import ConfigError, ExperimentConfig, load_run_config
-from fb_evolution.nodes.evolve import (
-    Progress,
-    Session,
-    StopSignals,
-    WorkerError,
-    add_worker_arguments,
-)
+from fb_evolution.nodes.session import Progress, Session, add_worker_arguments, close_evaluation
+from fb_evolution.nodes.workers import WorkerError
 from fb_evolution.pipeline import Pipeline, StopRequested, load_config_arena, write_config
 from fb_evolution.provenance import git_commit
+from fb_evolution.stop_signals import StopSignals
 from fb_evolution.study import (
     STUDY_PRESETS,
     SessionTiming,
@@ -325,14 +320,7 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         timing.lap("" if timing.outcome == "done" else "the part cut short")
         StopSignals.shielded(lambda: timing.append_to(files.timing))
-        if session is not None:
-            StopSignals.shielded(session.close)
-        else:
-            StopSignals.shielded(lambda: None)
-        if client is not None:
-            close_client(client)
-        if cluster is not None:
-            cluster.close()
+        close_evaluation(session, client, cluster)
 
 
 if __name__ == "__main__":
