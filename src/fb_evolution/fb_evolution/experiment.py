@@ -153,10 +153,12 @@ def parse_assignment(text: str) -> dict[str, Any]:
     key, sep, value = text.partition("=")
     if not sep or not key.strip():
         raise ValueError(f"an override is key=value (e.g. target.generations=50), got {text!r}")
-    data: Any = yaml.safe_load(value) if value.strip() else None
-    for part in reversed(key.strip().split(".")):
-        data = {part: data}
-    return data
+    value_data: Any = yaml.safe_load(value) if value.strip() else None
+    *parents, leaf = key.strip().split(".")
+    assignment: dict[str, Any] = {leaf: value_data}
+    for part in reversed(parents):
+        assignment = {part: assignment}
+    return assignment
 
 
 def load_experiment(

@@ -17,6 +17,7 @@ import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import foxglove
 from foxglove.websocket import Capability, ChannelView, Client, ServerListener
@@ -57,7 +58,7 @@ class LiveTopic:
     latched: bool = False
 
 
-def _stamp_ns(message: object) -> int | None:
+def _stamp_ns(message: Any) -> int | None:
     """The simulated time a message is about, ns: its header's stamp, a Clock's clock, the
     first marker's stamp; None if it has none."""
     if hasattr(message, "header"):
@@ -110,7 +111,7 @@ class LiveFeed:
         self.clock_ns = 0
         self.timeline = 0  # counts the times /clock went back
         self.episode_start_ns = -1
-        self.path_poses: list[tuple[int, object]] = []  # (stamp ns, PoseStamped)
+        self.path_poses: list[tuple[int, Any]] = []  # (stamp ns, PoseStamped)
         self.latest: dict[str, RecordedMessage] = {}  # latched topic -> its last message
 
     def schema(self, topic: str) -> str:
@@ -125,9 +126,11 @@ class LiveFeed:
         if topic not in self.topics:
             raise LiveViewError(f"{topic} is not a topic of the live view")
         msgtype = self.topics[topic].msgtype
-        message = self.typestore.deserialize_cdr(data, msgtype)
+        # A message class made at run time from its schema (recording): its fields are Any.
+        message: Any = self.typestore.deserialize_cdr(data, msgtype)
         stamp = _stamp_ns(message)
         if msgtype == CLOCK_MSGTYPE:
+            assert stamp is not None  # a Clock's stamp is its clock
             if stamp < self.clock_ns:
                 self._restart_time(stamp)
             self.clock_ns = stamp
@@ -159,7 +162,7 @@ class LiveFeed:
             if m.log_time_ns <= clock_ns and t != self.path_topic
         }
 
-    def _odometry(self, odom: object, log_time: int) -> list[RecordedMessage]:
+    def _odometry(self, odom: Any, log_time: int) -> list[RecordedMessage]:
         tf, pose = odometry_tf_and_pose(self.typestore, odom)
         derived = [
             RecordedMessage(

@@ -16,9 +16,10 @@ import tempfile
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
+import numpy.typing as npt
 import yaml
 from rosbags.highlevel import AnyReader, AnyReaderError
 from rosbags.interfaces import (
@@ -174,7 +175,11 @@ def _topic_qos(profiles: Sequence[Qos]) -> TopicQos:
     )
 
 
-def _header(typestore: Typestore, stamp: object, frame_id: str) -> object:
+# A rosbags message (of a typestore, or deserialised from a bag) is an instance of a class made
+# at run time from its schema: its fields are Any to a type checker.
+
+
+def _header(typestore: Typestore, stamp: Any, frame_id: str) -> Any:
     types = typestore.types
     return types["std_msgs/msg/Header"](
         stamp=types["builtin_interfaces/msg/Time"](sec=stamp.sec, nanosec=stamp.nanosec),
@@ -182,7 +187,7 @@ def _header(typestore: Typestore, stamp: object, frame_id: str) -> object:
     )
 
 
-def odometry_tf_and_pose(typestore: Typestore, odom: object) -> tuple[object, object]:
+def odometry_tf_and_pose(typestore: Typestore, odom: Any) -> tuple[Any, Any]:
     """What one nav_msgs/Odometry (a `typestore` message) gives Foxglove: the tf2_msgs/TFMessage
     odom -> base_link at its stamp, and its pose as a geometry_msgs/PoseStamped for a Path."""
     types = typestore.types
@@ -203,7 +208,7 @@ def odometry_tf_and_pose(typestore: Typestore, odom: object) -> tuple[object, ob
     )
 
 
-def odometry_path(typestore: Typestore, poses: Sequence[object], last: object) -> object:
+def odometry_path(typestore: Typestore, poses: Sequence[Any], last: Any) -> Any:
     """The nav_msgs/Path of `poses` (PoseStamped, from odometry_tf_and_pose), stamped and framed
     as `last`, a message with a header: the odometry of its last pose, or that pose."""
     header = _header(typestore, last.header.stamp, last.header.frame_id or "odom")
@@ -391,7 +396,7 @@ def iter_bag_records(path: Path, topics: Iterable[str] | None = None) -> Iterato
 
 def read_bag_messages(
     path: Path, topics: Iterable[str] | None = None
-) -> list[tuple[str, str, int, object]]:
+) -> list[tuple[str, str, int, Any]]:
     """(topic, msgtype, log_time_ns, message) of every message in log-time order, deserialised
     with the schemas embedded in the bag (rosbags message classes)."""
     reader = _open_reader(path)
@@ -408,7 +413,7 @@ def read_bag_messages(
         reader.close()
 
 
-def read_bag_poses(path: Path, topic: str | None = None) -> np.ndarray:
+def read_bag_poses(path: Path, topic: str | None = None) -> npt.NDArray[np.float64]:
     """The recorded odometry poses (T, 3): x m, y m, yaw rad (counter-clockwise, in (-pi, pi]),
     of `topic` (default: the bag's one nav_msgs/msg/Odometry topic)."""
     types = {name: info.msgtype for name, info in read_bag_topics(path).items()}

@@ -28,6 +28,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from fb_controller.rover import load_rover
 from fb_sim.arena import TRAIL_LENGTH, Arena
@@ -43,7 +44,7 @@ BEHAVIOURAL = ("at_least_1", "at_least_2", "at_least_3", "at_least_4", "path_ove
 
 def route_points(
     space: FreeSpace, arena: Arena, task: str, route: Route | None = None
-) -> np.ndarray:
+) -> npt.NDArray[np.float64]:
     """The trail's shortest free route (`route`, default computed) as points (R, 2), m;
     ValueError if a light is unreachable."""
     route = trail_route(space, arena, task) if route is None else route
@@ -53,13 +54,16 @@ def route_points(
     return space.points[list(route.nodes)]
 
 
-def source_route_points(space: FreeSpace, source_lights: np.ndarray) -> np.ndarray:
+def source_route_points(
+    space: FreeSpace, source_lights: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
     """The union of the shortest free paths from the start to every reachable source light,
     (S, 2) m (each light entered at its nearest node within the body radius)."""
     dist, pred = space.distances([space.start_node])
     nodes: set[int] = {space.start_node}
     for light in np.asarray(source_lights, dtype=np.float64).reshape(-1, 2):
-        near = space.nodes_within(light, space.radius)
+        # nodes_within takes any point (2,); its annotation says Sequence[float] (fb_sim.routes)
+        near = space.nodes_within(light, space.radius)  # type: ignore[arg-type]
         near = near[np.isfinite(dist[near])]
         if near.size:
             nodes.update(space.path(pred, int(near[np.argmin(dist[near])])))
@@ -72,16 +76,18 @@ class SourceGeometry:
     field (n,) the free-space distance of each grid node to the nearest source light, m;
     routes (S, 2) the source routes' points (source_route_points)."""
 
-    field: np.ndarray
-    routes: np.ndarray
+    field: npt.NDArray[np.float64]
+    routes: npt.NDArray[np.float64]
 
 
-def source_geometry(space: FreeSpace, source_lights: np.ndarray) -> SourceGeometry:
+def source_geometry(space: FreeSpace, source_lights: npt.NDArray[np.float64]) -> SourceGeometry:
     lights = np.asarray(source_lights, dtype=np.float64)
     return SourceGeometry(space.distance_to_points(lights), source_route_points(space, lights))
 
 
-def covered_share(points: np.ndarray, cover: np.ndarray, radius: float) -> float:
+def covered_share(
+    points: npt.NDArray[np.float64], cover: npt.NDArray[np.float64], radius: float
+) -> float:
     """Share of `points` (R, 2) within `radius` (straight line) of any of `cover` (C, 2)."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     cover = np.asarray(cover, dtype=np.float64).reshape(-1, 2)
@@ -91,20 +97,23 @@ def covered_share(points: np.ndarray, cover: np.ndarray, radius: float) -> float
     return float((d2.min(axis=1) <= radius * radius).mean())
 
 
-def path_overlaps(route: np.ndarray, trajectories: np.ndarray, radius: float) -> np.ndarray:
+def path_overlaps(
+    route: npt.NDArray[np.float64], trajectories: npt.NDArray[np.float64], radius: float
+) -> npt.NDArray[np.float64]:
     """Per path, the share of the route (R, 2) within `radius` of its poses: trajectories
     (N, T, 3) -> (N,)."""
     return np.array([covered_share(route, path[:, :2], radius) for path in trajectories])
 
 
 def light_to_source_distances(
-    space: FreeSpace, lights: np.ndarray, field: np.ndarray
-) -> np.ndarray:
+    space: FreeSpace, lights: npt.NDArray[np.float64], field: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
     """Free-space distance from each light (L, 2) to the nearest source light, (L,) m (inf where
     there is no free path); field: SourceGeometry.field."""
     out = []
     for light in np.asarray(lights, dtype=np.float64).reshape(-1, 2):
-        near = space.nodes_within(light, space.radius)
+        # nodes_within takes any point (2,); its annotation says Sequence[float] (fb_sim.routes)
+        near = space.nodes_within(light, space.radius)  # type: ignore[arg-type]
         step = np.sqrt(((space.points[near] - light) ** 2).sum(axis=1))
         out.append(float((field[near] + step).min()) if near.size else np.inf)
     return np.array(out)
@@ -112,7 +121,7 @@ def light_to_source_distances(
 
 def structural_measures(
     space: FreeSpace,
-    lights: np.ndarray,
+    lights: npt.NDArray[np.float64],
     route: Route,
     source: SourceGeometry,
     radius: float = DEFAULT_RADIUS,
@@ -132,18 +141,24 @@ class SourcePaths:
     """An ancestor set's paths on the source task, computed once and reused for every trail."""
 
     name: str
-    genomes: np.ndarray  # (N, 55)
-    trajectories: np.ndarray  # (N, max_steps + 1, 3)
+    genomes: npt.NDArray[np.float64]  # (N, 55)
+    trajectories: npt.NDArray[np.float64]  # (N, max_steps + 1, 3)
 
 
-def source_paths(arena: Arena, source_task: str, name: str, genomes: np.ndarray) -> SourcePaths:
+def source_paths(
+    arena: Arena, source_task: str, name: str, genomes: npt.NDArray[np.float64]
+) -> SourcePaths:
     """Drive every genome (N, 55) of a set on the source task and keep its path."""
     results = evaluate_genomes_fast(arena, source_task, genomes, record_trajectories=True)
     return SourcePaths(name, np.asarray(genomes, dtype=np.float64), results.trajectories)
 
 
 def behavioural_measures(
-    arena: Arena, task: str, route: np.ndarray, paths: SourcePaths, radius: float = DEFAULT_RADIUS
+    arena: Arena,
+    task: str,
+    route: npt.NDArray[np.float64],
+    paths: SourcePaths,
+    radius: float = DEFAULT_RADIUS,
 ) -> dict[str, float]:
     """The behavioural measures (module docstring) of one ancestor set on one trail, whose
     route is the points (R, 2)."""
@@ -157,7 +172,7 @@ def trail_measures(
     arena: Arena,
     tasks: Sequence[str],
     source_tasks: Sequence[str],
-    sets: Sequence[tuple[str, str, np.ndarray]],
+    sets: Sequence[tuple[str, str, npt.NDArray[np.float64]]],
     radius: float = DEFAULT_RADIUS,
     space: FreeSpace | None = None,
 ) -> dict[str, dict[str, dict[str, dict[str, float]]]]:
