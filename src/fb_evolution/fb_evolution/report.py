@@ -135,6 +135,7 @@ def figure_best_paths(arena: Arena, pipeline: Pipeline, output: Path) -> Path | 
             path = evaluate_genomes(
                 arena, task, genome[np.newaxis], record_trajectories=True
             ).trajectories
+            assert path is not None  # asked for by record_trajectories
             solved = f"{time:.2f}" if time < 1.0 else "not solved"
             draw_paths(
                 ax,
@@ -258,7 +259,8 @@ def paper_table2() -> dict[str, dict[str, list[float | None]]]:
     import yaml
 
     text = (resources.files("fb_evolution") / "config" / "paper_table2.yaml").read_text()
-    return yaml.safe_load(text)
+    table: dict[str, dict[str, list[float | None]]] = yaml.safe_load(text)
+    return table
 
 
 def comparison_markdown(times: dict[str, dict[str, list[np.ndarray]]]) -> str:

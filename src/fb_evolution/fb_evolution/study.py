@@ -76,7 +76,8 @@ class FamilySpec:
     file: str | None
     trails: int
     seed: int
-    settings: dict = field(default_factory=dict)  # fb_sim.families.GeneratorSettings overrides
+    # fb_sim.families.GeneratorSettings overrides
+    settings: dict[str, Any] = field(default_factory=dict)
     source: str = "arena"  # "arena": the base arena's source task; "generated": a new layout
     source_lights: int | None = None  # generated source layout: exactly this many lights
 
@@ -99,7 +100,7 @@ class StudyConfig:
     arena_file: str | None  # the base maze (None: fb_sim's shipped arena)
     family: FamilySpec
     preset: str  # the experiment preset the trails are evolved with
-    experiment: dict  # overrides merged over the preset (same layout as evolve --config)
+    experiment: dict[str, Any]  # overrides merged over the preset (same layout as evolve --config)
     radius: float  # relatedness: m within which a route point counts as covered
     extra_sources: tuple[SourceSpec, ...] = ()
     auto_rules: tuple[str, ...] = ()
@@ -332,9 +333,12 @@ def auto_experiment_configs(
     from fb_evolution.study_report import fill_library
 
     fill_library(files)
+    # Only read (its target population): it evaluates nothing, so it is given no evaluator.
     main = Pipeline(
-        load_run_config(files.experiment / "config.yaml"), files.experiment, evaluator=None
-    )  # type: ignore[arg-type]
+        load_run_config(files.experiment / "config.yaml"),
+        files.experiment,
+        evaluator=None,  # type: ignore[arg-type]
+    )
     population = main.target_population()
     if population is None:
         raise ValueError(f"{files.experiment}: no ancestors yet; the rules run after it")
@@ -370,10 +374,21 @@ class StudyDirectory:
     def __init__(self, root: Path) -> None:
         self.root = Path(root)
 
-    config_file = property(lambda self: self.root / "study.yaml")
-    provenance = property(lambda self: self.root / "provenance.json")
-    family = property(lambda self: self.root / "family.yaml")
-    experiment = property(lambda self: self.root / "experiment")
+    @property
+    def config_file(self) -> Path:
+        return self.root / "study.yaml"
+
+    @property
+    def provenance(self) -> Path:
+        return self.root / "provenance.json"
+
+    @property
+    def family(self) -> Path:
+        return self.root / "family.yaml"
+
+    @property
+    def experiment(self) -> Path:
+        return self.root / "experiment"
 
     def experiments(self) -> list[Path]:
         """The experiment directories: "experiment" first, then one per further source task."""
@@ -384,12 +399,29 @@ class StudyDirectory:
         """The directory of a rule's experiment (StudyConfig.auto_rules)."""
         return self.root / f"{AUTO_PREFIX}{rule}"
 
-    library = property(lambda self: self.root / "library.sqlite")
-    summary_json = property(lambda self: self.root / "summary.json")
-    summary_md = property(lambda self: self.root / "summary.md")
-    relatedness_csv = property(lambda self: self.root / "relatedness.csv")
-    timing = property(lambda self: self.root / "timing.json")
-    figures = property(lambda self: self.root / "figures")
+    @property
+    def library(self) -> Path:
+        return self.root / "library.sqlite"
+
+    @property
+    def summary_json(self) -> Path:
+        return self.root / "summary.json"
+
+    @property
+    def summary_md(self) -> Path:
+        return self.root / "summary.md"
+
+    @property
+    def relatedness_csv(self) -> Path:
+        return self.root / "relatedness.csv"
+
+    @property
+    def timing(self) -> Path:
+        return self.root / "timing.json"
+
+    @property
+    def figures(self) -> Path:
+        return self.root / "figures"
 
     def trail_table(self, trail: str) -> Path:
         return self.root / "trails" / f"{trail}.md"
@@ -432,7 +464,9 @@ class SessionTiming:
         atomic_write_text(path, json.dumps(sessions, indent=1))
 
 
-def write_study_config(study: StudyConfig, files: StudyDirectory, provenance: dict) -> None:
+def write_study_config(
+    study: StudyConfig, files: StudyDirectory, provenance: dict[str, Any]
+) -> None:
     atomic_write_text(files.config_file, yaml.safe_dump(study.to_dict(), sort_keys=False))
     atomic_write_text(files.provenance, json.dumps(provenance, indent=1))
 
@@ -846,7 +880,7 @@ def trail_table_markdown(
     figures."""
     times = {a: {trail: per_task[trail]} for a, per_task in times.items() if trail in per_task}
     rows = table2_rows(times, [trail])
-    names = list(dict.fromkeys(r["row"] for r in rows))
+    names = list(dict.fromkeys(str(r["row"]) for r in rows))
     by_start: dict[str, dict[str, Any]] = {}
     for r in rows:
         by_start.setdefault(str(r["ancestry"]), {})[str(r["row"])] = r[trail]
