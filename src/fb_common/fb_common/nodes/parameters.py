@@ -152,7 +152,8 @@ class ParameterSpec:
             raise TypeError(f"parameter {self.name}: choices need a string")
 
     @property
-    def kind(self) -> type:
+    def kind(self) -> type[Any]:
+        """The default's type: bool, int, float or str."""
         return type(self.default)
 
     @property
@@ -268,7 +269,7 @@ class NodeParameters:
     def declare(self, spec: ParameterSpec) -> Any:
         """Declare `spec` with the value given at start (or its default), checked and converted;
         ParameterError if it is not allowed."""
-        raw = self.node.declare_parameter(
+        raw: Any = self.node.declare_parameter(
             spec.name,
             spec.default,
             ParameterDescriptor(dynamic_typing=True, description=spec.description),
@@ -360,13 +361,14 @@ def exit_on_user_error(
     a ParameterError or bad ROS arguments (see `init`) exit 2; an InputFileError or one of
     `input_errors` (a file that cannot be read or is not valid) exit 1. Every other exception
     is a bug and keeps its traceback; FB_DEBUG=1 keeps every traceback."""
+    file_errors: tuple[type[BaseException], ...] = (InputFileError, *input_errors)
     try:
         yield
     except (ParameterError, RosArgumentsError) as error:
         if debugging():
             raise
         fail(prog, str(error), USAGE_ERROR)
-    except (InputFileError, *input_errors) as error:
+    except file_errors as error:
         if debugging():
             raise
         fail(prog, str(error), INPUT_ERROR)
@@ -395,7 +397,7 @@ def init(args: Sequence[str] | None = None, **kwargs: Any) -> None:
     would also log a line of its own before raising)."""
     with _ros_arguments():
         rclpy.utilities.remove_ros_args(args=None if args is None else list(args))
-    rclpy.init(args=args, **kwargs)
+    rclpy.init(args=None if args is None else list(args), **kwargs)
 
 
 def remove_ros_args(args: Sequence[str]) -> list[str]:

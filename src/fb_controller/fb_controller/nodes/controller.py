@@ -91,8 +91,10 @@ class ScanInbox:
             self.helper.create_subscription(LaserScan, f"{kind}_scan", lambda msg: None, SCAN_QOS)
             for kind in self.KINDS
         ]
-        self.wake = _rclpy.GuardCondition(node.context.handle)
-        self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 1, 0, 0, 0, 0, node.context.handle)
+        handle = node.context.handle
+        assert handle is not None  # a running node's context is initialised
+        self.wake = _rclpy.GuardCondition(handle)
+        self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 1, 0, 0, 0, 0, handle)
         self.stopping = False
         self.error: BaseException | None = None
         self.context = node.context

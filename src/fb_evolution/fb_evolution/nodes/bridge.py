@@ -114,9 +114,9 @@ class BridgeNode(Node):
         except BaseException:
             self.destroy_node()
             raise
-        for (msg_type, _, _), topic in zip(RECORDED_TOPICS.values(), topics, strict=True):
+        for (msg_type, _, _), live in zip(RECORDED_TOPICS.values(), topics, strict=True):
             self.create_subscription(
-                msg_type, topic.name, self.forwarder(topic.name), profiles[topic.name], raw=True
+                msg_type, live.name, self.forwarder(live.name), profiles[live.name], raw=True
             )
 
     def forwarder(self, topic: str) -> Callable[[bytes], None]:

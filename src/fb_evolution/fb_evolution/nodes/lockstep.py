@@ -12,11 +12,13 @@ from __future__ import annotations
 import struct
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import rclpy
 from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
+from rclpy.client import Client
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -68,7 +70,7 @@ _STAMP_OFFSET = {MarkerArray: 8}
 _BYTE_ORDERS = {0x0000: ">", 0x0001: "<"}
 
 
-def _stamp_ns(msg: object) -> int:
+def _stamp_ns(msg: Any) -> int:
     if isinstance(msg, Clock):
         return time_nanoseconds(msg.clock)
     if isinstance(msg, MarkerArray):
@@ -123,9 +125,12 @@ class LockstepDriver:
             topic: topic if topic.startswith("/") else f"{prefix}/{topic}"
             for topic in RECORDED_TOPICS
         }
-        self.load = node.create_client(LoadGenome, f"{prefix}/load_genome")
-        self.reset = node.create_client(ResetEpisode, f"{prefix}/reset_episode")
-        self.step = node.create_client(StepSimulation, f"{prefix}/step_simulation")
+        # fb_msgs' services are untyped (rosidl-generated): their requests and responses are Any.
+        self.load: Client[Any, Any] = node.create_client(LoadGenome, f"{prefix}/load_genome")
+        self.reset: Client[Any, Any] = node.create_client(ResetEpisode, f"{prefix}/reset_episode")
+        self.step: Client[Any, Any] = node.create_client(
+            StepSimulation, f"{prefix}/step_simulation"
+        )
         # The subscriptions live on a node of their own that no executor spins: DDS keeps the
         # messages (deep history) and they are taken after the last step, so the recorder takes
         # no CPU from the simulator and controller while they run. They are taken straight from
@@ -144,9 +149,11 @@ class LockstepDriver:
             self.subscriptions[topic] = self.recorder.create_subscription(
                 msg_type, self.names[topic], lambda msg: None, profile, raw=True
             )
-        self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 0, 0, 0, 0, 0, node.context.handle)
+        handle = node.context.handle
+        assert handle is not None  # a running node's context is initialised
+        self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 0, 0, 0, 0, 0, handle)
 
-    def call(self, client: object, request: object, timeout: float) -> object:
+    def call(self, client: Client[Any, Any], request: Any, timeout: float) -> Any:
         deadline = time.monotonic() + timeout
         while not client.wait_for_service(timeout_sec=0.1):
             if time.monotonic() > deadline:
@@ -159,7 +166,7 @@ class LockstepDriver:
         )
         if not future.done():
             raise LockstepError(f"{client.srv_name} did not answer within {timeout} s")
-        response = future.result()
+        response: Any = future.result()  # done, so the answer (None only if cancelled)
         if not response.success:
             raise LockstepError(f"{client.srv_name} refused: {response.message}")
         return response

@@ -21,11 +21,14 @@ import signal
 import sys
 import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import Any
 
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from rosbags.highlevel import AnyReaderError
@@ -137,7 +140,7 @@ def bag_records(bag: str, topics: Iterable[str]) -> Iterator[RecordedMessage]:
     """iter_bag_records, with a bag found broken while reading (a damaged chunk) reported as a
     RecordingError naming the bag, like one that cannot be opened."""
     try:
-        yield from iter_bag_records(bag, topics)
+        yield from iter_bag_records(Path(bag), topics)
     except (ReaderError, AnyReaderError) as error:
         raise RecordingError(f"{bag} is not a readable rosbag2 bag: {error}") from error
 
@@ -159,7 +162,7 @@ class ReplayNode(Node):
         super().__init__("replay")
         self.played = 0
         self.total = 0
-        self.publishers_by_topic = {}
+        self.publishers_by_topic: dict[str, Publisher[Any]] = {}
         for topic, info in topics.items():
             msg_class = message_class(info.msgtype)
             if msg_class is None:
