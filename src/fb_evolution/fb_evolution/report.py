@@ -19,6 +19,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
+import numpy.typing as npt
 
 from fb_common.files import atomic_write_text
 from fb_evolution.ancestors import union_fronts
@@ -263,7 +264,7 @@ def paper_table2() -> dict[str, dict[str, list[float | None]]]:
     return table
 
 
-def comparison_markdown(times: dict[str, dict[str, list[np.ndarray]]]) -> str:
+def comparison_markdown(times: dict[str, dict[str, list[npt.NDArray[np.float64]]]]) -> str:
     """Our P, M, B beside the paper's, per ancestry and task (rows 'paper' and 'ours')."""
     paper = paper_table2()
     tasks = [t for t in PAPER_TASKS if any(t in v for v in times.values())]
@@ -307,6 +308,7 @@ def ancestor_set_sizes(pipeline: Pipeline) -> dict[str, Any]:
     config = pipeline.config
     out: dict[str, Any] = {
         "ties": config.nsga2.ties,
+        "tournament": config.nsga2.tournament,
         "rule": config.source.ancestors,
         "target_population": pipeline.target_population(),
     }

@@ -34,6 +34,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 import yaml
 
 from fb_common.config import ConfigError, ConfigReader, load_yaml
@@ -554,7 +555,7 @@ def with_extra_sources(
     arena: Arena,
     extra: Sequence[SourceSpec],
     settings: Any,
-    layout: Callable[..., np.ndarray],
+    layout: Callable[..., npt.NDArray[np.float64]],
 ) -> str:
     """A family file's text with further source tasks added after its own source tasks (each a
     generated layout, `layout` = fb_sim.families.generate_source_layout, as for a generated

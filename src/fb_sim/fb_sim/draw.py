@@ -21,6 +21,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
+import numpy.typing as npt
 from matplotlib.patches import Circle, FancyArrow
 
 from fb_controller.rover import RoverSpec, load_rover
@@ -84,7 +85,7 @@ def draw_arena(
 
 def draw_paths(
     ax: Any,
-    paths: np.ndarray,
+    paths: npt.ArrayLike,
     colours: Sequence[str] = PATH_COLOURS,
     labels: Sequence[str] | None = None,
     linewidth: float = 1.2,
