@@ -20,19 +20,21 @@ the population only), so a run can be given the same total budget as a fixed cho
   gets past light 0, equal shares), each set's best genomes first (most lights, then the
   earlier target time, then the set's order), `population` seeds in all.
 
-Shapes: genomes (n, 55); an evaluator is `evaluate(task, genomes) -> EpisodeResults`.
+Shapes: genomes (n, 55); an evaluator is fb_evolution.evaluation's `Evaluator`:
+`evaluator.evaluate(task, genomes) -> EpisodeResults`.
 """
 
 from __future__ import annotations
 
 import math
 import zlib
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from fb_evolution.evaluation import Evaluator
 from fb_evolution.library import AncestorSet
 from fb_evolution.nsga2 import NSGA2Config, NSGA2State, ask, initialize, tell
 from fb_sim.arena import TRAIL_LENGTH
@@ -43,9 +45,6 @@ RULES = ("probe", "racing", "portfolio")
 
 RACE_GENERATIONS = 8
 """racing: generations of the first round (then 16, 32, ...: successive halving)."""
-
-Evaluate = Callable[[str, np.ndarray], EpisodeResults]
-
 
 # --- the generation-0 probe: which stored set is most related to a task ---------------------
 
@@ -95,13 +94,13 @@ def probes_of(
     return probes
 
 
-def probe_sets(sets: Sequence[AncestorSet], task: str, evaluate: Evaluate) -> list[Probe]:
+def probe_sets(sets: Sequence[AncestorSet], task: str, evaluator: Evaluator) -> list[Probe]:
     """Probe every set on `task` with one batch evaluation of all their genomes (sum of n_i,
-    55); `evaluate(task, genomes)` -> EpisodeResults (lights_reached, target_time used).
+    55); `evaluator.evaluate(task, genomes)` -> EpisodeResults (lights_reached, target_time used).
     -> one Probe per set, in the sets' order."""
     if not sets:
         return []
-    results = evaluate(task, np.vstack([s.X for s in sets]))
+    results = evaluator.evaluate(task, np.vstack([s.X for s in sets]))
     return probes_of(results, [s.name for s in sets], [len(s) for s in sets], task)
 
 
@@ -190,10 +189,10 @@ def _probe_record(probes: Sequence[Probe], sets: Sequence[AncestorSet]) -> list[
 
 
 def choose_probe(
-    sets: Sequence[AncestorSet], task: str, evaluate: Evaluate, population: int
+    sets: Sequence[AncestorSet], task: str, evaluator: Evaluator, population: int
 ) -> Choice:
     """The generation-0 probe's most related set."""
-    probes = probe_sets(sets, task, evaluate)
+    probes = probe_sets(sets, task, evaluator)
     chosen = choose(probes)
     chosen_set = sets[probes.index(chosen)]
     return Choice(
@@ -236,11 +235,11 @@ def portfolio_counts(best_counts: Sequence[int], sizes: Sequence[int], slots: in
 
 
 def choose_portfolio(
-    sets: Sequence[AncestorSet], task: str, evaluate: Evaluate, population: int
+    sets: Sequence[AncestorSet], task: str, evaluator: Evaluator, population: int
 ) -> Choice:
     """Seeds from every set in proportion to its genomes at the best level the probe saw."""
     batch = np.vstack([s.X for s in sets])
-    results = evaluate(task, batch)
+    results = evaluator.evaluate(task, batch)
     reached = np.asarray(results.lights_reached)
     times = np.asarray(results.target_time, dtype=np.float64)
     best = int(reached.max())
@@ -276,7 +275,7 @@ def race_seed(seed: int, task: str, index: int) -> np.random.SeedSequence:
 
 
 def choose_racing(
-    sets: Sequence[AncestorSet], task: str, evaluate: Evaluate, config: NSGA2Config, seed: int
+    sets: Sequence[AncestorSet], task: str, evaluator: Evaluator, config: NSGA2Config, seed: int
 ) -> Choice:
     """Successive halving of short seeded NSGA-II runs (see the module); the runs of a round are
     evaluated in one batch. Needs the target time as NSGA-II's one objective (config.n_obj 1)."""
@@ -290,7 +289,7 @@ def choose_racing(
         for _ in range(generations):
             asked = {i: ask(states[i], config) for i in alive}
             batch = np.vstack([asked[i][0] for i in alive])
-            results = evaluate(task, batch)
+            results = evaluator.evaluate(task, batch)
             spent += len(batch)
             times = np.asarray(results.target_time, dtype=np.float64)
             start = 0
@@ -322,7 +321,7 @@ def choose_by_rule(
     rule: str,
     sets: Sequence[AncestorSet],
     task: str,
-    evaluate: Evaluate,
+    evaluator: Evaluator,
     config: NSGA2Config,
     seed: int,
 ) -> Choice:
@@ -330,13 +329,13 @@ def choose_by_rule(
     if not sets:
         raise ValueError("no ancestor sets to choose from")
     if rule == "probe":
-        return choose_probe(sets, task, evaluate, config.pop_size)
+        return choose_probe(sets, task, evaluator, config.pop_size)
     if rule == "portfolio":
-        return choose_portfolio(sets, task, evaluate, config.pop_size)
+        return choose_portfolio(sets, task, evaluator, config.pop_size)
     if rule == "racing":
         if len(sets) == 1:
             return Choice("racing", sets[0].X, sets[0].name, 0, {"rounds": []})
-        return choose_racing(sets, task, evaluate, config, seed)
+        return choose_racing(sets, task, evaluator, config, seed)
     raise ValueError(f"unknown rule {rule!r}; rules: {', '.join(RULES)}")
 
 

@@ -162,7 +162,8 @@ def close_client(client: Any) -> None:
 
 
 class DaskEvaluator:
-    """An Evaluator whose batches run as Dask tasks (used for the `auto` probe)."""
+    """An fb_evolution.evaluation.Evaluator whose batches run as Dask tasks (used for the `auto`
+    probe)."""
 
     def __init__(self, client: Any, arena: Arena) -> None:
         self.client = client

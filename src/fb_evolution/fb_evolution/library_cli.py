@@ -21,6 +21,7 @@ from fb_evolution.library import (
     no_sets_message,
     sets_from_run,
 )
+from fb_evolution.pipeline import LocalEvaluator
 from fb_sim.arena import load_arena
 
 
@@ -136,15 +137,13 @@ def _show(library: AncestorLibrary, name: str) -> None:
 
 
 def _probe(library: AncestorLibrary, task: str, arena_file: Path | None) -> None:
-    from fb_sim.fast import evaluate_genomes_fast
-
     arena = load_arena(arena_file) if arena_file else load_arena()
     arena.task(task)  # an unknown task fails here, before any evaluation
     maze = maze_sha256(arena)
     sets = library.load_all(maze=maze)
     if not sets:
         raise LibraryError(no_sets_message(library, arena))
-    probes = probe_sets(sets, task, lambda t, X: evaluate_genomes_fast(arena, t, X))
+    probes = probe_sets(sets, task, LocalEvaluator(arena))
     print(
         f"probe of {len(sets)} sets on task {task} of {arena.name} (maze {maze[:12]}), "
         f"generation 0: share reaching >= k lights, best target time"

@@ -14,8 +14,8 @@ probed on the task at generation 0, and the most related one is written to the r
 Everything lands in a run directory (layout in the package README). After every generation the
 group's states are checkpointed atomically; a finished group writes its final populations, and
 an interrupted pipeline continues from the files (`resume`) to exactly the uninterrupted result.
-Evaluation is injected (`Evaluator`): the evolve node sends batches to simulator nodes over DDS,
-tests and benchmarks may evaluate in-process.
+Evaluation is injected (fb_evolution.evaluation.Evaluator): the evolve node sends batches to
+simulator nodes over DDS, tests and benchmarks may evaluate in-process.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ import zlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
@@ -37,6 +37,7 @@ from fb_common.files import atomic_write_bytes, atomic_write_text
 from fb_controller.genome import GENE_LOWER, GENE_UPPER
 from fb_evolution.ancestors import emo_ancestors, eso_ancestors, union_fronts
 from fb_evolution.batch import RunStack, ask_stack, tell_stack
+from fb_evolution.evaluation import Evaluator, Pending, submit
 from fb_evolution.experiment import CMA_ANCESTRY, SOURCE_SEEDED, ExperimentConfig
 from fb_evolution.library import (
     AncestorLibrary,
@@ -48,7 +49,7 @@ from fb_evolution.library import (
 from fb_evolution.nsga2 import NSGA2Config, NSGA2State, initialize
 from fb_sim.arena import Arena, default_arena_path, load_arena
 from fb_sim.engine import EpisodeResults
-from fb_sim.fast import evaluate_genomes_fast
+from fb_sim.engine_choice import pick_engine
 
 if TYPE_CHECKING:  # fb_evolution.mocma (DEAP) is imported only by a run with mo-cma-es
     from fb_evolution.mocma import MOCMAConfig, MOCMAState
@@ -75,49 +76,16 @@ class StopRequested(Exception):
     """The run was asked to stop (a signal); every finished generation is on disk."""
 
 
-class Evaluator(Protocol):
-    """Evaluates a batch of genomes (N, 55) on a task: one full episode each.
-
-    An evaluator may also offer `submit(task, genomes) -> Pending` (an object whose `result()`
-    gives the EpisodeResults), to evaluate one batch while the pipeline evolves another
-    (`submit`, below, falls back to `evaluate`)."""
-
-    def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults: ...
-
-
-class Pending(Protocol):
-    """An evaluation under way."""
-
-    def result(self) -> EpisodeResults: ...
-
-
-class Evaluated:
-    """An evaluation already made (the Pending of an evaluator without `submit`)."""
-
-    def __init__(self, results: EpisodeResults) -> None:
-        self.results = results
-
-    def result(self) -> EpisodeResults:
-        return self.results
-
-
-def submit(evaluator: Evaluator, task: str, genomes: np.ndarray) -> Pending:
-    """Start evaluating a batch: the evaluator's own `submit` if it has one, else at once."""
-    start = getattr(evaluator, "submit", None)
-    if start is not None:
-        return start(task, genomes)
-    return Evaluated(evaluator.evaluate(task, genomes))
-
-
 class LocalEvaluator:
     """In-process evaluation with fb_sim's fast engine (tests, benchmarks), the same numbers as
     the simulator node's evaluate_batch."""
 
     def __init__(self, arena: Arena) -> None:
         self.arena = arena
+        self.engine = pick_engine("fast")[0]
 
     def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
-        return evaluate_genomes_fast(self.arena, task, genomes)
+        return self.engine(self.arena, task, genomes)
 
 
 @dataclass(frozen=True)
@@ -1021,7 +989,7 @@ class Pipeline:
             rule,
             sets,
             group.task,
-            self.evaluator.evaluate,
+            self.evaluator,
             self.nsga2_config(group),
             self.config.seed,
         )

@@ -8,7 +8,7 @@ with the fast engine (the numbers the simulator nodes give).
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -21,9 +21,10 @@ import numpy as np
 
 from fb_common.files import atomic_write_text
 from fb_evolution.choice import choose, probe_sets
+from fb_evolution.evaluation import Evaluator
 from fb_evolution.experiment import load_run_config
 from fb_evolution.library import AncestorLibrary, AncestorSet, sets_from_run
-from fb_evolution.pipeline import Pipeline, file_sha256, load_config_arena
+from fb_evolution.pipeline import LocalEvaluator, Pipeline, file_sha256, load_config_arena
 from fb_evolution.relatedness import trail_measures
 from fb_evolution.study import (
     AUTO_PREFIX,
@@ -45,7 +46,6 @@ from fb_evolution.study import (
 )
 from fb_sim.arena import Arena
 from fb_sim.draw import PATH_COLOURS
-from fb_sim.fast import evaluate_genomes_fast
 
 
 def start_colour(start: str, starts: list[str]) -> str:
@@ -80,7 +80,7 @@ def auto_choice(
     trails: list[str],
     outcomes: Mapping[str, Any],
     main_source: str,
-    evaluate: Callable[[str, np.ndarray], Any],
+    evaluator: Evaluator,
 ) -> dict[str, Any]:
     """Per trail, the set of `sets` (the study's library) the generation-0 probe picks and the
     seeded start that turned out best; how often they agree (trails where the best seeded
@@ -91,7 +91,7 @@ def auto_choice(
     agreed = decided = ties = 0
     picks: dict[str, int] = dict.fromkeys(ordered_starts(seeded), 0)
     for trail in trails:
-        probes = probe_sets(sets, trail, evaluate)
+        probes = probe_sets(sets, trail, evaluator)
         picked = choose(probes)
         best = best_start(outcomes, trail, seeded)
         per_trail[trail] = {
@@ -291,12 +291,8 @@ def analyse_study(root: Path) -> dict[str, Any]:
         (labels[s.name], s.source_task, s.X) for s in library_sets if labels[s.name] in outcomes
     ]
     if sets:
-
-        def evaluate(task: str, genomes: np.ndarray) -> Any:
-            return evaluate_genomes_fast(arena, task, genomes)
-
         summary["auto_choice"] = auto_choice(
-            library_sets, trails, fixed_outcomes, main_source, evaluate
+            library_sets, trails, fixed_outcomes, main_source, LocalEvaluator(arena)
         )
     else:
         summary["auto_choice"] = {

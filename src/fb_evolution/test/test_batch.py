@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from fb_evolution.batch import RunStack, ask_stack, rank_and_crowding_stack, tell_stack
+from fb_evolution.evaluation import Evaluated
 from fb_evolution.experiment import load_experiment
 from fb_evolution.nsga2 import NSGA2Config, ask, initialize, tell
 from fb_evolution.pipeline import (
-    Evaluated,
     LocalEvaluator,
     Pipeline,
     StopRequested,

@@ -91,7 +91,7 @@ def test_a_rule_spends_what_it_is_charged_and_chooses_deterministically(rule):
     sets = library_sets([6, 5, 6, 4, 3])
     pop = 6
     counting = Counting()
-    choice = choose_by_rule(rule, sets, "T1", counting.evaluate, config(pop), seed=11)
+    choice = choose_by_rule(rule, sets, "T1", counting, config(pop), seed=11)
     assert (
         counting.genomes
         == choice.evaluations
@@ -99,7 +99,7 @@ def test_a_rule_spends_what_it_is_charged_and_chooses_deterministically(rule):
     )
     assert charged_generations(rule, [len(s) for s in sets], pop) == -(-choice.evaluations // pop)
     assert 0 < len(choice.seeds) <= pop
-    again = choose_by_rule(rule, sets, "T1", Counting().evaluate, config(pop), seed=11)
+    again = choose_by_rule(rule, sets, "T1", Counting(), config(pop), seed=11)
     assert again.chosen == choice.chosen and np.array_equal(again.seeds, choice.seeds)
     genomes = np.vstack([s.X for s in sets])
     # every seed is a library genome
@@ -114,7 +114,7 @@ def test_a_rule_spends_what_it_is_charged_and_chooses_deterministically(rule):
 
 def test_racing_keeps_half_by_score_and_its_winner_survived_every_round():
     sets = library_sets([6, 6, 6, 6, 6], seed=3)
-    choice = choose_by_rule("racing", sets, "T4", Counting().evaluate, config(6), seed=2)
+    choice = choose_by_rule("racing", sets, "T4", Counting(), config(6), seed=2)
     rounds = choice.record["rounds"]
     assert [len(r["sets"]) for r in rounds] == [5, 2]
     assert [len(r["kept"]) for r in rounds] == [2, 1]

@@ -307,11 +307,12 @@ def test_probe_and_choice_agree_with_a_hand_check(arena, hand_genomes):
     ]
     batches = []
 
-    def evaluate(task, genomes):
-        batches.append(genomes.copy())
-        return evaluate_genomes_fast(arena, task, genomes)
+    class Recording:
+        def evaluate(self, task, genomes):
+            batches.append(genomes.copy())
+            return evaluate_genomes_fast(arena, task, genomes)
 
-    probes = probe_sets(sets, "T5", evaluate)
+    probes = probe_sets(sets, "T5", Recording())
     assert len(batches) == 1 and batches[0].shape == (30, 55)  # one batch for every set
     hand = {s.name: hand_shares(arena, "T5", s.X) for s in sets}
     for probe in probes:

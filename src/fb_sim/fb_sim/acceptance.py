@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 import time
 import zlib
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -38,7 +38,7 @@ from fb_sim.baselines import (
     hand_written,
     hand_written_source,
 )
-from fb_sim.engine import EpisodeResults, evaluate_genomes
+from fb_sim.engine_choice import Engine, pick_engine
 from fb_sim.routes import (
     DEFAULT_GRID_STEP,
     FreeSpace,
@@ -67,29 +67,6 @@ DEFAULT_SOURCE_MIN_LIGHTS = 11
 of them when a source task has fewer)."""
 
 CHECKS = ("bootstrap", "feasibility", "coverage")
-
-Evaluator = Callable[..., EpisodeResults]
-
-
-# --------------------------------------------------------------------------- engines
-
-
-def pick_engine(name: str = "auto") -> tuple[Evaluator, str]:
-    """The genome evaluator: "fast" (fb_sim.fast, numba), "numpy" (fb_sim.engine), or "auto"
-    (fast if it imports, else numpy). Both give the same results; returns (function, name)."""
-    if name not in ("auto", "fast", "numpy"):
-        raise ValueError(f"engine must be 'auto', 'fast' or 'numpy', got {name!r}")
-    if name in ("auto", "fast"):
-        try:
-            from fb_sim.fast import evaluate_genomes_fast
-        except Exception as error:  # any failure to import means: not available
-            if name == "fast":
-                raise RuntimeError(
-                    f"the fast engine (fb_sim.fast) is not available: {error}"
-                ) from error
-        else:
-            return evaluate_genomes_fast, "fast"
-    return evaluate_genomes, "numpy"
 
 
 def task_rng(seed: int, task: str) -> np.random.Generator:
@@ -122,7 +99,7 @@ def random_reach_fractions(
     task: str,
     genomes: int,
     rng: np.random.Generator,
-    evaluate: Evaluator | None = None,
+    evaluate: Engine | None = None,
 ) -> ReachFractions:
     """Evaluate `genomes` uniform random genomes on `task` and count lights reached."""
     evaluate = pick_engine()[0] if evaluate is None else evaluate

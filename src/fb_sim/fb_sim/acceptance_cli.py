@@ -26,6 +26,7 @@ from fb_sim.acceptance import (
 )
 from fb_sim.arena import load_arena
 from fb_sim.cli import fraction, length, positive_int, seed_value
+from fb_sim.engine_choice import ENGINES
 from fb_sim.routes import DEFAULT_GRID_STEP
 
 
@@ -117,7 +118,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--engine",
-        choices=("auto", "fast", "numpy"),
+        choices=ENGINES,
         default="auto",
         help="genome evaluator for check 1 (default auto: fb_sim.fast if it imports, else numpy)",
     )

@@ -32,17 +32,16 @@ from fb_controller.rover import RoverSpec, load_rover
 from fb_sim.acceptance import (
     BOOTSTRAP_LIGHTS,
     CHECKS,
-    Evaluator,
     Verdict,
     bootstrap_verdict,
     coverage_verdict,
     feasibility_verdict,
-    pick_engine,
     random_reach_fractions,
     task_rng,
 )
 from fb_sim.arena import TRAIL_LENGTH, Arena, Task
 from fb_sim.baselines import hand_written
+from fb_sim.engine_choice import Engine, pick_engine
 from fb_sim.geometry import point_segment_distances, segments_cross
 from fb_sim.routes import FreeSpace, Route, episode_reach, trail_route
 
@@ -463,7 +462,7 @@ def acceptance_verdicts(
     settings: GeneratorSettings,
     rover: RoverSpec,
     rng: np.random.Generator,
-    evaluate: Evaluator,
+    evaluate: Engine,
     genomes: int,
     stop_early: bool,
 ) -> dict[str, Verdict]:

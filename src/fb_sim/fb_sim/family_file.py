@@ -22,8 +22,9 @@ import yaml
 from fb_common.config import ConfigReader
 from fb_common.files import atomic_write_text
 from fb_controller.rover import RoverSpec, load_rover
-from fb_sim.acceptance import BOOTSTRAP_LIGHTS, CHECKS, Verdict, pick_engine, task_rng
+from fb_sim.acceptance import BOOTSTRAP_LIGHTS, CHECKS, Verdict, task_rng
 from fb_sim.arena import Arena, load_arena
+from fb_sim.engine_choice import pick_engine
 from fb_sim.families import (
     LATTICE_DECIMALS,
     REJECTION_ORDER,

@@ -17,13 +17,13 @@ from fb_sim.acceptance import (
     bootstrap_verdict,
     check_family,
     coverage_verdict,
-    pick_engine,
     task_rng,
 )
 from fb_sim.acceptance_cli import main
 from fb_sim.arena import default_arena_path, load_arena
 from fb_sim.baselines import hand_written
 from fb_sim.engine import evaluate_genomes
+from fb_sim.engine_choice import pick_engine
 from fb_sim.routes import FreeSpace, trail_route
 
 EPISODE = {"step_duration": 5.0, "max_steps": 200, "light_reward": 50.0}

@@ -24,7 +24,8 @@ class WorkerError(RuntimeError):
 
 
 class ServiceEvaluator:
-    """Evaluates batches through the evaluate_batch service of K simulator nodes.
+    """Evaluates batches through the evaluate_batch service of K simulator nodes (an
+    fb_evolution.evaluation.Evaluator with `submit`).
 
     A batch is cut into K contiguous shares, one per live worker, sent at once; a share whose
     worker fails (gone, timed out) goes to another worker. Each genome's episode does not depend
