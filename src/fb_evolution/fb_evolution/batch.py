@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 
 from fb_evolution.nsga2 import NSGA2Config, NSGA2Error, NSGA2State, _generator
 from fb_evolution.operators import polynomial_mutation_from_draws, sbx_from_draws
-from fb_evolution.survival import check_ties
+from fb_evolution.survival import a_wins_tournament, check_ties
 
 __all__ = ["RunStack", "ask_stack", "rank_and_crowding_stack", "ranked_order_stack", "tell_stack"]
 
@@ -138,13 +138,18 @@ def ask_stack(stack: RunStack, config: NSGA2Config) -> NDArray[np.float64]:
         swap[k] = rng.random((n_pairs, n_var)) < config.p_swap
         mutate[k] = rng.random((n_children, n_var)) < rate
         u_pm[k] = rng.random((n_children, n_var))
-    # binary tournaments (survival.tournament_winners, run by run as rows)
+    # binary tournaments (survival's rule, run by run as rows)
     a, b = order[:, 0::2], order[:, 1::2]
-    ra, rb = _take(stack.rank, a), _take(stack.rank, b)
-    ca = _take(stack.crowding, a)
-    cb = _take(stack.crowding, b)
-    a_wins = (ra < rb) | ((ra == rb) & (ca > cb))
-    a_wins = a_wins | ((ra == rb) & (ca == cb) & (coin < 0.5))
+    by_dominance = config.tournament == "dominance"
+    a_wins = a_wins_tournament(
+        _take(stack.rank, a),
+        _take(stack.rank, b),
+        _take(stack.crowding, a),
+        _take(stack.crowding, b),
+        coin,
+        _take(stack.F, a) if by_dominance else None,
+        _take(stack.F, b) if by_dominance else None,
+    )
     winners = np.where(a_wins, a, b)  # (r, 2P)
     parents_a = _take(stack.X, winners[:, 0::2]).reshape(-1, n_var)
     parents_b = _take(stack.X, winners[:, 1::2]).reshape(-1, n_var)

@@ -13,7 +13,7 @@ from typing import Any
 import yaml
 
 from fb_common.config import ConfigError, ConfigReader, load_yaml
-from fb_evolution.survival import TIE_RULES
+from fb_evolution.survival import TIE_RULES, TOURNAMENT_RULES
 
 PRESETS = ("paper", "smoke")
 ANCESTRIES = ("EMO", "ESO", "random", "auto", "EMO-CMA")
@@ -35,6 +35,10 @@ population)."""
 LEGACY_TIES = "parents"
 """The tie rule of a config file without nsga2.ties: every run made before the option existed
 broke survival's ties by index, which keeps the parents (fb_evolution.survival)."""
+DEFAULT_TOURNAMENT = "rank"
+"""The tournament rule of a config file without nsga2.tournament (every run made before the
+option existed compared ranks), and the shipped presets' (the NSGA-II paper's crowded comparison;
+fb_evolution.survival.TOURNAMENT_RULES)."""
 
 
 @dataclass(frozen=True)
@@ -77,14 +81,16 @@ class TargetStage:
 
 @dataclass(frozen=True)
 class OperatorSettings:
-    """NSGA-II settings: SBX and polynomial mutation, and survival's tie rule (`ties`:
-    fb_evolution.survival.TIE_RULES)."""
+    """NSGA-II settings: SBX and polynomial mutation, survival's tie rule (`ties`:
+    fb_evolution.survival.TIE_RULES) and the mating tournament's rule (`tournament`:
+    fb_evolution.survival.TOURNAMENT_RULES)."""
 
     eta_c: float
     eta_m: float
     p_crossover: float
     p_mutation: float | None
     ties: str = LEGACY_TIES
+    tournament: str = DEFAULT_TOURNAMENT
 
 
 @dataclass(frozen=True)
@@ -252,7 +258,7 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
         top["nsga2"],
         "nsga2",
         required=("eta_c", "eta_m", "p_crossover", "p_mutation"),
-        optional=("ties",),
+        optional=("ties", "tournament"),
     )
     rec = check.mapping(top["record"], "record", required=("best_paths",))
     arena_file = top.get("arena_file")
@@ -352,6 +358,9 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
         if p_mutation is None
         else check.number(p_mutation, "nsga2.p_mutation", 0.0, 1.0),
         ties=check.string(ops.get("ties", LEGACY_TIES), "nsga2.ties", TIE_RULES),
+        tournament=check.string(
+            ops.get("tournament", DEFAULT_TOURNAMENT), "nsga2.tournament", TOURNAMENT_RULES
+        ),
     )
     seed = check.integer(top["seed"], "seed", 0, 2**63 - 1)
     return ExperimentConfig(

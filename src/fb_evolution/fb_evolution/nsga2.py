@@ -14,8 +14,9 @@ Conventions:
 * ``generation`` counts ``tell`` calls: 0 before the initial population is evaluated, 1 after,
   and a run of G generations is G tells (the initial population is generation 1, as pymoo's
   ``n_gen`` and Deb's C code count), i.e. ``pop_size * G`` evaluations.
-* Offspring: ``pop_size`` per generation, made by binary tournament on (rank, crowding), SBX on
-  consecutive winners, then polynomial mutation (see :func:`make_offspring` for the draw order).
+* Offspring: ``pop_size`` per generation, made by binary tournament on (rank or dominance, then
+  crowding: the config's ``tournament`` rule, :mod:`fb_evolution.survival`), SBX on consecutive
+  winners, then polynomial mutation (see :func:`make_offspring` for the draw order).
 * Survival: parents + offspring, best ``pop_size`` by rank then crowding (each front's crowding
   computed over the whole front); the survivors keep the rank and crowding of that merged
   computation (as in Deb's code), and are stored best first. Ties follow the config's tie rule
@@ -37,7 +38,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fb_evolution.operators import ETA_C, ETA_M, P_SWAP, P_VAR, polynomial_mutation, sbx
-from fb_evolution.survival import TIE_RULES, binary_tournament, ranked_order, survivors
+from fb_evolution.survival import (
+    TIE_RULES,
+    TOURNAMENT_RULES,
+    binary_tournament,
+    ranked_order,
+    survivors,
+)
 
 __all__ = [
     "STATE_FORMAT",
@@ -78,6 +85,9 @@ class NSGA2Config:
     Deb's code and pymoo).
     ties: survival's tie rule, ``"random"`` (default) or ``"parents"`` (see
     :mod:`fb_evolution.survival`).
+    tournament: what a mating tournament compares before crowding, ``"rank"`` (default, the
+    NSGA-II paper's crowded comparison) or ``"dominance"`` (Deb's C code, pymoo); the same rule
+    when n_obj == 1 (see :mod:`fb_evolution.survival`).
     """
 
     pop_size: int
@@ -91,10 +101,15 @@ class NSGA2Config:
     p_var: float = P_VAR
     p_swap: float = P_SWAP
     ties: str = "random"
+    tournament: str = "rank"
 
     def __post_init__(self) -> None:
         if self.ties not in TIE_RULES:
             raise NSGA2Error(f"ties must be one of {', '.join(TIE_RULES)}, got {self.ties!r}")
+        if self.tournament not in TOURNAMENT_RULES:
+            raise NSGA2Error(
+                f"tournament must be one of {', '.join(TOURNAMENT_RULES)}, got {self.tournament!r}"
+            )
         xl = tuple(float(v) for v in np.atleast_1d(np.asarray(self.xl, dtype=np.float64)))
         xu = tuple(float(v) for v in np.atleast_1d(np.asarray(self.xu, dtype=np.float64)))
         object.__setattr__(self, "xl", xl)
@@ -346,8 +361,10 @@ def make_offspring(
     crowding: ArrayLike,
     config: NSGA2Config,
     rng: np.random.Generator,
+    F: ArrayLike | None = None,
 ) -> NDArray[np.float64]:
-    """pop_size children of a ranked population. X: (n, n_var), rank, crowding: (n,).
+    """pop_size children of a ranked population. X: (n, n_var), rank, crowding: (n,); F: (n,
+    n_obj) minimised objectives, needed under ``config.tournament == "dominance"``.
 
     -> (pop_size, n_var). With P = ceil(pop_size / 2) pairs: 2P binary-tournament winners
     (:func:`~fb_evolution.survival.binary_tournament`), winners 2i and 2i+1 are crossed by SBX
@@ -358,7 +375,10 @@ def make_offspring(
     pop = np.asarray(X, dtype=np.float64)
     n_children = config.pop_size
     n_pairs = -(-n_children // 2)
-    winners = binary_tournament(rank, crowding, 2 * n_pairs, rng)
+    if config.tournament == "dominance" and F is None:
+        raise NSGA2Error('the "dominance" tournament needs the objectives F')
+    by_dominance = F if config.tournament == "dominance" else None
+    winners = binary_tournament(rank, crowding, 2 * n_pairs, rng, by_dominance)
     child_a, child_b = sbx(
         pop[winners[0::2]],
         pop[winners[1::2]],
@@ -395,7 +415,7 @@ def ask(state: NSGA2State, config: NSGA2Config) -> tuple[NDArray[np.float64], NS
     # F, rank and crowding are None together (tell sets them together, from_dict checks it).
     assert state.rank is not None and state.crowding is not None
     rng = _generator(state.rng_state)
-    children = make_offspring(state.X, state.rank, state.crowding, config, rng)
+    children = make_offspring(state.X, state.rank, state.crowding, config, rng, state.F)
     return children, dataclasses.replace(state, rng_state=rng.bit_generator.state)
 
 

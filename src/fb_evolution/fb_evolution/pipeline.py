@@ -683,6 +683,7 @@ class Pipeline:
             p_crossover=ops.p_crossover,
             p_mutation=ops.p_mutation,
             ties=ops.ties,
+            tournament=ops.tournament,
         )
 
     def mocma_config(self, group: Group) -> MOCMAConfig:

@@ -18,7 +18,18 @@ several equal values is a front's boundary point in crowding), the *tie rule* de
   about one offspring enters per generation (the two boundary points of crowding).
 
 The binary tournament keeps Deb's coin toss for equal rank and crowding under both rules, drawn
-from the explicit generator.
+from the explicit generator. What it compares before crowding is the *tournament rule*
+(:data:`TOURNAMENT_RULES`, the paper does not say either):
+
+* ``"rank"`` — the lower non-domination rank wins: the crowded-comparison operator of Deb et al.
+  (2002), section III-C, as the NSGA-II paper states it.
+* ``"dominance"`` — the competitor that Pareto-dominates the other wins, else crowding decides:
+  what Deb's reference C code (``tourselect.c``) and pymoo's NSGA2 (``comp_by_dom_and_crowding``,
+  its default) do. Two competitors of different ranks that do not dominate each other go to
+  crowding, so the best front's grip on the mating pool is weaker.
+
+With one objective the two rules are the same (a lower value is both a lower rank and
+dominance), so the ESO and target runs do not depend on it; the EMO source runs do.
 """
 
 from __future__ import annotations
@@ -28,8 +39,11 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "TIE_RULES",
+    "TOURNAMENT_RULES",
+    "a_wins_tournament",
     "binary_tournament",
     "check_ties",
+    "check_tournament",
     "crowding_distance",
     "dominates",
     "non_dominated_fronts",
@@ -43,6 +57,16 @@ __all__ = [
 
 TIE_RULES = ("random", "parents")
 """How survival breaks ties in (rank, crowding): see the module docstring."""
+
+TOURNAMENT_RULES = ("rank", "dominance")
+"""What a binary tournament compares before crowding: see the module docstring."""
+
+
+def check_tournament(rule: str) -> str:
+    """`rule` if it is one of TOURNAMENT_RULES, else ValueError naming the allowed ones."""
+    if rule not in TOURNAMENT_RULES:
+        raise ValueError(f"tournament must be one of {', '.join(TOURNAMENT_RULES)}, got {rule!r}")
+    return rule
 
 
 def _as_objectives(F: ArrayLike) -> NDArray[np.float64]:
@@ -217,28 +241,66 @@ def select_best(F: ArrayLike, k: int) -> NDArray[np.intp]:
     return _best_first(rank, crowding)[:k]
 
 
+def a_wins_tournament(
+    rank_a: NDArray[np.intp],
+    rank_b: NDArray[np.intp],
+    crowding_a: NDArray[np.float64],
+    crowding_b: NDArray[np.float64],
+    coin: NDArray[np.float64],
+    F_a: NDArray[np.float64] | None = None,
+    F_b: NDArray[np.float64] | None = None,
+) -> NDArray[np.bool_]:
+    """The one rule of a binary tournament, element-wise over competitors a and b.
+
+    rank_*, crowding_*, coin: (...) of the same shape; F_*: (..., m) minimised objectives, given
+    for the ``"dominance"`` rule and None for ``"rank"`` (:data:`TOURNAMENT_RULES`). -> (...)
+    True where ``a`` wins: ``a`` has the lower rank (or dominates ``b``); undecided by that, the
+    larger crowding distance wins; at equal crowding too, ``a`` wins when ``coin < 0.5``.
+    """
+    if F_a is None or F_b is None:
+        a_better = rank_a < rank_b
+        undecided = rank_a == rank_b
+    else:
+        a_better = np.all(F_a <= F_b, axis=-1) & np.any(F_a < F_b, axis=-1)
+        b_better = np.all(F_b <= F_a, axis=-1) & np.any(F_b < F_a, axis=-1)
+        undecided = ~(a_better | b_better)
+    crowded = undecided & (crowding_a > crowding_b)
+    tossed = undecided & (crowding_a == crowding_b) & (coin < 0.5)
+    result: NDArray[np.bool_] = a_better | crowded | tossed
+    return result
+
+
 def tournament_winners(
     rank: ArrayLike,
     crowding: ArrayLike,
     a: ArrayLike,
     b: ArrayLike,
     coin: ArrayLike,
+    F: ArrayLike | None = None,
 ) -> NDArray[np.intp]:
-    """Crowded-comparison tournaments between given competitors (no randomness of its own).
+    """Binary tournaments between given competitors (no randomness of its own).
 
-    rank, crowding: (n,); a, b: (t,) competitor indices; coin: (t,) uniforms in [0, 1).
-    -> winners (t,): the lower rank wins; at equal rank the larger crowding distance wins; at
-    equal rank and crowding ``a`` wins when ``coin < 0.5``, else ``b``.
+    rank, crowding: (n,); a, b: (t,) competitor indices; coin: (t,) uniforms in [0, 1); F: (n, m)
+    minimised objectives for the ``"dominance"`` rule, None for ``"rank"``. -> winners (t,), by
+    :func:`a_wins_tournament`.
     """
     r = np.asarray(rank)
     c = np.asarray(crowding, dtype=np.float64)
     ia = np.asarray(a, dtype=np.intp)
     ib = np.asarray(b, dtype=np.intp)
     u = np.asarray(coin, dtype=np.float64)
-    a_wins = (r[ia] < r[ib]) | ((r[ia] == r[ib]) & (c[ia] > c[ib]))
-    tie = (r[ia] == r[ib]) & (c[ia] == c[ib])
-    a_wins = a_wins | (tie & (u < 0.5))
-    return np.where(a_wins, ia, ib)
+    objectives = None if F is None else _as_objectives(F)
+    a_wins = a_wins_tournament(
+        r[ia],
+        r[ib],
+        c[ia],
+        c[ib],
+        u,
+        None if objectives is None else objectives[ia],
+        None if objectives is None else objectives[ib],
+    )
+    winners: NDArray[np.intp] = np.where(a_wins, ia, ib)
+    return winners
 
 
 def binary_tournament(
@@ -246,8 +308,10 @@ def binary_tournament(
     crowding: ArrayLike,
     n_winners: int,
     rng: np.random.Generator,
+    F: ArrayLike | None = None,
 ) -> NDArray[np.intp]:
-    """Binary tournament selection on (rank, then crowding): indices of n_winners parents.
+    """Binary tournament selection: indices of n_winners parents (:func:`tournament_winners`;
+    F given: the ``"dominance"`` rule, else ``"rank"``).
 
     rank, crowding: (n,) -> (n_winners,). As in Deb's NSGA-II code, the competitors come from
     shuffled permutations of the population laid end to end and taken two by two, so every
@@ -268,4 +332,4 @@ def binary_tournament(
     n_perm = -(-n_competitors // n)
     order = np.concatenate([rng.permutation(n) for _ in range(n_perm)])[:n_competitors]
     coin = rng.random(n_winners)
-    return tournament_winners(r, crowding, order[0::2], order[1::2], coin)
+    return tournament_winners(r, crowding, order[0::2], order[1::2], coin, F)

@@ -31,11 +31,17 @@ def coarse(X, m, generation):
     return np.round(F * 2) if generation % 2 == 0 else F
 
 
+@pytest.mark.parametrize("tournament", ["rank", "dominance"])
 @pytest.mark.parametrize("ties", TIES)
 @pytest.mark.parametrize(("m", "pop"), [(1, 7), (2, 12), (3, 9)])
-def test_stack_equals_per_run_ask_and_tell(ties, m, pop):
+def test_stack_equals_per_run_ask_and_tell(ties, m, pop, tournament):
     cfg = NSGA2Config(
-        pop_size=pop, xl=(-1.0,) * 8 + (0.0,), xu=(1.0,) * 8 + (2.0,), n_obj=m, ties=ties
+        pop_size=pop,
+        xl=(-1.0,) * 8 + (0.0,),
+        xu=(1.0,) * 8 + (2.0,),
+        n_obj=m,
+        ties=ties,
+        tournament=tournament,
     )
     seeds = np.random.default_rng(0).uniform(-1, 1, (3, 9)).clip(0, None)
     states = [

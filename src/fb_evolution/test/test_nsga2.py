@@ -1,5 +1,6 @@
 """NSGA-II ask/tell: determinism, checkpoint and resume, generation counting, ESO, validation."""
 
+import dataclasses
 import itertools
 import json
 
@@ -129,6 +130,28 @@ def test_make_offspring_draw_order():
     Y, s = ask(s1, CONFIG)
     assert np.array_equal(Y, make_offspring(s1.X, s1.rank, s1.crowding, CONFIG, rng))
     assert rng.bit_generator.state == s.rng_state
+
+
+def test_the_dominance_tournament_uses_the_objectives_and_the_same_draws():
+    by_dominance = dataclasses.replace(CONFIG, tournament="dominance")
+    s1 = tell(
+        initialize(CONFIG, 2),
+        CONFIG,
+        initialize(CONFIG, 2).X,
+        two_objectives(initialize(CONFIG, 2).X),
+    )
+    Y_rank, t_rank = ask(s1, CONFIG)
+    Y_dom, t_dom = ask(s1, by_dominance)
+    assert t_rank.rng_state == t_dom.rng_state  # the same draws, whatever the rule
+    assert not np.array_equal(Y_rank, Y_dom)  # the rule decides other tournaments here
+    rng = generator_at(s1.rng_state)
+    assert np.array_equal(
+        Y_dom, make_offspring(s1.X, s1.rank, s1.crowding, by_dominance, rng, s1.F)
+    )
+    with pytest.raises(NSGA2Error, match="needs the objectives"):
+        make_offspring(s1.X, s1.rank, s1.crowding, by_dominance, generator_at(s1.rng_state))
+    with pytest.raises(NSGA2Error, match="tournament must be one of rank, dominance"):
+        dataclasses.replace(CONFIG, tournament="pareto")
 
 
 def test_same_seed_same_run_different_seed_different_run():

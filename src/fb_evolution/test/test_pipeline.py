@@ -44,6 +44,8 @@ def test_the_paper_preset_has_table_1s_numbers():
     # survival's ties broken at random (pymoo, Deb's code): chosen before any run (DESIGN.md)
     assert config.source.ancestors == "nondominated" and config.target.population is None
     assert config.nsga2.ties == "random" and config.nsga2.p_crossover == 1.0
+    # the mating tournament compares ranks (the NSGA-II paper's crowded comparison)
+    assert config.nsga2.tournament == "rank"
     assert config.target.tasks == ("T1", "T2", "T3", "T4", "T5", "T6")
     assert config.target.ancestries == ("EMO", "ESO", "random")
     names = [g.name for g in plan(config)]
@@ -70,6 +72,10 @@ def test_overrides_and_their_errors(tmp_path):
     with pytest.raises(ConfigError, match=r"nsga2\.ties.*random, parents.*'index'"):
         load_experiment("paper", assignments=["nsga2.ties=index"])
     assert load_experiment("paper", assignments=["nsga2.ties=parents"]).nsga2.ties == "parents"
+    with pytest.raises(ConfigError, match=r"nsga2\.tournament.*rank, dominance.*'pareto'"):
+        load_experiment("paper", assignments=["nsga2.tournament=pareto"])
+    by_dominance = load_experiment("paper", assignments=["nsga2.tournament=dominance"])
+    assert by_dominance.nsga2.tournament == "dominance"
     override.write_text("source: {runs: two}\n")
     with pytest.raises(ConfigError, match=rf"{override}.*source\.runs.*must be an integer"):
         load_experiment("paper", override)

@@ -8,6 +8,7 @@ from hypothesis.extra.numpy import arrays
 
 from fb_evolution.survival import (
     binary_tournament,
+    check_tournament,
     crowding_distance,
     dominates,
     non_dominated_fronts,
@@ -146,6 +147,40 @@ def test_tournament_winners_hand():
     # 0 v 1: rank 0 wins; 1 v 0: rank; 0 v 2: crowding 2 > 1; 0 v 3 tie: coin .3 -> a, .7 -> b;
     # 2 v 2: itself.
     assert tournament_winners(rank, crowding, a, b, coin).tolist() == [0, 0, 2, 0, 3, 2]
+
+
+def test_the_dominance_rule_lets_crowding_decide_between_mutually_non_dominated_ranks():
+    # 0 (rank 0) and 1 (rank 1) do not dominate each other: 1 is dominated by 2, not by 0.
+    F = np.array([[0.0, 3.0], [2.0, 2.0], [1.0, 1.0], [0.0, 3.0]])
+    rank = non_dominated_rank(F)
+    assert rank.tolist() == [0, 1, 0, 0]
+    crowding = np.array([1.0, INF, 2.0, 1.0])
+    a = np.array([0, 1, 2, 0, 0, 0])
+    b = np.array([1, 0, 1, 3, 3, 2])
+    coin = np.array([0.9, 0.9, 0.9, 0.3, 0.7, 0.5])
+    # by rank: 0 beats 1 both ways; by dominance crowding decides (1 has +inf), 2 dominates 1;
+    # 0 and 3 are equal points: the coin either way; 0 v 2 (both rank 0): crowding 2 > 1.
+    assert tournament_winners(rank, crowding, a, b, coin).tolist() == [0, 0, 2, 0, 3, 2]
+    assert tournament_winners(rank, crowding, a, b, coin, F).tolist() == [1, 1, 2, 0, 3, 2]
+
+
+def test_with_one_objective_the_two_tournament_rules_are_one():
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        F = rng.integers(0, 6, size=(30, 1)).astype(float)
+        rank, crowding = rank_and_crowding(F)
+        a, b = rng.integers(0, 30, 200), rng.integers(0, 30, 200)
+        coin = rng.random(200)
+        assert np.array_equal(
+            tournament_winners(rank, crowding, a, b, coin),
+            tournament_winners(rank, crowding, a, b, coin, F),
+        )
+
+
+def test_a_tournament_rule_that_does_not_exist_is_refused():
+    assert check_tournament("dominance") == "dominance"
+    with pytest.raises(ValueError, match="tournament must be one of rank, dominance"):
+        check_tournament("domination")
 
 
 def test_binary_tournament_draws_and_participation():

@@ -30,6 +30,9 @@ nsga2:
   ties: random             # survival's tie rule, not in the paper: random (pymoo, Deb's code)
                            # or parents (on ties the members already in the population stay;
                            # under the target stage's flat fitness that keeps the ancestors)
+  tournament: rank         # what a mating tournament compares before crowding, not in the
+                           # paper: rank (the NSGA-II paper's crowded comparison) or dominance
+                           # (Deb's C code, pymoo); the same rule with one objective (ESO, target)
 record:
   best_paths: true         # drive each best genome through the node graph and record MCAP
 ancestors:

@@ -20,6 +20,7 @@ nsga2:
   p_crossover: 1.0
   p_mutation: null
   ties: random
+  tournament: rank
 record:
   best_paths: true
 ancestors:
