@@ -131,6 +131,11 @@ def test_bad_command_lines_fail_with_a_message(tmp_path):
     assert done.returncode == 2 and "no run to resume" in done.stderr
     done = evolve("--help")
     assert done.returncode == 0 and "--resume RUN_DIR" in done.stdout
+    # every error is one line on stderr, an option's too (not argparse's usage text first)
+    done = evolve("--seed", "x", "--output", str(tmp_path / "y"))
+    assert done.returncode == 2
+    assert done.stderr == "evolve: error: argument --seed: invalid int value: 'x' (see --help)\n"
+    assert not (tmp_path / "y").exists()
 
 
 def test_sigint_mid_run_then_resume_gives_the_uninterrupted_result(smoke_run, tmp_path):

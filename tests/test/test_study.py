@@ -222,3 +222,14 @@ def test_bad_input_is_refused_with_a_clear_message(tmp_path):
         timeout=60,
     )
     assert done.returncode == 2 and "not a study directory" in done.stderr
+    assert len(done.stderr.splitlines()) == 1 and "Traceback" not in done.stderr
+    done = subprocess.run(
+        [sys.executable, "-m", "fb_evolution.nodes.study", "--trails", "x"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert done.returncode == 2
+    assert done.stderr == (
+        "study: error: argument --trails: expected a positive integer, got 'x' (see --help)\n"
+    )

@@ -7,7 +7,6 @@ import argparse
 import sqlite3
 import sys
 from pathlib import Path
-from typing import NoReturn
 
 import numpy as np
 import yaml
@@ -23,22 +22,17 @@ from fb_evolution.library import (
 )
 from fb_evolution.pipeline import LocalEvaluator
 from fb_sim.arena import load_arena
-
-
-class _Parser(argparse.ArgumentParser):
-    """Errors of every subcommand as one line, `library: error: ... (see `library show
-    --help`)` (exit 2), without the usage text before it."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(2, f"library: error: {_one_line(message)} (see `{self.prog} --help`)\n")
-
-
-def _one_line(text: str) -> str:
-    return " ".join(text.split())
+from fb_sim.cli import (
+    RUNTIME_ERROR,
+    USAGE_ERROR,
+    OneLineParser,
+    debugging,
+    report_error,
+)
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(
+    parser = OneLineParser(
         prog="library",
         description="The ancestor library: family ancestors (EMO and ESO sets of finished "
         "source stages) stored in one SQLite file with their provenance, for "
@@ -176,11 +170,11 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"removed {args.name}")
         return 0
     except (LibraryError, ConfigError, KeyError, OSError) as error:
-        print(f"library: error: {_one_line(str(error))}", file=sys.stderr)
-        return 2
+        return report_error("library", error, USAGE_ERROR)
     except sqlite3.Error as error:  # at run time, e.g. a library another process keeps locked
-        print(f"library: error: {args.db}: {_one_line(str(error))}", file=sys.stderr)
-        return 1
+        if debugging():
+            raise
+        return report_error("library", f"{args.db}: {error}", RUNTIME_ERROR)
 
 
 if __name__ == "__main__":

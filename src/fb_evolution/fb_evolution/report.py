@@ -7,7 +7,6 @@ batched engine, which is the trajectory the recorded bags hold.
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -21,6 +20,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import numpy.typing as npt
 
+from fb_common.config import ConfigError
 from fb_common.files import atomic_write_text
 from fb_evolution.ancestors import union_fronts
 from fb_evolution.experiment import load_run_config
@@ -33,6 +33,7 @@ from fb_evolution.stats import (
     write_table2_csv,
 )
 from fb_sim.arena import Arena
+from fb_sim.cli import RUNTIME_ERROR, USAGE_ERROR, OneLineParser, report_error
 from fb_sim.draw import PATH_COLOURS, draw_arena, draw_paths
 from fb_sim.engine import evaluate_genomes
 
@@ -418,7 +419,7 @@ def write_report(run_dir: Path) -> dict[str, Any]:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of `ros2 run fb_evolution report`."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="report",
         description="Rebuild Table 2, the rank tests and the figures of a run "
         "directory written by evolve (finished or not).",
@@ -426,12 +427,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("run_dir", type=Path, help="the run directory")
     args = parser.parse_args(argv)
     if not (args.run_dir / "config.yaml").exists():
-        print(
-            f"report: error: {args.run_dir} has no config.yaml: not a run directory",
-            file=sys.stderr,
+        return report_error(
+            "report", f"{args.run_dir} has no config.yaml: not a run directory", USAGE_ERROR
         )
-        return 2
-    summary = write_report(args.run_dir)
+    try:
+        summary = write_report(args.run_dir)
+    except (ConfigError, OSError) as error:  # a broken config.yaml, an unreadable file
+        return report_error("report", error, RUNTIME_ERROR)
     print(
         f"report: wrote {', '.join(['table2.md', 'table2.csv', *summary['figures']])} "
         f"in {args.run_dir}"

@@ -3,7 +3,10 @@ sets from a finished run, the generation-0 probe and choice checked by hand, and
 `auto` ancestry (probe file, seeding from the chosen set, resume reusing the choice)."""
 
 import json
+import os
 import sqlite3
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -585,6 +588,24 @@ def test_an_sqlite_failure_at_run_time_exits_1_with_one_line(tmp_path, arena, ca
     monkeypatch.setattr(AncestorLibrary, "info", locked)
     assert main(["list", str(db)]) == 1
     assert capsys.readouterr().err == f"library: error: {db}: database is locked\n"
+
+
+def test_fb_debug_shows_the_traceback_of_a_library_error(tmp_path):
+    """Without FB_DEBUG a missing library is one line and exit 2; FB_DEBUG=1 shows the
+    traceback of the LibraryError instead."""
+    argv = [sys.executable, "-m", "fb_evolution.library_cli", "list", str(tmp_path / "none.db")]
+    plain = subprocess.run(
+        argv, capture_output=True, text=True, env={**os.environ, "FB_DEBUG": "0"}, check=False
+    )
+    assert plain.returncode == 2
+    assert plain.stderr.startswith("library: error: ") and len(plain.stderr.splitlines()) == 1
+    assert "Traceback" not in plain.stderr
+    debug = subprocess.run(
+        argv, capture_output=True, text=True, env={**os.environ, "FB_DEBUG": "1"}, check=False
+    )
+    assert debug.returncode != 0
+    assert "Traceback (most recent call last)" in debug.stderr
+    assert "LibraryError" in debug.stderr and "no such ancestor library" in debug.stderr
 
 
 def test_auto_leaves_out_sets_larger_than_the_population(tmp_path, library_file, arena):

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -25,13 +24,21 @@ from fb_sim.acceptance import (
     check_family,
 )
 from fb_sim.arena import load_arena
-from fb_sim.cli import fraction, length, positive_int, seed_value
+from fb_sim.cli import (
+    USAGE_ERROR,
+    OneLineParser,
+    fraction,
+    length,
+    positive_int,
+    report_error,
+    seed_value,
+)
 from fb_sim.engine_choice import ENGINES
 from fb_sim.routes import DEFAULT_GRID_STEP
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="acceptance",
         description="Acceptance test of a task family (DESIGN.md): three verdicts per target trail "
         "and one per source task, in seconds.",
@@ -133,8 +140,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         arena = load_arena(args.arena)
     except ConfigError as error:
-        print(f"acceptance: {error}", file=sys.stderr)
-        return 2
+        return report_error("acceptance", error, USAGE_ERROR)
     try:
         report = check_family(
             arena,
@@ -150,8 +156,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             source_min_lights=args.source_min_lights,
         )
     except (KeyError, ValueError, RuntimeError) as error:
-        print(f"acceptance: {error}", file=sys.stderr)
-        return 2
+        return report_error("acceptance", error, USAGE_ERROR)
     s = report.settings
     print(
         f"arena {arena.name} ({arena.source_file}, sha256 {arena.sha256})\n"

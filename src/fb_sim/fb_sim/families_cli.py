@@ -12,14 +12,22 @@ import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any
 
 import yaml
 
 from fb_common.config import ConfigError
 from fb_controller.rover import load_rover
 from fb_sim.arena import load_arena
-from fb_sim.cli import positive_int, seed_value
+from fb_sim.cli import (
+    RUNTIME_ERROR,
+    USAGE_ERROR,
+    OneLineParser,
+    one_line,
+    positive_int,
+    report_error,
+    seed_value,
+)
 from fb_sim.families import (
     SETTING_NAMES,
     GenerationError,
@@ -44,16 +52,8 @@ exit status: 0 done / every trail passes; 1 gave up after max_attempts / a trail
 """
 
 
-class _Parser(argparse.ArgumentParser):
-    """argparse whose errors (of every subcommand) are one line, `families: error: ... (see
-    `families generate --help`)`, exit 2, instead of the usage text followed by the error."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(2, f"families: error: {_one_line(message)} (see `{self.prog} --help`)\n")
-
-
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(
+    parser = OneLineParser(
         prog="families",
         description="Generate task families (target trails that meet the structural "
         "constraints and pass\nthe acceptance test) as arena files, and re-check them. "
@@ -142,18 +142,14 @@ def _assignments(texts: Sequence[str]) -> dict[str, Any]:
             problem = getattr(error, "problem", None) or error
             raise ValueError(
                 f"--set {key.strip()}: {value!r} is not a valid YAML value "
-                f"({_one_line(str(problem))})"
+                f"({one_line(str(problem))})"
             ) from error
     return out
 
 
-def _one_line(text: str) -> str:
-    return " ".join(text.split())
-
-
-def _error(message: str) -> int:
-    print(f"families: error: {_one_line(message)}", file=sys.stderr)
-    return 2
+def _error(error: BaseException | str) -> int:
+    """Bad usage or input: one line, exit 2 (FB_DEBUG=1: an exception's traceback)."""
+    return report_error("families", error, USAGE_ERROR)
 
 
 def _generate(args: argparse.Namespace) -> int:
@@ -177,7 +173,7 @@ def _generate(args: argparse.Namespace) -> int:
         if layout == "generated":
             source = generate_source_layout(arena, args.seed, settings, rover, args.source_lights)
     except (ConfigError, ValueError) as error:
-        return _error(str(error))
+        return _error(error)
     except KeyboardInterrupt:
         print("families: interrupted; nothing written", file=sys.stderr)
         return 130
@@ -200,10 +196,9 @@ def _generate(args: argparse.Namespace) -> int:
         )
         return 130
     except GenerationError as error:
-        print(f"families: {error}", file=sys.stderr)
-        return 1
+        return report_error("families", error, RUNTIME_ERROR)
     except ValueError as error:
-        return _error(str(error))
+        return _error(error)
     print(
         f"wrote {output}: {len(family.trails)} trails, {family.attempts} attempts "
         f"({family.attempts / len(family.trails):.1f} per trail), seed {family.seed}, "
@@ -216,7 +211,7 @@ def _check(args: argparse.Namespace) -> int:
     try:
         arena, settings, results = check_family_file(Path(args.file), args.genomes)
     except (ConfigError, ValueError) as error:
-        return _error(str(error))
+        return _error(error)
     print(
         f"family {arena.name} ({arena.source_file}, sha256 {arena.sha256}): {len(results)} "
         f"trails, {settings.genomes} genomes each, threshold {settings.threshold:g}"

@@ -335,6 +335,15 @@ def test_bad_usage_exits_2(tmp_path, capsys):
     with pytest.raises(SystemExit) as exit_info:
         main(["--genomes", "0"])
     assert exit_info.value.code == 2
+    with pytest.raises(SystemExit) as exit_info:
+        main(["--grid", "wide"])
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err
+    assert err == (
+        "acceptance: error: --genomes: expected a positive integer, got '0' (see `acceptance "
+        "--help`)\nacceptance: error: --grid: expected a positive length in m, got 'wide' (see "
+        "`acceptance --help`)\n"
+    )
 
 
 def test_random_genomes_depend_on_seed_and_task_only(shipped_arena):

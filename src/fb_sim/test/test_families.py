@@ -9,6 +9,8 @@ import itertools
 import math
 import os
 import re
+import subprocess
+import sys
 from collections import Counter
 
 import numpy as np
@@ -504,15 +506,23 @@ def test_bad_input_exits_2_with_the_message(tmp_path, capsys, shipped_arena):
         # argparse's errors: one line too, not the usage text first
         (
             ["generate", "--trails", "-1", "--output", out],
-            "argument --trails: must be at least 1, got -1 (see `families generate --help`)",
+            "--trails: expected a positive integer, got '-1' (see `families generate --help`)",
         ),
-        (["generate", "--trails", "0", "--output", out], "must be at least 1, got 0"),
+        (
+            ["generate", "--trails", "x", "--output", out],
+            "families: error: --trails: expected a positive integer, got 'x' "
+            "(see `families generate --help`)",
+        ),
+        (["generate", "--trails", "0", "--output", out], "expected a positive integer, got '0'"),
         (
             ["generate", "--trails", "2", "--seed", "-3", "--output", out],
-            "argument --seed: must be >= 0, got -3",
+            "--seed: expected a seed (an integer >= 0), got '-3'",
         ),
         (["generate", "--trails", "2"], "the following arguments are required: --output"),
-        (["check", str(tmp_path / "none.yaml"), "--genomes", "0"], "argument --genomes"),
+        (
+            ["check", str(tmp_path / "none.yaml"), "--genomes", "0"],
+            "--genomes: expected a positive integer, got '0'",
+        ),
         (["frob"], "invalid choice: 'frob'"),
         (
             ["generate", "--trails", "2", "--output", out, "--set", "genomes=[1"],
@@ -540,10 +550,28 @@ def test_bad_input_exits_2_with_the_message(tmp_path, capsys, shipped_arena):
     assert "examples:" in capsys.readouterr().out
 
 
+def test_fb_debug_shows_the_traceback_of_a_bad_input(tmp_path):
+    """Without FB_DEBUG a bad input is one line and exit 2; FB_DEBUG=1 shows the traceback."""
+    argv = [sys.executable, "-m", "fb_sim.families_cli", "check", str(tmp_path / "none.yaml")]
+    plain = subprocess.run(
+        argv, capture_output=True, text=True, env={**os.environ, "FB_DEBUG": "0"}, check=False
+    )
+    assert plain.returncode == 2
+    assert plain.stderr.startswith("families: error: ") and len(plain.stderr.splitlines()) == 1
+    debug = subprocess.run(
+        argv, capture_output=True, text=True, env={**os.environ, "FB_DEBUG": "1"}, check=False
+    )
+    assert debug.returncode != 0
+    assert "Traceback (most recent call last)" in debug.stderr
+    assert "ConfigError" in debug.stderr and "cannot read the file" in debug.stderr
+
+
 def test_exhausted_attempts_exit_1(tmp_path, capsys):
     out = tmp_path / "x.yaml"
     assert main(["generate", "--trails", "2", "--output", str(out), "--set", "max_attempts=2"]) == 1
-    assert "gave up after 2 attempts" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert err.startswith("families: error: gave up after 2 attempts")
+    assert len(err.splitlines()) == 1
     assert not out.exists()
 
 

@@ -28,11 +28,13 @@ import json
 import shutil
 import signal
 import sys
+import traceback
 from datetime import UTC, datetime
 from pathlib import Path
 
 import rclpy
 
+from fb_common.nodes import parameters
 from fb_controller.genome_file import write_genome_file
 from fb_evolution.distributed import (
     ClusterRunner,
@@ -64,7 +66,7 @@ from fb_sim.arena import Arena
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = parameters.ArgumentParser(
         prog="evolve",
         description="Family Bootstrapping (Moshaiov & Tal): evolve family ancestors on the source "
         "task (ESO and EMO), then seed every target task with them; compare with "
@@ -264,7 +266,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.scheduler:
             local_workers(args.scheduler)  # a bad local:N is bad usage
     except (ConfigError, ValueError, LibraryError) as error:
-        print(f"evolve: error: {error}", file=sys.stderr)
+        if parameters.debugging():
+            raise
+        print(f"evolve: error: {parameters.one_line(str(error))}", file=sys.stderr)
         return 2
 
     stop = StopSignals()
@@ -351,7 +355,12 @@ def main(argv: list[str] | None = None) -> int:
     ) as error:
         if progress is not None:
             progress.close()
-        print(f"evolve: error: {error}\nevolve: resume with: {resume}", file=sys.stderr)
+        if parameters.debugging():
+            traceback.print_exc()
+        print(
+            f"evolve: error: {parameters.one_line(str(error))}\nevolve: resume with: {resume}",
+            file=sys.stderr,
+        )
         return 1
     finally:
         close_evaluation(session, client, cluster)

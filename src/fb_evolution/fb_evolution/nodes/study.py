@@ -12,11 +12,13 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
+import traceback
 from datetime import UTC, datetime
 from pathlib import Path
 
 import rclpy
 
+from fb_common.nodes import parameters
 from fb_evolution.distributed import (
     ClusterRunner,
     DaskEvaluator,
@@ -43,10 +45,11 @@ from fb_evolution.study import (
     write_study_config,
 )
 from fb_sim.arena import load_arena
+from fb_sim.cli import positive_int
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = parameters.ArgumentParser(
         prog="study",
         description="Family Bootstrapping across many generated trails: generate a task family "
         "that passes the acceptance test, evolve every trail from EMO, ESO and "
@@ -84,7 +87,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--set experiment.overrides.target.runs=5 (repeatable)",
     )
     parser.add_argument("--seed", type=int, help="master seed of the evolution")
-    parser.add_argument("--trails", type=int, metavar="N", help="trails to generate")
+    parser.add_argument("--trails", type=positive_int, metavar="N", help="trails to generate")
     parser.add_argument("--family-seed", type=int, metavar="S", help="the generator's seed")
     parser.add_argument(
         "--family",
@@ -182,7 +185,9 @@ def main(argv: list[str] | None = None) -> int:
             load_study_dir(args.analyse)
             summary = analyse_study(args.analyse)
         except (ConfigError, ValueError) as error:
-            print(f"study: error: {error}", file=sys.stderr)
+            if parameters.debugging():
+                raise
+            print(f"study: error: {parameters.one_line(str(error))}", file=sys.stderr)
             return 2
         _say(f"{summary['trails']} trails analysed; summary in {args.analyse / 'summary.md'}")
         return 0
@@ -192,7 +197,9 @@ def main(argv: list[str] | None = None) -> int:
         root = _setup(args, raw)
         study = load_study_dir(root)
     except (ConfigError, ValueError) as error:
-        print(f"study: error: {error}", file=sys.stderr)
+        if parameters.debugging():
+            raise
+        print(f"study: error: {parameters.one_line(str(error))}", file=sys.stderr)
         return 2
     files = StudyDirectory(root)
     stop = StopSignals()
@@ -315,7 +322,12 @@ def main(argv: list[str] | None = None) -> int:
         timing.outcome = "failed"
         if progress is not None:
             progress.close()
-        print(f"study: error: {error}\nstudy: resume with: {resume}", file=sys.stderr)
+        if parameters.debugging():
+            traceback.print_exc()
+        print(
+            f"study: error: {parameters.one_line(str(error))}\nstudy: resume with: {resume}",
+            file=sys.stderr,
+        )
         return 1
     finally:
         timing.lap("" if timing.outcome == "done" else "the part cut short")
