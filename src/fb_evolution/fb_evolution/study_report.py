@@ -232,7 +232,7 @@ def analyse_study(root: Path) -> dict[str, Any]:
     main_source = main.config.source.task
     arena = load_config_arena(main.config)
     outcomes: dict[str, dict[str, TrailOutcome]] = {}
-    times: dict[str, dict[str, list]] = {}
+    times: dict[str, dict[str, list[np.ndarray]]] = {}
     sources: dict[str, str] = {}
     for pipeline in pipelines:
         collect_outcomes(pipeline, main_source, into=outcomes)
