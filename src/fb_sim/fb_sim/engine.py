@@ -28,7 +28,7 @@ from fb_sim import fast
 from fb_sim.arena import Arena, Task
 from fb_sim.rules.ir import sense_ir
 from fb_sim.rules.light import sense_light
-from fb_sim.rules.step import Rovers, advance_rover, heading, new_scratch
+from fb_sim.rules.step import Rovers, heading, move_rover, new_scratch, settle_rover
 from fb_sim.rules.world import World, default_rover, world_for
 
 Policy = Callable[[np.ndarray], np.ndarray]
@@ -99,9 +99,22 @@ def _sense_rows(  # pragma: no cover - compiled
         y = pose[i, 1]
         th = pose[i, 2]
         c, s = heading(th)
-        sense_ir(w, x, y, th, c, s, False, ir[j], ir_range[j], scratch.t_lo, scratch.t_hi, scratch.state)
+        sense_ir(
+            w, x, y, th, c, s, False, ir[j], ir_range[j], scratch.t_lo, scratch.t_hi, scratch.state
+        )
         sense_light(
-            w, x, y, th, c, s, lights_on[i], False, light[j], light_range[j], scratch.order, scratch.cand
+            w,
+            x,
+            y,
+            th,
+            c,
+            s,
+            lights_on[i],
+            False,
+            light[j],
+            light_range[j],
+            scratch.order,
+            scratch.cand,
         )
 
 
@@ -115,7 +128,8 @@ def _advance_rows(  # pragma: no cover - compiled
 ) -> None:
     """One step of rovers `rows` (M,) with wheel speeds (M, 2) m/s and ir_max (M,)."""
     for j in range(rows.shape[0]):
-        advance_rover(w, r, rows[j], speeds[j, 0], speeds[j, 1], ir_max[j])
+        _, _, f1 = move_rover(w, r, rows[j], speeds[j, 0], speeds[j, 1], ir_max[j])
+        settle_rover(w, r, rows[j], f1)
 
 
 class BatchEpisode:

@@ -1,8 +1,10 @@
 """A scalar reference simulation of one rover, in plain Python, written to be read.
 
-It follows the rules of the README step by step with the math module and loops, sharing no code
-with the batched engine (fb_sim.engine) or the network (fb_controller.network), so that the two
-can check each other: the engine must match it to 1e-9 on every pose, F1, F2 and time.
+It follows the rules (fb_sim.rules, the package README) step by step with the math module and
+loops, sharing no code with the compiled rules (fb_sim.rules) or the network
+(fb_controller.network), only the constants they are defined by (the genome layout, the units),
+so that the two can check each other: the engine matches it bit for bit on every pose, F1, F2
+and time (the tests).
 """
 
 from __future__ import annotations
@@ -12,6 +14,16 @@ import struct
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
+from fb_common.drive import NETWORK_OUTPUT_UNIT
+from fb_common.units import CM
+from fb_controller.genome import (
+    GENOME_LENGTH,
+    HIDDEN_COUNT,
+    INPUT_COUNT,
+    INPUT_HIDDEN_GENES,
+    OUTPUT_COUNT,
+    SLOPE_GENE,
+)
 from fb_controller.rover import RoverSpec, load_rover
 from fb_sim.arena import Arena, Task
 
@@ -23,7 +35,7 @@ Pose = tuple[float, float, float]
 
 @dataclass
 class ReferenceResult:
-    """One episode's outcome (see fb_sim.engine.EpisodeResults for the meaning)."""
+    """One episode's outcome (fb_sim.engine.EpisodeResults gives the meaning)."""
 
     f1: float
     f2: float
@@ -36,24 +48,24 @@ class ReferenceResult:
 
 
 def reference_network(genome: Sequence[float]) -> ScalarController:
-    """The paper's 16-3-2 network from 55 genes (layout of fb_controller.genome), as loops."""
+    """The paper's 16-3-2 network from 55 genes (the layout of fb_controller.genome), as loops."""
     genes = [float(g) for g in genome]
-    if len(genes) != 55:
-        raise ValueError(f"a genome has 55 genes, got {len(genes)}")
-    slope = genes[54]
+    if len(genes) != GENOME_LENGTH:
+        raise ValueError(f"a genome has {GENOME_LENGTH} genes, got {len(genes)}")
+    slope = genes[SLOPE_GENE]
 
     def controller(inputs: list[float]) -> tuple[float, float]:
         hidden = []
-        for j in range(3):
-            total = inputs[0] * genes[0 * 3 + j]
-            for i in range(1, 16):
-                total = total + inputs[i] * genes[i * 3 + j]
+        for j in range(HIDDEN_COUNT):
+            total = inputs[0] * genes[0 * HIDDEN_COUNT + j]
+            for i in range(1, INPUT_COUNT):
+                total = total + inputs[i] * genes[i * HIDDEN_COUNT + j]
             hidden.append(total)
         outputs = []
-        for k in range(2):
-            total = hidden[0] * genes[48 + 0 * 2 + k]
-            for j in range(1, 3):
-                total = total + hidden[j] * genes[48 + j * 2 + k]
+        for k in range(OUTPUT_COUNT):
+            total = hidden[0] * genes[INPUT_HIDDEN_GENES + 0 * OUTPUT_COUNT + k]
+            for j in range(1, HIDDEN_COUNT):
+                total = total + hidden[j] * genes[INPUT_HIDDEN_GENES + j * OUTPUT_COUNT + k]
             # sigmoid(slope * total) - 0.5, written as tanh to avoid overflow
             outputs.append(0.5 * math.tanh(0.5 * (slope * total)))
         return outputs[0], outputs[1]
@@ -195,8 +207,8 @@ def reference_episode(
         inputs = reference_sense(pose, walls, lights, lit, rover)
         out_left, out_right = controller(inputs)
         # network output in cm/s -> m/s, then the wheel limit
-        left = min(max(out_left * 0.01, -vmax), vmax)
-        right = min(max(out_right * 0.01, -vmax), vmax)
+        left = min(max(out_left * NETWORK_OUTPUT_UNIT, -vmax), vmax)
+        right = min(max(out_right * NETWORK_OUTPUT_UNIT, -vmax), vmax)
         speed = abs(left + right) / (2.0 * vmax)
         turning = abs(left - right) / (2.0 * vmax)
         f1 = speed * (1.0 - math.sqrt(turning)) * (1.0 - max(inputs[: rover.ir.count]))
@@ -232,7 +244,7 @@ def reference_episode(
                 for (lx, ly), on in zip(lights, lit, strict=True)
                 if on
             ]
-            d_cm = min(distances) / 0.01 if distances else 0.0
+            d_cm = min(distances) / CM if distances else 0.0
             f2 = 1.0 / (1.0 + d_cm)
         f1_total += f1
         f2_total += f2

@@ -1,4 +1,5 @@
-"""The batched engine equals the scalar reference on every task of the shipped arena."""
+"""The engine equals the scalar reference (the oracle) bit for bit on every task of the shipped
+arena."""
 
 import numpy as np
 import pytest
@@ -7,7 +8,6 @@ from fb_controller.genome import random_genomes
 from fb_sim.engine import evaluate_genomes
 from fb_sim.reference import reference_evaluate_genome
 
-TOLERANCE = 1e-9
 TASKS = ("source", "T1", "T2", "T3", "T4", "T5", "T6")
 
 
@@ -26,10 +26,10 @@ def test_engine_matches_reference(shipped_arena, genomes, task):
         ref = reference_evaluate_genome(shipped_arena, task, genomes[i])
         path = np.array(ref.trajectory)
         assert path.shape == batched.trajectories[i].shape
-        assert np.abs(path - batched.trajectories[i]).max() <= TOLERANCE
-        assert abs(ref.f1 - batched.f1[i]) <= TOLERANCE
-        assert abs(ref.f2 - batched.f2[i]) <= TOLERANCE
-        assert abs(ref.target_time - batched.target_time[i]) <= TOLERANCE
+        assert np.array_equal(path, batched.trajectories[i])
+        assert ref.f1 == batched.f1[i]
+        assert ref.f2 == batched.f2[i]
+        assert ref.target_time == batched.target_time[i]
         assert ref.lights_reached == batched.lights_reached[i]
         assert ref.steps_survived == batched.steps_survived[i]
         assert ref.crashed == batched.crashed[i]

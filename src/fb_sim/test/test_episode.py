@@ -8,11 +8,11 @@ from sim_fixtures import make_arena
 
 from fb_common.drive import network_output_to_wheel_speed
 from fb_controller.genome import random_genomes
-from fb_controller.network import Network
+from fb_controller.network import BatchedNetwork, Network
+from fb_controller.rover import load_rover
 from fb_sim.arena import load_arena
 from fb_sim.engine import BatchEpisode, evaluate_genomes, run_episodes, surviving_genomes
-from fb_sim.fast import evaluate_genomes_fast
-from fb_sim.reference import reference_move
+from fb_sim.reference import reference_episode, reference_move, reference_network
 
 R = 0.0275
 ROW = [[0.3, 1.0], [0.4, 1.0], [0.5, 1.0], [0.6, 1.0]]
@@ -150,6 +150,56 @@ def test_surviving_genomes_keeps_exactly_the_full_episodes_in_order():
     kept = surviving_genomes(arena, "source", pool)
     assert 0 < len(kept) < len(pool)
     np.testing.assert_array_equal(kept, pool[lived == arena.max_steps])
-    np.testing.assert_array_equal(
-        kept, surviving_genomes(arena, "source", pool, evaluate_genomes_fast)
-    )
+
+
+RESULT_FIELDS = ("f1", "f2", "target_time", "lights_reached", "steps_survived", "crashed")
+
+
+@pytest.mark.parametrize("task", ["source", "T1", "T4"])
+def test_stepping_a_batch_equals_the_batch_evaluation_step_by_step(shipped_arena, task):
+    """BatchEpisode of 300 rovers, stepped with the network: every pose after every step and
+    every result equal evaluate_genomes' bit for bit (the same compiled rules, scheduled apart)."""
+    genomes = random_genomes(300, np.random.default_rng(21))
+    batched = evaluate_genomes(shipped_arena, task, genomes, record_trajectories=True)
+    network = BatchedNetwork(genomes)
+    results = run_episodes(shipped_arena, task, network, len(genomes), record_trajectories=True)
+    for name in RESULT_FIELDS:
+        got, want = getattr(results, name), getattr(batched, name)
+        assert got.dtype == want.dtype and np.array_equal(got, want), name
+    assert np.array_equal(results.trajectories, batched.trajectories)
+    assert batched.lights_reached.max() >= 1 and batched.crashed.any()
+
+
+def test_stepping_one_rover_equals_the_reference_step_by_step(shipped_arena):
+    """The inputs the reference's network sees at each step equal BatchEpisode's observation,
+    and the poses are the reference's, bit for bit; the ranges are those of the readings."""
+    rover = load_rover()
+    genomes = random_genomes(400, np.random.default_rng(22))
+    for task in ("source", "T2"):
+        batched = evaluate_genomes(shipped_arena, task, genomes)
+        movers = np.argsort(-batched.steps_survived - 100 * batched.lights_reached)[:3]
+        for i in movers:
+            seen = []
+            network = reference_network(genomes[i])
+
+            def recording(inputs, network=network, seen=seen):
+                seen.append(list(inputs))
+                return network(inputs)
+
+            ref = reference_episode(shipped_arena, task, recording, rover)
+            episode = BatchEpisode(shipped_arena, task, 1)
+            single = Network(genomes[i])
+            for step, inputs in enumerate(seen):
+                observation = episode.observe()
+                assert observation.inputs[0].tolist() == inputs, step
+                ir, ir_range = observation.ir[0], observation.ir_range[0]
+                assert np.array_equal(np.isfinite(ir_range), ir > 0)
+                reading = 1.0 - (ir_range[ir > 0] - rover.radius) / rover.ir.range
+                assert np.array_equal(reading.astype(np.float32), ir[ir > 0])
+                light, light_range = observation.light[0], observation.light_range[0]
+                assert np.array_equal(np.isfinite(light_range), light > 0)
+                outputs = single(observation.inputs[0])
+                episode.advance(network_output_to_wheel_speed(outputs)[np.newaxis, :])
+                assert tuple(episode.pose[0]) == ref.trajectory[step + 1], step
+            assert episode.all_done
+            assert episode.results().f1[0] == ref.f1 and episode.results().f2[0] == ref.f2

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from sim_fixtures import make_arena
 
-from fb_sim.engine import BatchEpisode, integrate_arc
+from fb_sim.engine import BatchEpisode
 from fb_sim.reference import reference_move
+from fb_sim.rules.kinematics import arc_move, clamp_wheel_speed
 
 VMAX = 0.005
 WHEELBASE = 0.055
@@ -15,9 +16,10 @@ STEP = 5.0
 
 
 def move(pose, left, right):
-    return integrate_arc(
-        np.array([pose], dtype=float), np.array([left]), np.array([right]), WHEELBASE, STEP
-    )[0]
+    x, y, th, c, s = arc_move(*pose, left, right, WHEELBASE, STEP)
+    # the carried heading is within 1e-14 of the heading's cos and sin
+    assert abs(c - math.cos(th)) < 1e-14 and abs(s - math.sin(th)) < 1e-14
+    return x, y, th
 
 
 def test_straight_line_at_full_speed_is_2_5_cm_per_step():
@@ -69,6 +71,13 @@ def test_engine_and_reference_move_alike():
         pose = tuple(rng.uniform(-1, 1, 3))
         left, right = rng.uniform(-VMAX, VMAX, 2)
         assert tuple(move(pose, left, right)) == reference_move(pose, left, right, WHEELBASE, STEP)
+
+
+def test_clamp_wheel_speed():
+    assert clamp_wheel_speed(0.007, VMAX) == VMAX
+    assert clamp_wheel_speed(-0.007, VMAX) == -VMAX
+    assert clamp_wheel_speed(0.003, VMAX) == 0.003
+    assert math.copysign(1.0, clamp_wheel_speed(-0.0, VMAX)) == -1.0
 
 
 def test_wheel_speeds_are_clamped():

@@ -13,7 +13,7 @@ from fb_sim.geometry import (
     segments_cross,
 )
 from fb_sim.reference import reference_sense
-from fb_sim.sensors import nearest_visible_light, sense_ir, sense_light
+from fb_sim.sensors import sense_ir, sense_light
 
 ROVER = load_rover()
 R = ROVER.radius
@@ -131,11 +131,11 @@ def test_walls_occlude_and_range_limits():
     activation, distance = light_reading((1.0, 1.0, 0.0), on=(True, False), walls=walls)
     assert np.all(activation == 0) and np.all(np.isinf(distance))
     light = np.array([[1.5, 1.0]])
-    for x, seen in ((0.5, 0), (0.49, -1)):  # exactly 1 m away: seen; 1.01 m: not
-        index, _, _ = nearest_visible_light(
-            np.array([[x, 1.0, 0.0]]), light, np.array([[True]]), BOX, 1.0
-        )
-        assert index[0] == seen
+    for x, seen in ((0.5, True), (0.49, False)):  # exactly 1 m away: seen (reading 0); 1.01 m: not
+        activation, distance = light_reading((x, 1.0, 0.0), lights=light, on=(True,))
+        assert activation[0, 0] == 0.0
+        assert np.isfinite(distance[0, 0]) == seen
+        assert distance[0, 0] == 1.0 if seen else np.isinf(distance[0]).all()
 
 
 def test_batched_sensors_equal_the_reference():

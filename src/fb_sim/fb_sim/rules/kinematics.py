@@ -1,0 +1,63 @@
+"""The rover's motion in one step: the wheel limit, then the exact differential-drive arc.
+
+Wheel speeds (m/s) are clamped to +-max_wheel_speed (0.5 cm/s, rover.yaml). With constant wheel
+speeds for step_duration T (5 s), the centre moves along a circular arc of turn phi = omega T;
+the chord has length v T sin(phi/2) / (phi/2) at heading theta + phi/2 (straight when the wheels
+are equal, spinning in place when opposite). This form stays exact for tiny phi, where
+R (sin(theta + phi) - sin theta) loses all digits. theta is not wrapped. Full speed is 2.5 cm per
+step.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from fb_common.drive import NETWORK_OUTPUT_UNIT
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def clamp_wheel_speed(speed: float, max_speed: float) -> float:  # pragma: no cover - compiled
+    """A wheel speed (m/s) limited to [-max_speed, max_speed]."""
+    return min(max(speed, -max_speed), max_speed)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def output_wheel_speed(output: float, max_speed: float) -> float:  # pragma: no cover - compiled
+    """A network output (read as cm/s: fb_common.drive) as a clamped wheel speed, m/s."""
+    return clamp_wheel_speed(output * NETWORK_OUTPUT_UNIT, max_speed)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def arc_move(  # pragma: no cover - compiled
+    x: float, y: float, th: float, left: float, right: float, wheelbase: float, duration: float
+) -> tuple[float, float, float, float, float]:
+    """The pose after driving the wheels (left, right m/s) for `duration` s from (x, y, th):
+    (x, y, th, c, s), with (c, s) within ~1e-14 of (cos, sin)(th) (from the cos and sin of the
+    chord's heading the arc needs anyway, rotated by half the turn: the IR beams' and light
+    cones' directions start from it)."""
+    linear = (left + right) / 2.0
+    turn = (right - left) / wheelbase * duration
+    half = turn / 2.0
+    if half == 0.0:
+        sh = 0.0
+        sinc = 1.0
+    else:
+        sh = math.sin(half)
+        sinc = sh / half
+    chord = linear * duration * sinc
+    direction = th + half
+    cd = math.cos(direction)
+    sd = math.sin(direction)
+    if half == 0.0:
+        c = cd
+        s = sd
+    else:
+        ch = math.sqrt(1.0 - sh * sh) if abs(half) < 1.5 else math.cos(half)
+        c = cd * ch - sd * sh
+        s = sd * ch + cd * sh
+    return x + chord * cd, y + chord * sd, th + turn, c, s
+
+
+__all__ = ["arc_move", "clamp_wheel_speed", "output_wheel_speed"]
