@@ -41,7 +41,7 @@ class NodeProcesses:
         paths are driven in (`lockstep_namespace`). Without external workers a private ROS
         domain is claimed first and put into this process's environment (os.environ), which
         the children and a later rclpy.init take."""
-        if external_workers:
+        if external_workers is not None:
             self.namespaces = list(external_workers)
         else:
             # A private ROS domain: two evolve runs on one machine never see each other.
