@@ -1,4 +1,7 @@
-"""Benchmark: the compiled engine (fb_sim.fast) against the plain numpy engine (issue 6).
+"""Benchmark: the engine's batched evaluation (fb_sim.engine.evaluate_genomes, compiled: the
+rules of fb_sim.rules scheduled by fb_sim.fast) against the stepping episode (engine.BatchEpisode
+of the whole batch, stepped from Python with fb_controller's network: the same rules, one call
+per step) on the same batches (issue 6, issue 17).
 
 Both run the same batches of the shipped arena: a target task (T1) and the source task (13
 lights), N genomes x max_steps (860 x 200 by default), random genomes from a fixed seed; then a
@@ -15,7 +18,7 @@ Rover-steps are counted two ways, both printed:
   simulator has to do at least; the fast engine skips even some of those (a rover at rest
   repeats its step: the step is not simulated again), reported as "computed".
 The last line is the headline for the target-task batch of random genomes:
-`engine: <nominal rover-steps/s> rover-steps/s (<ratio>x numpy)`.
+`engine: <nominal rover-steps/s> rover-steps/s (<ratio>x stepping)`.
 
     ./run python benchmarks/engine.py                 # 860 x 200, 3 repeats
     ./run python benchmarks/engine.py --threads 1     # one core
@@ -31,9 +34,10 @@ import numba
 import numpy as np
 
 from fb_controller.genome import random_genomes
-from fb_sim import fast
+from fb_controller.network import BatchedNetwork
+from fb_sim import engine, fast
 from fb_sim.arena import load_arena
-from fb_sim.engine import evaluate_genomes, surviving_genomes
+from fb_sim.engine import run_episodes, surviving_genomes
 
 
 def best_time(run, repeats):
@@ -55,9 +59,7 @@ def survivors(arena, task, n, seed):
     rng = np.random.default_rng(seed)
     kept = []
     while sum(len(k) for k in kept) < n:
-        kept.append(
-            surviving_genomes(arena, task, random_genomes(20 * n, rng), fast.evaluate_genomes_fast)
-        )
+        kept.append(surviving_genomes(arena, task, random_genomes(20 * n, rng)))
     return np.concatenate(kept)[:n]
 
 
@@ -94,21 +96,22 @@ def main():
     for kind, task, genomes in batches:
         nominal = len(genomes) * steps
         t_fast, (res_fast, computed) = best_time(
-            lambda g=genomes, t=task: fast._run(arena, t, g, False, None, False),
+            lambda g=genomes, t=task: engine._evaluate(arena, t, g, False, None, False),
             3 * args.repeats,
         )
-        t_numpy, res_numpy = best_time(
-            lambda g=genomes, t=task: evaluate_genomes(arena, t, g), args.repeats
+        t_step, res_step = best_time(
+            lambda g=genomes, t=task: run_episodes(arena, t, BatchedNetwork(g), len(g)),
+            args.repeats,
         )
         same = all(
-            np.array_equal(getattr(res_fast, k), getattr(res_numpy, k))
+            np.array_equal(getattr(res_fast, k), getattr(res_step, k))
             for k in ("f1", "f2", "target_time", "lights_reached", "steps_survived", "crashed")
         )
-        lived_steps = lived(res_numpy)
-        ratio = t_numpy / t_fast
+        lived_steps = lived(res_step)
+        ratio = t_step / t_fast
         print(
             f"{kind:9s} {task:6s} {len(genomes)} genomes: lived {lived_steps} steps "
-            f"({lived_steps / nominal:.0%} of nominal), crashed {res_numpy.crashed.mean():.0%}, "
+            f"({lived_steps / nominal:.0%} of nominal), crashed {res_step.crashed.mean():.0%}, "
             f"results identical: {same}"
         )
         print(
@@ -117,14 +120,14 @@ def main():
             f"steps: {computed.sum() / t_fast / 1e6:.2f} M/s)"
         )
         print(
-            f"  numpy: {t_numpy * 1e3:8.2f} ms  nominal {nominal / t_numpy / 1e6:7.2f} M/s  "
-            f"lived {lived_steps / t_numpy / 1e6:7.2f} M/s"
+            f"  step : {t_step * 1e3:8.2f} ms  nominal {nominal / t_step / 1e6:7.2f} M/s  "
+            f"lived {lived_steps / t_step / 1e6:7.2f} M/s"
         )
         print(f"  ratio: {ratio:.1f}x\n")
         if headline is None:
             headline = (nominal / t_fast, ratio)
     print("headline: target task T1, random genomes, nominal rover-steps (genomes x max_steps)")
-    print(f"engine: {headline[0]:.0f} rover-steps/s ({headline[1]:.1f}x numpy)")
+    print(f"engine: {headline[0]:.0f} rover-steps/s ({headline[1]:.1f}x stepping)")
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ from fb_controller.genome import random_genomes
 from fb_evolution.nodes.workers import ServiceEvaluator
 from fb_evolution.processes import ChildProcess, python_module
 from fb_sim.arena import load_arena
-from fb_sim.fast import evaluate_genomes_fast as evaluate
+from fb_sim.engine import evaluate_genomes as evaluate
 
 
 def best_of(function, repeats: int) -> float:

@@ -20,7 +20,7 @@ import numpy as np
 
 from fb_evolution.library import AncestorLibrary, AncestorSet
 from fb_sim.arena import TRAIL_LENGTH, Arena, load_arena
-from fb_sim.fast import evaluate_genomes_fast
+from fb_sim.engine import evaluate_genomes
 
 LEVELS = tuple(range(TRAIL_LENGTH, 0, -1))
 
@@ -31,7 +31,7 @@ def scores(
     """start -> score name -> sortable key (larger = more related)."""
     out = {}
     for s in sets:
-        r = evaluate_genomes_fast(arena, task, s.X)
+        r = evaluate_genomes(arena, task, s.X)
         behaviour = np.column_stack([r.lights_reached, np.round(r.f2, 9), r.steps_survived])
         shares = tuple(float(np.mean(r.lights_reached >= k)) for k in LEVELS)
         distinct = tuple(len(np.unique(behaviour[r.lights_reached >= k], axis=0)) for k in LEVELS)

@@ -18,7 +18,6 @@ from fb_evolution.library import AncestorLibrary, AncestorSet, maze_sha256, sets
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, write_config
 from fb_sim.arena import load_arena
 from fb_sim.engine import evaluate_genomes
-from fb_sim.fast import evaluate_genomes_fast
 
 TASKS = ["T1", "T5"]
 
@@ -45,7 +44,7 @@ def hand_set(arena):
     """12 random genomes, one of which reaches two T5 lights (found among random genomes)."""
     lower, upper = np.asarray(GENE_LOWER), np.asarray(GENE_UPPER)
     X = lower + np.random.default_rng(2).random((8000, 55)) * (upper - lower)  # 1 in 6,813
-    reached = evaluate_genomes_fast(arena, "T5", X).lights_reached
+    reached = evaluate_genomes(arena, "T5", X).lights_reached
     X = np.vstack([X[reached == 2][:1], X[reached == 0][:11]])
     return AncestorSet(
         name="hand/T5",

@@ -32,7 +32,7 @@ import numpy.typing as npt
 
 from fb_controller.rover import load_rover
 from fb_sim.arena import TRAIL_LENGTH, Arena
-from fb_sim.fast import evaluate_genomes_fast
+from fb_sim.engine import evaluate_genomes
 from fb_sim.routes import FreeSpace, Route, trail_route
 
 DEFAULT_RADIUS = 0.075
@@ -149,7 +149,7 @@ def source_paths(
     arena: Arena, source_task: str, name: str, genomes: npt.NDArray[np.float64]
 ) -> SourcePaths:
     """Drive every genome (N, 55) of a set on the source task and keep its path."""
-    results = evaluate_genomes_fast(arena, source_task, genomes, record_trajectories=True)
+    results = evaluate_genomes(arena, source_task, genomes, record_trajectories=True)
     return SourcePaths(name, np.asarray(genomes, dtype=np.float64), results.trajectories)
 
 
@@ -162,7 +162,7 @@ def behavioural_measures(
 ) -> dict[str, float]:
     """The behavioural measures (module docstring) of one ancestor set on one trail, whose
     route is the points (R, 2)."""
-    reached = evaluate_genomes_fast(arena, task, paths.genomes).lights_reached
+    reached = evaluate_genomes(arena, task, paths.genomes).lights_reached
     measures = {f"at_least_{k}": float(np.mean(reached >= k)) for k in range(1, TRAIL_LENGTH + 1)}
     measures["path_overlap"] = float(path_overlaps(route, paths.trajectories, radius).mean())
     return measures

@@ -30,7 +30,6 @@ from fb_evolution.library_cli import main
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, plan, write_config
 from fb_sim.arena import default_arena_path, load_arena, parse_arena
 from fb_sim.engine import evaluate_genomes
-from fb_sim.fast import evaluate_genomes_fast
 
 TINY = [
     "source.runs=2",
@@ -287,7 +286,7 @@ def test_sets_from_run_have_the_runs_ancestors_and_provenance(source_run, arena,
 def hand_genomes(arena):
     """Random genomes sorted by how many T5 lights they reach: (none, one light, two lights)."""
     X = random_genomes(np.random.default_rng(2), 8000)  # fb-family-2: 1 reaches two in 6,813
-    reached = evaluate_genomes_fast(arena, "T5", X).lights_reached
+    reached = evaluate_genomes(arena, "T5", X).lights_reached
     assert reached.max() == 2  # a random genome never gets further on a target trail
     return X[reached == 0], X[reached == 1], X[reached == 2]
 
@@ -313,7 +312,7 @@ def test_probe_and_choice_agree_with_a_hand_check(arena, hand_genomes):
     class Recording:
         def evaluate(self, task, genomes):
             batches.append(genomes.copy())
-            return evaluate_genomes_fast(arena, task, genomes)
+            return evaluate_genomes(arena, task, genomes)
 
     probes = probe_sets(sets, "T5", Recording())
     assert len(batches) == 1 and batches[0].shape == (30, 55)  # one batch for every set

@@ -25,7 +25,7 @@ def pick_engine(name: str = "auto") -> tuple[Engine, str]:
         raise ValueError(f"engine must be 'auto', 'fast' or 'numpy', got {name!r}")
     if name in ("auto", "fast"):
         try:
-            from fb_sim.fast import evaluate_genomes_fast
+            from fb_sim.engine import evaluate_genomes as evaluate_genomes_fast
         except Exception as error:  # any failure to import means: not available
             if name == "fast":
                 raise RuntimeError(

@@ -369,9 +369,3 @@ def warm_up() -> float:
 
 __all__ = ["LANES", "run_batch", "warm_up"]
 
-
-def evaluate_genomes_fast(*args: object, **kwargs: object) -> object:
-    """The old name of fb_sim.engine.evaluate_genomes, until its callers use that."""
-    from fb_sim.engine import evaluate_genomes
-
-    return evaluate_genomes(*args, **kwargs)  # type: ignore[arg-type]

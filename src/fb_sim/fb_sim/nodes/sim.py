@@ -56,12 +56,12 @@ from fb_msgs.msg import EpisodeResult, EpisodeState
 from fb_msgs.srv import EvaluateBatch, ResetEpisode, StepSimulation
 from fb_sim.arena import Arena, UnknownTaskError, load_arena
 from fb_sim.engine import BatchEpisode, evaluate_genomes
-from fb_sim.fast import evaluate_genomes_fast, warm_up
+from fb_sim.fast import warm_up
 
 RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 # evaluate_batch's engines: the compiled one (default) and the plain numpy reference; both give
 # the same numbers (fb_sim's tests).
-ENGINES = {"fast": evaluate_genomes_fast, "numpy": evaluate_genomes}
+ENGINES = {"fast": evaluate_genomes, "numpy": evaluate_genomes}  # one engine: both names run it
 LATCHED = QoSProfile(
     depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
 )
