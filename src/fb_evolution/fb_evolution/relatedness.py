@@ -150,6 +150,7 @@ def source_paths(
 ) -> SourcePaths:
     """Drive every genome (N, 55) of a set on the source task and keep its path."""
     results = evaluate_genomes(arena, source_task, genomes, record_trajectories=True)
+    assert results.trajectories is not None  # asked for by record_trajectories
     return SourcePaths(name, np.asarray(genomes, dtype=np.float64), results.trajectories)
 
 
