@@ -1,7 +1,6 @@
-"""Collision of one rover: the body touches a wall when its centre is within the body radius
-(2.75 cm) of the wall segment. Checked at the end of a step only: one step moves at most 2.5 cm,
-less than the radius, so a rover cannot pass through a wall, only graze one unnoticed within a
-step. Only the walls listed for the centre's near-grid cell (World.col_*) can touch it."""
+"""Collision of one rover: the body touching a wall at the end of a step (the rule: the package
+README, "The rules", item 5). Only the walls listed for the centre's near-grid cell
+(World.col_*) can touch it."""
 
 from __future__ import annotations
 

@@ -1,10 +1,5 @@
-"""IR sensing of one rover: each beam's nearest wall, as an activation (and a range).
-
-Beam k looks along heading + k 360/K deg (K = 8, rover.yaml); its one ray from the centre meets
-the nearest wall at distance t; the gap from the body surface d = t - radius gives the
-activation 1 - d / range (clipped to [0, 1]) when d <= range (7.5 cm), else 0, rounded to
-float32 (the precision of sensor_msgs/LaserScan's intensities). The beam's width is not
-modelled. The reported range is t, +inf out of range.
+"""IR sensing of one rover: each beam's activation (and its range). The rule: the package
+README, "The rules", Sensors.
 
 How it stays exact while doing less work: the oracle (fb_sim.reference) traces beam k along
 (cos, sin)(theta + angle_k) against every wall; here only the walls of the rover's near-grid

@@ -1,11 +1,5 @@
-"""The rover's motion in one step: the wheel limit, then the exact differential-drive arc.
-
-Wheel speeds (m/s) are clamped to +-max_wheel_speed (0.5 cm/s, rover.yaml). With constant wheel
-speeds for step_duration T (5 s), the centre moves along a circular arc of turn phi = omega T;
-the chord has length v T sin(phi/2) / (phi/2) at heading theta + phi/2 (straight when the wheels
-are equal, spinning in place when opposite). This form stays exact for tiny phi, where
-R (sin(theta + phi) - sin theta) loses all digits. theta is not wrapped. Full speed is 2.5 cm per
-step.
+"""The rover's motion in one step: the wheel limit, then the exact differential-drive arc (the
+rule: the package README, "The rules", items 2 and 4), in the oracle's order of operations.
 """
 
 from __future__ import annotations

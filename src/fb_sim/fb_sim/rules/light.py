@@ -1,12 +1,5 @@
 """Light sensing of one rover: the nearest lit light in range and in sight, seen by the cones
-around its bearing.
-
-Of the lit lights within range (100 cm) of the centre and in line of sight (no wall segment
-meets the segment centre -> light; touching a wall's end counts as blocked), the single nearest
-one is sensed (ties: the lowest index). Cone k, centred on heading + k 360/C deg with half-width
-fov / 2 (15 deg, inclusive), sees it when its bearing lies in the cone: activation
-1 - distance / range, rounded to float32, reported range the distance; other cones read 0 and
-+inf (the 15 deg gaps between the cones see nothing).
+around its bearing. The rule: the package README, "The rules", Sensors.
 
 How it stays exact while doing less work: line of sight is looked up in the world's table
 (World.los_*) and only undecided (cell, light) pairs get the oracle's crossing test, against

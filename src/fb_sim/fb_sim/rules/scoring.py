@@ -1,13 +1,6 @@
-"""What a step scores, and the task's lights: F1's and F2's per-step terms, reaching lights.
-
-- f1 = V (1 - sqrt(dv)) (1 - I), V = |vl + vr| / (2 vmax), dv = |vl - vr| / (2 vmax), from the
-  step's clamped wheel speeds and I the largest IR activation the rover sensed before the step.
-- Lights: every lit light within the body radius of the centre goes off. Source task: all
-  lights start lit, any order; the last going off ends the episode. Target task: only the first
-  trail light starts lit; reaching the lit one lights the next (reachable from the next step on),
-  reaching the last ends the episode.
-- f2 = H (light_reward, 50) at a step that reaches a light, else 1 / (1 + d), d the distance in
-  cm from the centre to the closest lit light (straight, through walls), 0 when none is lit.
+"""What a step scores, and the task's lights: f1's and f2's per-step terms, lights reached,
+switched on and off, the end on the last light (the rules: the package README, "The rules",
+items 3, 6, 7 and 8).
 """
 
 from __future__ import annotations

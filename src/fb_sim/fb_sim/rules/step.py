@@ -2,16 +2,10 @@
 
 `Rovers` holds the state of N rovers as arrays (engine.BatchEpisode's, and the batched
 evaluation's lanes); `start_rover` sets row i, and a step of it is `move_rover` then
-`settle_rover` (two halves, so that the batched evaluation can interleave its lanes between):
-
-1. sense at the current pose (fb_sim.rules.ir, fb_sim.rules.light) -> the policy's two outputs
-   (cm/s) -> wheel speeds (m/s);
-2. move_rover: the wheel limit and the move (fb_sim.rules.kinematics); f1 from this step's
-   wheel speeds and the IR readings the policy saw;
-3. settle_rover: a collision at the new pose (fb_sim.rules.collision) ends the episode, keeps
-   the touching pose, and the step scores nothing and is not survived; otherwise lights
-   (fb_sim.rules.scoring) go off or come on, f1 and f2 are added, and the episode ends on its
-   last light or after max_steps steps. Ended episodes stop changing.
+`settle_rover` (two halves, so that the batched evaluation can interleave its lanes between),
+after the schedule has sensed (rules.ir, rules.light) and asked its policy for wheel speeds.
+The order within a step is the package README's ("The rules"): move_rover does the wheel limit,
+f1 and the move; settle_rover the collision, lights, f2 and the episode's end.
 """
 
 from __future__ import annotations
