@@ -1,8 +1,12 @@
 """The one place an engine is chosen: `pick_engine(name)` gives the function that evaluates a
 batch of genomes, `engine(arena, task, genomes, record_trajectories=False, rover=None) ->
-EpisodeResults`, of the compiled engine (fb_sim.fast) or the numpy engine (fb_sim.engine); both
-give the same results bit for bit. Used by the acceptance test, the family generator and
-fb_evolution's in-process evaluator."""
+EpisodeResults`. Used by the acceptance test, the family generator and fb_evolution's
+in-process evaluator.
+
+There is one engine, fb_sim.engine.evaluate_genomes (the compiled rules of fb_sim.rules). The
+names "fast" and "numpy" stay for the `--engine` option of `acceptance` and the settings it
+records ("auto" records "fast"); every name runs that engine.
+"""
 
 from __future__ import annotations
 
@@ -11,7 +15,7 @@ from collections.abc import Callable
 from fb_sim.engine import EpisodeResults, evaluate_genomes
 
 ENGINES = ("auto", "fast", "numpy")
-"""The names `pick_engine` takes ("auto": fast if it imports, else numpy)."""
+"""The names `pick_engine` takes."""
 
 Engine = Callable[..., EpisodeResults]
 """An engine's batch evaluation: (arena, task, genomes (N, 55), record_trajectories=False,
@@ -19,18 +23,8 @@ rover=None) -> EpisodeResults (N,)."""
 
 
 def pick_engine(name: str = "auto") -> tuple[Engine, str]:
-    """The genome evaluator: "fast" (fb_sim.fast, numba), "numpy" (fb_sim.engine), or "auto"
-    (fast if it imports, else numpy). Both give the same results; returns (function, name)."""
+    """The engine for `name` ("auto", "fast" or "numpy") and the name it is recorded under;
+    ValueError for another name."""
     if name not in ENGINES:
         raise ValueError(f"engine must be 'auto', 'fast' or 'numpy', got {name!r}")
-    if name in ("auto", "fast"):
-        try:
-            from fb_sim.engine import evaluate_genomes as evaluate_genomes_fast
-        except Exception as error:  # any failure to import means: not available
-            if name == "fast":
-                raise RuntimeError(
-                    f"the fast engine (fb_sim.fast) is not available: {error}"
-                ) from error
-        else:
-            return evaluate_genomes_fast, "fast"
-    return evaluate_genomes, "numpy"
+    return evaluate_genomes, "numpy" if name == "numpy" else "fast"
