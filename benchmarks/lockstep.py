@@ -1,8 +1,10 @@
 """Steps per second of the lockstep loop through DDS: simulator and controller nodes in their own
 processes, this process driving episodes (load_genome, reset_episode, step_simulation) and
-capturing every topic as evolve's recorder does. Compared with the batched engine stepping the
-same single rover in-process (the baseline in the same run). Also the CPU time each process took
-per step (user + system, Linux): on a loaded machine it varies less than the rate.
+capturing every topic as evolve's recorder does. Compared in the same run with two in-process
+baselines for the same single rovers: the batched evaluation (evaluate_genomes of one genome)
+and the stepping episode the simulator node runs (BatchEpisode of one: observe, the network,
+advance, one call each per step). Also the CPU time each process took per step (user + system,
+Linux): on a loaded machine it varies less than the rate.
 
 Usage: ./run python benchmarks/lockstep.py [--episodes 5]
 """
@@ -16,12 +18,14 @@ import time
 import numpy as np
 import rclpy
 
+from fb_common.drive import network_output_to_wheel_speed
 from fb_common.isolation import isolated_ros_domain
 from fb_controller.genome import random_genomes
+from fb_controller.network import Network
 from fb_evolution.nodes.lockstep import LockstepDriver
 from fb_evolution.processes import ChildProcess, python_module
 from fb_sim.arena import load_arena
-from fb_sim.engine import evaluate_genomes, surviving_genomes
+from fb_sim.engine import BatchEpisode, evaluate_genomes, surviving_genomes
 
 
 def cpu_seconds(pid: int) -> float:
@@ -48,6 +52,17 @@ def main() -> None:
     for genome in genomes:
         evaluate_genomes(arena, args.task, genome[np.newaxis])
     engine_rate = len(genomes) * arena.max_steps / (time.perf_counter() - started)
+    BatchEpisode(arena, args.task, 1).observe()  # compiled (or loaded) before timing
+    started = time.perf_counter()
+    stepped = 0
+    for genome in genomes:
+        network = Network(genome)
+        episode = BatchEpisode(arena, args.task, 1)
+        while not episode.all_done:
+            outputs = network(episode.observe().inputs[0])
+            episode.advance(network_output_to_wheel_speed(outputs)[np.newaxis, :])
+            stepped += 1
+    stepping_rate = stepped / (time.perf_counter() - started)
 
     import tempfile
     from pathlib import Path
@@ -80,6 +95,7 @@ def main() -> None:
             sim.stop()
     rate = steps / elapsed
     print(f"in-process batched engine, one rover: {engine_rate:9.0f} steps/s")
+    print(f"in-process stepping episode, one rover: {stepping_rate:7.0f} steps/s")
     print(f"episode of {arena.max_steps} steps through DDS:  {elapsed / len(genomes):.3f} s")
     print(
         "CPU per step: "
