@@ -26,7 +26,7 @@ from fb_controller.genome import GENOME_LENGTH, INPUT_COUNT, validate_genomes
 from fb_controller.rover import RoverSpec
 from fb_sim import fast
 from fb_sim.arena import Arena, Task
-from fb_sim.rules.ir import sense_ir
+from fb_sim.rules.ir import ir_ranges, sense_ir
 from fb_sim.rules.light import sense_light
 from fb_sim.rules.step import Rovers, heading, move_rover, new_scratch, settle_rover
 from fb_sim.rules.world import World, default_rover, world_for
@@ -99,9 +99,8 @@ def _sense_rows(  # pragma: no cover - compiled
         y = pose[i, 1]
         th = pose[i, 2]
         c, s = heading(th)
-        sense_ir(
-            w, x, y, th, c, s, False, ir[j], ir_range[j], scratch.t_lo, scratch.t_hi, scratch.state
-        )
+        sense_ir(w, x, y, th, c, s, False, ir[j], scratch.t_lo, scratch.t_hi, scratch.state)
+        ir_ranges(w, x, y, th, ir_range[j])
         sense_light(
             w,
             x,

@@ -204,7 +204,6 @@ def _steps(  # pragma: no cover - compiled
                     ss[lane],
                     exact_only,
                     inputs[lane, :n_ir],
-                    no_ranges,
                     t_lo,
                     t_hi,
                     state,
@@ -368,4 +367,3 @@ def warm_up() -> float:
 
 
 __all__ = ["LANES", "run_batch", "warm_up"]
-

@@ -8,6 +8,7 @@ import numpy as np
 from numba import njit
 
 from fb_controller.rover import RoverSpec
+from fb_sim.rules.ir import ir_ranges as _ir_ranges
 from fb_sim.rules.ir import sense_ir as _sense_ir
 from fb_sim.rules.light import sense_light as _sense_light
 from fb_sim.rules.step import heading, new_scratch
@@ -31,9 +32,8 @@ def _sense_poses(  # pragma: no cover - compiled
         y = poses[n, 1]
         th = poses[n, 2]
         c, s = heading(th)
-        _sense_ir(
-            w, x, y, th, c, s, False, ir[n], ir_range[n], scratch.t_lo, scratch.t_hi, scratch.state
-        )
+        _sense_ir(w, x, y, th, c, s, False, ir[n], scratch.t_lo, scratch.t_hi, scratch.state)
+        _ir_ranges(w, x, y, th, ir_range[n])
         if with_light:
             _sense_light(
                 w,

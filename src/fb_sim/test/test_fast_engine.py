@@ -120,7 +120,8 @@ def test_shipped_tasks_equal_reference(arena, task):
     for name in FIELDS:
         assert np.array_equal(getattr(plain, name), getattr(recorded, name))
     assert recorded.crashed.any() and (~recorded.crashed).any()
-    assert_matches_reference(arena, task, genomes[0], recorded, 0)
+    for row in range(6):  # arbitrary ones too
+        assert_matches_reference(arena, task, genomes[row], recorded, row)
 
 
 def test_shortcuts_equal_reference_arithmetic_on_many_episodes(arena):

@@ -136,15 +136,13 @@ def sense_ir(  # pragma: no cover - compiled
     s: float,
     exact_only: bool,
     out: np.ndarray,
-    ranges: np.ndarray,
     t_lo: np.ndarray,
     t_hi: np.ndarray,
     state: np.ndarray,
 ) -> float:
     """The IR activations of a rover at (x, y, th), (c, s) within ~1e-14 of (cos, sin)(th), into
-    out (K,); the ranges (m from the centre, inf out of range) into ranges (K,) unless it is
-    empty (0,); t_lo, t_hi (K,) float and state (K,) int scratch. Returns the largest
-    activation (f1's I)."""
+    out (K,); t_lo, t_hi (K,) float and state (K,) int scratch. Returns the largest activation
+    (f1's I)."""
     # w is read here only, before any branch: numba then drops its reference counts
     walls = w.walls
     near_items = w.near_items
@@ -160,13 +158,10 @@ def sense_ir(  # pragma: no cover - compiled
     reach_cut = (radius + ir_range) * (1.0 + 1e-12) + 1e-12
     inv_reach = 1.0 / reach_cut
     n_ir = ir_ca.shape[0]
-    want_ranges = ranges.shape[0] > 0
     best = 0.0
     if hi == lo:
         for k in range(n_ir):
             out[k] = 0.0
-            if want_ranges:
-                ranges[k] = np.inf
         return 0.0
     # per beam: 0 nothing within reach so far, 1 a proven hit in [t_lo, t_hi], 2 unsure
     for k in range(n_ir):
@@ -237,20 +232,32 @@ def sense_ir(  # pragma: no cover - compiled
         act = 0.0
         if state[k] == 1:
             act = _bounded_reading(t_lo[k], t_hi[k], radius, ir_range, inv_range, reach_cut)
-        traced = state[k] == 2 or act < 0.0
-        if traced or (want_ranges and act > 0.0):
-            # a proven reading above 0 is in range: its range is the traced distance
+        if state[k] == 2 or act < 0.0:
             t = exact_ray(x, y, th + ir_angles[k], walls, near_items, lo, hi)
-            if traced:
-                act = ir_activation(t, radius, ir_range)
-            if want_ranges:
-                ranges[k] = t if t - radius <= ir_range else np.inf
-        elif want_ranges:
-            ranges[k] = np.inf
+            act = ir_activation(t, radius, ir_range)
         out[k] = act
         if act > best:
             best = act
     return best
 
 
-__all__ = ["exact_ray", "ir_activation", "sense_ir"]
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def ir_ranges(  # pragma: no cover - compiled
+    w: World, x: float, y: float, th: float, ranges: np.ndarray
+) -> None:
+    """The IR ranges (for ir_scan) of a rover at (x, y, th) into ranges (K,): each beam's
+    distance from the centre to the nearest wall, the oracle's way, +inf out of range."""
+    walls = w.walls
+    near_items = w.near_items
+    ir_angles = w.ir_angles
+    radius = w.radius
+    ir_range = w.ir_range
+    cell = cell_of(x, y, w.gx0, w.gy0, w.inv_near, w.nx, w.ny)
+    lo = w.near_start[cell]
+    hi = w.near_start[cell + 1]
+    for k in range(ir_angles.shape[0]):
+        t = exact_ray(x, y, th + ir_angles[k], walls, near_items, lo, hi)
+        ranges[k] = t if t - radius <= ir_range else np.inf
+
+
+__all__ = ["exact_ray", "ir_activation", "ir_ranges", "sense_ir"]
