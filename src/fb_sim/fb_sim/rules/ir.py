@@ -154,9 +154,9 @@ def sense_ir(  # pragma: no cover - compiled
     cell = cell_of(x, y, w.gx0, w.gy0, w.inv_near, w.nx, w.ny)
     lo = w.near_start[cell]
     hi = w.near_start[cell + 1]
-    inv_range = 1.0 / ir_range
-    reach_cut = (radius + ir_range) * (1.0 + 1e-12) + 1e-12
-    inv_reach = 1.0 / reach_cut
+    inv_range = w.inv_ir_range
+    reach_cut = w.reach_cut
+    inv_reach = w.inv_reach
     n_ir = ir_ca.shape[0]
     best = 0.0
     if hi == lo:

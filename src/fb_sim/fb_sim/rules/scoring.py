@@ -36,19 +36,20 @@ def f2_closeness(closest: float) -> float:  # pragma: no cover - compiled
 def reach_lights(  # pragma: no cover - compiled
     lights: np.ndarray,
     radius: float,
+    reach_q: float,
     is_source: bool,
     x: float,
     y: float,
     lit: np.ndarray,
     next_light: int,
 ) -> tuple[int, bool, int, float]:
-    """The lights (L, 2) a rover of `radius` at (x, y) reaches: those of lit (L,) bool within
+    """The lights (L, 2) a rover of `radius` at (x, y) reaches (reach_q: World's, just beyond
+    radius^2, which skips the sqrt of a light farther away): those of lit (L,) bool within
     the radius go off (lit is updated, and a target task's next light comes on). Returns (how
     many were reached, whether the episode is finished, the lit trail light's index (-1 on a
     source task and once finished), the squared distance (m^2) to the closest lit light not
     reached, inf if none)."""
     n_lights = lights.shape[0]
-    reach_q = radius * radius * (1.0 + 1e-9)  # beyond: sqrt(q) > radius, not reached
     # one pass over the lit lights: reached ones go off; the closest of the others by squared
     # distance (sqrt is monotonic: the sqrt of the least square is the least distance); sqrt
     # only where reaching is possible

@@ -157,6 +157,7 @@ def settle_rover(  # pragma: no cover - compiled
     col_items = w.col_items
     lights = w.lights
     radius = w.radius
+    reach_q = w.reach_q
     is_source = w.is_source
     light_reward = w.light_reward
     cell = cell_of(r.pose[i, 0], r.pose[i, 1], w.gx0, w.gy0, w.inv_near, w.nx, w.ny)
@@ -177,7 +178,7 @@ def settle_rover(  # pragma: no cover - compiled
         done[i] = True
         return 0.0, False
     reached, finished, next_light, closest_q = reach_lights(
-        lights, radius, is_source, x, y, lights_on[i], next_lights[i]
+        lights, radius, reach_q, is_source, x, y, lights_on[i], next_lights[i]
     )
     next_lights[i] = next_light
     lights_reached[i] += reached

@@ -79,6 +79,14 @@ class World(NamedTuple):
     """Body radius, m (collision and reaching a light)."""
     ir_range: float
     """m from the body surface."""
+    inv_ir_range: float
+    """1 / ir_range."""
+    reach_cut: float
+    """Just beyond radius + ir_range (m from the centre): no IR reading from farther."""
+    inv_reach: float
+    """1 / reach_cut."""
+    reach_q: float
+    """Just beyond radius^2 (m^2): no light reached from a squared distance beyond."""
     light_range: float
     """m from the centre."""
     half_fov: float
@@ -448,6 +456,7 @@ def _build(
         raw, lights, lo[0], lo[1], los_cell, lnx, lny, rover.light.range
     )
     x0, y0, theta0 = start
+    reach_cut = (float(rover.radius) + float(rover.ir.range)) * (1.0 + 1e-12) + 1e-12
     return World(
         walls=walls,
         lights=lights,
@@ -466,6 +475,10 @@ def _build(
         los_items=los_items,
         radius=float(rover.radius),
         ir_range=float(rover.ir.range),
+        inv_ir_range=1.0 / float(rover.ir.range),
+        reach_cut=reach_cut,
+        inv_reach=1.0 / reach_cut,
+        reach_q=float(rover.radius) * float(rover.radius) * (1.0 + 1e-9),
         light_range=float(rover.light.range),
         half_fov=float(half_fov),
         cos_hf=math.cos(half_fov),
