@@ -134,7 +134,7 @@ def test_bad_command_lines_fail_with_a_message(tmp_path):
     # every error is one line on stderr, an option's too (not argparse's usage text first)
     done = evolve("--seed", "x", "--output", str(tmp_path / "y"))
     assert done.returncode == 2
-    assert done.stderr == "evolve: error: argument --seed: invalid int value: 'x' (see --help)\n"
+    assert done.stderr == "evolve: error: --seed: invalid int value: 'x' (see `evolve --help`)\n"
     assert not (tmp_path / "y").exists()
 
 

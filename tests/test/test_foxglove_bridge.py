@@ -22,7 +22,7 @@ import rclpy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import LaserScan
 
-from fb_common.nodes.parameters import DEBUG_VARIABLE
+from fb_common.cli import DEBUG_VARIABLE
 from fb_controller.genome import random_genomes
 from fb_controller.rover import load_rover
 from fb_evolution.nodes.bridge import SERVING, SUBSCRIBED

@@ -14,7 +14,7 @@ from ament_index_python.packages import get_package_prefix
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 
-from fb_common.nodes.parameters import DEBUG_VARIABLE
+from fb_common.cli import DEBUG_VARIABLE
 from fb_msgs.msg import EpisodeState
 from fb_msgs.srv import StepSimulation
 from fb_system_tests.processes import REPO_ROOT, ChildProcess
@@ -120,7 +120,7 @@ def test_monitor_with_a_bad_option_or_rover_file_exits_with_one_line(not_a_genom
     assert_one_line(
         run("fb_sim", "monitor", "--timeout", "-1"),
         2,
-        "monitor: error: argument --timeout:",
+        "monitor: error: --timeout:",
         "-1",
     )
     assert_one_line(
@@ -149,7 +149,7 @@ def test_replay_with_a_bad_option_or_bag_exits_with_one_line(tmp_path):
     assert_one_line(
         run("fb_evolution", "replay", str(missing), "--rate", "-2"),
         2,
-        "replay: error: argument --rate:",
+        "replay: error: --rate:",
         "-2",
     )
 

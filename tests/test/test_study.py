@@ -231,5 +231,5 @@ def test_bad_input_is_refused_with_a_clear_message(tmp_path):
     )
     assert done.returncode == 2
     assert done.stderr == (
-        "study: error: argument --trails: expected a positive integer, got 'x' (see --help)\n"
+        "study: error: --trails: expected a positive integer, got 'x' (see `study --help`)\n"
     )

@@ -10,6 +10,7 @@ from rcl_interfaces.msg import ParameterType
 from rclpy.context import Context
 from rclpy.parameter import Parameter
 
+from fb_common import cli
 from fb_common.nodes import parameters
 from fb_common.nodes.parameters import (
     InputFileError,
@@ -248,14 +249,14 @@ def exit_status(capsys, error, input_errors=()):
 
 
 def test_a_parameter_error_exits_2_with_one_line(capsys, monkeypatch):
-    monkeypatch.delenv(parameters.DEBUG_VARIABLE, raising=False)
+    monkeypatch.delenv(cli.DEBUG_VARIABLE, raising=False)
     status, err = exit_status(capsys, ParameterError("rate", 0, "is out of range", "> 0"))
     assert status == 2
     assert err == "prog: error: parameter rate:=0 is out of range; allowed: > 0\n"
 
 
 def test_a_bad_input_file_exits_1_with_one_line(capsys, monkeypatch):
-    monkeypatch.delenv(parameters.DEBUG_VARIABLE, raising=False)
+    monkeypatch.delenv(cli.DEBUG_VARIABLE, raising=False)
     status, err = exit_status(
         capsys, InputFileError("parameter genome_file", "x.yaml: not valid\n  at line 3")
     )
@@ -265,13 +266,13 @@ def test_a_bad_input_file_exits_1_with_one_line(capsys, monkeypatch):
 
 
 def test_other_errors_and_fb_debug_keep_the_traceback(capsys, monkeypatch):
-    monkeypatch.delenv(parameters.DEBUG_VARIABLE, raising=False)
+    monkeypatch.delenv(cli.DEBUG_VARIABLE, raising=False)
     with pytest.raises(ZeroDivisionError), parameters.exit_on_user_error("prog"):
         raise ZeroDivisionError("a bug")
-    monkeypatch.setenv(parameters.DEBUG_VARIABLE, "1")
+    monkeypatch.setenv(cli.DEBUG_VARIABLE, "1")
     with pytest.raises(ParameterError), parameters.exit_on_user_error("prog"):
         raise ParameterError("rate", 0, "is out of range", "> 0")
-    monkeypatch.setenv(parameters.DEBUG_VARIABLE, "0")
+    monkeypatch.setenv(cli.DEBUG_VARIABLE, "0")
     assert exit_status(capsys, InputFileError("--rover-file", "bad"))[0] == 1
 
 
@@ -293,5 +294,5 @@ def test_argument_parser_errors_are_one_line(capsys):
         parser.parse_args(["--rate", "fast"])
     assert caught.value.code == 2
     assert capsys.readouterr().err == (
-        "tool: error: argument --rate: invalid float value: 'fast' (see --help)\n"
+        "tool: error: --rate: invalid float value: 'fast' (see `tool --help`)\n"
     )

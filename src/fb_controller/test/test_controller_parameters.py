@@ -2,13 +2,13 @@
 
 import pytest
 
-from fb_common.nodes import parameters
+from fb_common import cli
 
 
 def test_the_controller_exits_2_with_one_line_for_a_misspelled_parameter(capsys, monkeypatch):
     from fb_controller.nodes import controller
 
-    monkeypatch.delenv(parameters.DEBUG_VARIABLE, raising=False)
+    monkeypatch.delenv(cli.DEBUG_VARIABLE, raising=False)
     with pytest.raises(SystemExit) as caught:
         controller.main(["controller", "--ros-args", "-p", "genome_fle:=g.yaml"])
     assert caught.value.code == 2

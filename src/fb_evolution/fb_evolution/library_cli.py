@@ -11,6 +11,13 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from fb_common.cli import (
+    RUNTIME_ERROR,
+    USAGE_ERROR,
+    OneLineParser,
+    debugging,
+    report_error,
+)
 from fb_common.config import ConfigError
 from fb_evolution.choice import choose, probe_sets, probe_table
 from fb_evolution.library import (
@@ -22,13 +29,6 @@ from fb_evolution.library import (
 )
 from fb_evolution.pipeline import LocalEvaluator
 from fb_sim.arena import load_arena
-from fb_sim.cli import (
-    RUNTIME_ERROR,
-    USAGE_ERROR,
-    OneLineParser,
-    debugging,
-    report_error,
-)
 
 
 def _parser() -> argparse.ArgumentParser:

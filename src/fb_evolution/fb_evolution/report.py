@@ -20,6 +20,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import numpy.typing as npt
 
+from fb_common.cli import RUNTIME_ERROR, USAGE_ERROR, OneLineParser, report_error
 from fb_common.config import ConfigError
 from fb_common.files import atomic_write_text
 from fb_evolution.ancestors import union_fronts
@@ -33,7 +34,6 @@ from fb_evolution.stats import (
     write_table2_csv,
 )
 from fb_sim.arena import Arena
-from fb_sim.cli import RUNTIME_ERROR, USAGE_ERROR, OneLineParser, report_error
 from fb_sim.draw import PATH_COLOURS, draw_arena, draw_paths
 from fb_sim.engine import evaluate_genomes
 

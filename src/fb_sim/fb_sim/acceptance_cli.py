@@ -11,6 +11,15 @@ import json
 from collections.abc import Sequence
 from pathlib import Path
 
+from fb_common.cli import (
+    USAGE_ERROR,
+    OneLineParser,
+    fraction,
+    length,
+    positive_int,
+    report_error,
+    seed_value,
+)
 from fb_common.config import ConfigError
 from fb_sim.acceptance import (
     BOOTSTRAP_LIGHTS,
@@ -24,15 +33,6 @@ from fb_sim.acceptance import (
     check_family,
 )
 from fb_sim.arena import load_arena
-from fb_sim.cli import (
-    USAGE_ERROR,
-    OneLineParser,
-    fraction,
-    length,
-    positive_int,
-    report_error,
-    seed_value,
-)
 from fb_sim.engine_choice import ENGINES
 from fb_sim.routes import DEFAULT_GRID_STEP
 

@@ -16,10 +16,7 @@ from typing import Any
 
 import yaml
 
-from fb_common.config import ConfigError
-from fb_controller.rover import load_rover
-from fb_sim.arena import load_arena
-from fb_sim.cli import (
+from fb_common.cli import (
     RUNTIME_ERROR,
     USAGE_ERROR,
     OneLineParser,
@@ -28,6 +25,9 @@ from fb_sim.cli import (
     report_error,
     seed_value,
 )
+from fb_common.config import ConfigError
+from fb_controller.rover import load_rover
+from fb_sim.arena import load_arena
 from fb_sim.families import (
     SETTING_NAMES,
     GenerationError,

@@ -28,16 +28,13 @@ environment variable FB_DEBUG=1 asks for the traceback.
 
 from __future__ import annotations
 
-import argparse
 import difflib
 import math
-import os
 import re
-import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any, NoReturn
+from typing import Any
 
 import rclpy
 import rclpy.utilities
@@ -51,13 +48,20 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
+from fb_common.cli import (
+    RUNTIME_ERROR,
+    USAGE_ERROR,
+    OneLineParser,
+    debugging,
+    fail,
+)
+
 Value = bool | int | float | str
 
-USAGE_ERROR = 2
-"""Exit status for a parameter or option that is not allowed (as argparse exits)."""
-INPUT_ERROR = 1
+INPUT_ERROR = RUNTIME_ERROR
 """Exit status for an input file (genome, arena, rover, bag) that cannot be read or is wrong."""
-DEBUG_VARIABLE = "FB_DEBUG"
+ArgumentParser = OneLineParser
+"""argparse with one-line errors (fb_common.cli.OneLineParser), for the nodes' options."""
 
 KIND_NAMES = {bool: "a boolean", int: "an integer", float: "a number", str: "a string"}
 PARAMETER_TYPES = {
@@ -337,22 +341,6 @@ def refuse_undeclared(node: Node) -> None:
 # --- one line instead of a traceback -----------------------------------------------------------
 
 
-def debugging() -> bool:
-    """FB_DEBUG=1 (or any value but empty and 0): show tracebacks instead of one-line errors."""
-    return os.environ.get(DEBUG_VARIABLE, "") not in ("", "0")
-
-
-def one_line(text: str) -> str:
-    """A message on one line (YAML and other libraries' errors span several)."""
-    return " ".join(text.split())
-
-
-def fail(prog: str, message: str, status: int) -> NoReturn:
-    """Print `prog: error: message` as one line on stderr and exit with `status`."""
-    print(f"{prog}: error: {one_line(message)}", file=sys.stderr, flush=True)
-    raise SystemExit(status)
-
-
 @contextmanager
 def exit_on_user_error(
     prog: str, input_errors: tuple[type[BaseException], ...] = ()
@@ -404,11 +392,3 @@ def remove_ros_args(args: Sequence[str]) -> list[str]:
     """rclpy.utilities.remove_ros_args; RosArgumentsError as `init`."""
     with _ros_arguments():
         return rclpy.utilities.remove_ros_args(args=list(args))
-
-
-class ArgumentParser(argparse.ArgumentParser):
-    """argparse with a one-line error (`prog: error: ... (see --help)`, exit 2) instead of the
-    usage text followed by the error."""
-
-    def error(self, message: str) -> NoReturn:
-        fail(self.prog, f"{message} (see --help)", USAGE_ERROR)

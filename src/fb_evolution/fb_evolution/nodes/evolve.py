@@ -34,6 +34,7 @@ from pathlib import Path
 
 import rclpy
 
+from fb_common import cli
 from fb_common.nodes import parameters
 from fb_controller.genome_file import write_genome_file
 from fb_evolution.distributed import (
@@ -266,9 +267,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.scheduler:
             local_workers(args.scheduler)  # a bad local:N is bad usage
     except (ConfigError, ValueError, LibraryError) as error:
-        if parameters.debugging():
+        if cli.debugging():
             raise
-        print(f"evolve: error: {parameters.one_line(str(error))}", file=sys.stderr)
+        print(f"evolve: error: {cli.one_line(str(error))}", file=sys.stderr)
         return 2
 
     stop = StopSignals()
@@ -355,10 +356,10 @@ def main(argv: list[str] | None = None) -> int:
     ) as error:
         if progress is not None:
             progress.close()
-        if parameters.debugging():
+        if cli.debugging():
             traceback.print_exc()
         print(
-            f"evolve: error: {parameters.one_line(str(error))}\nevolve: resume with: {resume}",
+            f"evolve: error: {cli.one_line(str(error))}\nevolve: resume with: {resume}",
             file=sys.stderr,
         )
         return 1

@@ -18,6 +18,8 @@ from pathlib import Path
 
 import rclpy
 
+from fb_common import cli
+from fb_common.cli import positive_int
 from fb_common.nodes import parameters
 from fb_evolution.distributed import (
     ClusterRunner,
@@ -45,7 +47,6 @@ from fb_evolution.study import (
     write_study_config,
 )
 from fb_sim.arena import load_arena
-from fb_sim.cli import positive_int
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -185,9 +186,9 @@ def main(argv: list[str] | None = None) -> int:
             load_study_dir(args.analyse)
             summary = analyse_study(args.analyse)
         except (ConfigError, ValueError) as error:
-            if parameters.debugging():
+            if cli.debugging():
                 raise
-            print(f"study: error: {parameters.one_line(str(error))}", file=sys.stderr)
+            print(f"study: error: {cli.one_line(str(error))}", file=sys.stderr)
             return 2
         _say(f"{summary['trails']} trails analysed; summary in {args.analyse / 'summary.md'}")
         return 0
@@ -197,9 +198,9 @@ def main(argv: list[str] | None = None) -> int:
         root = _setup(args, raw)
         study = load_study_dir(root)
     except (ConfigError, ValueError) as error:
-        if parameters.debugging():
+        if cli.debugging():
             raise
-        print(f"study: error: {parameters.one_line(str(error))}", file=sys.stderr)
+        print(f"study: error: {cli.one_line(str(error))}", file=sys.stderr)
         return 2
     files = StudyDirectory(root)
     stop = StopSignals()
@@ -322,10 +323,10 @@ def main(argv: list[str] | None = None) -> int:
         timing.outcome = "failed"
         if progress is not None:
             progress.close()
-        if parameters.debugging():
+        if cli.debugging():
             traceback.print_exc()
         print(
-            f"study: error: {parameters.one_line(str(error))}\nstudy: resume with: {resume}",
+            f"study: error: {cli.one_line(str(error))}\nstudy: resume with: {resume}",
             file=sys.stderr,
         )
         return 1

@@ -1,8 +1,9 @@
-"""What the command-line front ends share (fb_sim's `acceptance` and `families`, fb_evolution's
-`library`): argparse types whose errors read naturally, a parser whose errors are one line, and
-the rule for the project's own errors: one line on stderr and an exit status (2 bad usage or
-input, 1 a failure at run time), the traceback only when the environment variable FB_DEBUG=1
-asks for it (the variable fb_common.nodes.parameters reads for the nodes). No rclpy."""
+"""What every command line of fb shares (the front ends `acceptance`, `families`, `library`,
+`report`, and through fb_common.nodes.parameters the nodes' `evolve`, `study`, `replay`,
+`monitor`, `bridge`): argparse types whose errors read naturally, a parser whose errors are one
+line, and the rule for the project's own errors: one line on stderr and an exit status (2 bad
+usage or input, 1 a failure at run time), the traceback only when the environment variable
+FB_DEBUG=1 asks for it. No rclpy."""
 
 from __future__ import annotations
 
@@ -21,6 +22,12 @@ DEBUG_VARIABLE = "FB_DEBUG"
 def debugging() -> bool:
     """FB_DEBUG=1 (or any value but empty and 0): tracebacks instead of one-line errors."""
     return os.environ.get(DEBUG_VARIABLE, "") not in ("", "0")
+
+
+def fail(prog: str, message: str, status: int) -> NoReturn:
+    """Print `prog: error: message` as one line on stderr and exit with `status`."""
+    print(f"{prog}: error: {one_line(message)}", file=sys.stderr, flush=True)
+    raise SystemExit(status)
 
 
 def one_line(text: str) -> str:
