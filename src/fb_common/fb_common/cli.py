@@ -55,9 +55,10 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(USAGE_ERROR, f"{prog}: error: {one_line(message)} (see `{self.prog} --help`)\n")
 
 
-def _number(text: str, convert: type, expected: str) -> int | float:
+def _number(text: str, convert: type[int] | type[float], expected: str) -> int | float:
     try:
-        return convert(text)
+        value: int | float = convert(text)
+        return value
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}") from None
 
