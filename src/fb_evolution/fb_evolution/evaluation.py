@@ -47,5 +47,6 @@ def submit(evaluator: Evaluator, task: str, genomes: np.ndarray) -> Pending:
     """Start evaluating a batch: the evaluator's own `submit` if it has one, else at once."""
     start = getattr(evaluator, "submit", None)
     if start is not None:
-        return start(task, genomes)
+        pending: Pending = start(task, genomes)
+        return pending
     return Evaluated(evaluator.evaluate(task, genomes))

@@ -145,7 +145,7 @@ class AncestorSet:
     seed: int
     commit: str
     run_dir: str
-    config: dict = field(repr=False)
+    config: dict[str, Any] = field(repr=False)
     created: str = ""
 
     def __post_init__(self) -> None:
@@ -327,6 +327,7 @@ class AncestorLibrary:
                 f"VALUES ({', '.join('?' * len(_COLUMNS))})",
                 row,
             )
+            assert cursor.lastrowid is not None  # an INSERT sets it
             set_id = int(cursor.lastrowid)
             db.executemany(
                 "INSERT INTO genomes (set_id, idx, x, f) VALUES (?, ?, ?, ?)",
@@ -389,7 +390,7 @@ class AncestorLibrary:
             ).fetchall()
         return [self._from_row(row) for row in rows]
 
-    def _from_row(self, row: tuple) -> AncestorSet:
+    def _from_row(self, row: tuple[Any, ...]) -> AncestorSet:
         set_id, *values = row
         r = dict(zip(_COLUMNS, values, strict=True))
         objectives = tuple(json.loads(r["objectives"]))

@@ -62,8 +62,7 @@ def source_route_points(
     dist, pred = space.distances([space.start_node])
     nodes: set[int] = {space.start_node}
     for light in np.asarray(source_lights, dtype=np.float64).reshape(-1, 2):
-        # nodes_within takes any point (2,); its annotation says Sequence[float] (fb_sim.routes)
-        near = space.nodes_within(light, space.radius)  # type: ignore[arg-type]
+        near = space.nodes_within(light, space.radius)
         near = near[np.isfinite(dist[near])]
         if near.size:
             nodes.update(space.path(pred, int(near[np.argmin(dist[near])])))
@@ -112,8 +111,7 @@ def light_to_source_distances(
     there is no free path); field: SourceGeometry.field."""
     out = []
     for light in np.asarray(lights, dtype=np.float64).reshape(-1, 2):
-        # nodes_within takes any point (2,); its annotation says Sequence[float] (fb_sim.routes)
-        near = space.nodes_within(light, space.radius)  # type: ignore[arg-type]
+        near = space.nodes_within(light, space.radius)
         step = np.sqrt(((space.points[near] - light) ** 2).sum(axis=1))
         out.append(float((field[near] + step).min()) if near.size else np.inf)
     return np.array(out)

@@ -343,7 +343,8 @@ def surviving_genomes(arena: Arena, task: Task | str, genomes: np.ndarray) -> np
     """The genomes (N, 55) whose episode on `task` lasts all max_steps steps, in their order,
     (K, 55): long-lived rovers for benchmarks and tests."""
     results = evaluate_genomes(arena, task, genomes)
-    return genomes[results.steps_survived == arena.max_steps]
+    surviving: np.ndarray = genomes[results.steps_survived == arena.max_steps]
+    return surviving
 
 
 __all__ = [

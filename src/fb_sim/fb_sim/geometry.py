@@ -13,11 +13,13 @@ import numpy as np
 def norm(dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
     """sqrt(dx^2 + dy^2) elementwise. Used instead of np.hypot, whose last bit differs from
     the scalar reference's arithmetic (sqrt is correctly rounded everywhere)."""
-    return np.sqrt(dx * dx + dy * dy)
+    distance: np.ndarray = np.sqrt(dx * dx + dy * dy)
+    return distance
 
 
 def _cross(ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray) -> np.ndarray:
-    return ax * by - ay * bx
+    cross: np.ndarray = ax * by - ay * bx
+    return cross
 
 
 def _split(segments: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -72,11 +74,13 @@ def segments_cross(starts: np.ndarray, ends: np.ndarray, segments: np.ndarray) -
     dx = np.asarray(ends)[..., 0, np.newaxis] - np.asarray(starts)[..., 0, np.newaxis]
     dy = np.asarray(ends)[..., 1, np.newaxis] - np.asarray(starts)[..., 1, np.newaxis]
     t, u, parallel = _line_parameters(starts, dx, dy, segments)
-    return ~parallel & (t >= 0.0) & (t <= 1.0) & (u >= 0.0) & (u <= 1.0)
+    meet: np.ndarray = ~parallel & (t >= 0.0) & (t <= 1.0) & (u >= 0.0) & (u <= 1.0)
+    return meet
 
 
 def line_of_sight(starts: np.ndarray, ends: np.ndarray, segments: np.ndarray) -> np.ndarray:
     """Whether no wall meets the segment start->end: starts, ends (..., 2) -> bool (...)."""
     if len(segments) == 0:
         return np.ones(np.broadcast_shapes(np.shape(starts), np.shape(ends))[:-1], dtype=bool)
-    return ~segments_cross(starts, ends, segments).any(axis=-1)
+    clear: np.ndarray = np.asarray(~segments_cross(starts, ends, segments).any(axis=-1))
+    return clear

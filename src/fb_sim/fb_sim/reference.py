@@ -117,7 +117,8 @@ def _distance_to_wall(x: float, y: float, wall: Sequence[float]) -> float:
 
 def _float32(value: float) -> float:
     """The nearest float32 (sensor activations travel as LaserScan's float32 intensities)."""
-    return struct.unpack("f", struct.pack("f", value))[0]
+    rounded: float = struct.unpack("f", struct.pack("f", value))[0]
+    return rounded
 
 
 def reference_sense(

@@ -43,7 +43,8 @@ def segment_clearances(starts: np.ndarray, ends: np.ndarray, walls: np.ndarray) 
         inner = point_segment_distances(ends_of_walls, segments).min(axis=0)
         crossing = segments_cross(starts[proper], ends[proper], walls).any(axis=1)
         gaps[proper] = np.where(crossing, 0.0, np.minimum(gaps[proper], inner))
-    return gaps
+    clearances: np.ndarray = gaps
+    return clearances
 
 
 _STEPS = ((1, 0), (0, 1), (1, 1), (-1, 1))
@@ -106,7 +107,7 @@ class FreeSpace:
                 neighbours[k + offset].append((k, length))
         return neighbours
 
-    def nodes_within(self, point: Sequence[float], distance: float) -> np.ndarray:
+    def nodes_within(self, point: Sequence[float] | np.ndarray, distance: float) -> np.ndarray:
         """Free nodes within `distance` (inclusive) of a point, (K,) int."""
         d = np.sqrt(((self.points - np.asarray(point, dtype=np.float64)) ** 2).sum(axis=1))
         return np.flatnonzero(self.free & (d <= distance))

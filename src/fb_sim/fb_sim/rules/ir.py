@@ -67,7 +67,7 @@ def _bounded_hit(
     e_d: float,
     e_u: float,
     reach_cut: float,
-):  # pragma: no cover
+) -> tuple[int, float, float]:  # pragma: no cover
     """One beam against one wall, from an approximate unit direction (dx, dy) (each component
     within eta of the reference's): wx, wy = wall start - centre, (ex, ey) the wall, nt = t's
     numerator (direction-free: the reference's own number), e_d, e_u = (eta + 1e-15) times
@@ -103,7 +103,7 @@ def _bounded_hit(
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _bounded_reading(
     t_lo: float, t_hi: float, radius: float, ir_range: float, inv_range: float, reach_cut: float
-):  # pragma: no cover
+) -> float:  # pragma: no cover
     """The oracle's IR activation for a distance in [t_lo, t_hi] (see _bounded_hit), or -1
     when that cannot decide it (at the edge of the range, or too near a float32 rounding
     boundary: activations are float32)."""
