@@ -4,6 +4,7 @@ open arena and other rover layouts, with its shortcuts and without (exact_only);
 bad input."""
 
 import math
+import time
 
 import numba
 import numpy as np
@@ -95,9 +96,11 @@ def arena():
     return load_arena()
 
 
-def test_warm_up_returns_seconds():
+def test_warm_up_returns_the_seconds_it_took():
+    started = time.perf_counter()
     seconds = warm_up()
-    assert 0.0 <= seconds < 60.0
+    elapsed = time.perf_counter() - started
+    assert isinstance(seconds, float) and 0.0 <= seconds <= elapsed
 
 
 @pytest.mark.parametrize("task", SHIPPED_TASKS)
