@@ -59,9 +59,9 @@ from fb_sim.engine import BatchEpisode, evaluate_genomes
 from fb_sim.fast import warm_up
 
 RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
-# evaluate_batch's engines: the compiled one (default) and the plain numpy reference; both give
-# the same numbers (fb_sim's tests).
-ENGINES = {"fast": evaluate_genomes, "numpy": evaluate_genomes}  # one engine: both names run it
+# evaluate_batch's engine names: since the rules have one implementation both name the one
+# compiled engine; "numpy" stays accepted so that older command lines keep working.
+ENGINES = {"fast": evaluate_genomes, "numpy": evaluate_genomes}
 LATCHED = QoSProfile(
     depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
 )
@@ -105,8 +105,8 @@ PARAMETERS = (
     ParameterSpec(
         "engine",
         "fast",
-        "evaluate_batch's engine: fast (numba, compiled or loaded from its cache at "
-        "start) or numpy (the reference); the same numbers",
+        "evaluate_batch's engine: fast and numpy (an older name) both run the one "
+        "compiled engine (fb_sim.engine.evaluate_genomes), loaded from numba's cache at start",
         choices=tuple(ENGINES),
     ),
     ParameterSpec(
@@ -213,9 +213,8 @@ class SimNode(Node):
         self.mode = self.params["mode"]
         engine = self.params["engine"]
         self.evaluate = ENGINES[engine]
-        if engine == "fast":
-            seconds = warm_up()
-            self.get_logger().info(f"fast engine ready ({seconds:.1f} s to compile or load)")
+        seconds = warm_up()
+        self.get_logger().info(f"engine ready ({seconds:.1f} s to compile or load)")
         self.odom_frame = self.params["odom_frame"]
         self.base_frame = self.params["base_frame"]
         self.step_ns = round(self.arena.step_duration * 1e9)
