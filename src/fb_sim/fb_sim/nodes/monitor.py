@@ -314,7 +314,15 @@ def run(node: MonitorNode, options: argparse.Namespace, screen: Screen) -> None:
     if options.once:
         end = min(end, node.started + options.timeout)
     while node.context.ok():
-        executor.spin_once(timeout_sec=min(0.05, interval))
+        try:
+            executor.spin_once(timeout_sec=min(0.05, interval))
+        except RuntimeError as error:
+            # rclpy's take can fail to convert a taken message to Python (seen once in CI, at the
+            # monitor's first messages; compare ros2/rclpy#848). A viewer skips that message and
+            # says so on stderr instead of ending; any other RuntimeError is a bug.
+            if "Unable to convert call argument" not in str(error):
+                raise
+            print(f"monitor: warning: a message was skipped: {error}", file=sys.stderr, flush=True)
         now = node.now()
         if options.once:
             if node.complete():
