@@ -225,9 +225,11 @@ def test_a_node_that_stops_answering_mid_episode_fails_the_episode_clearly(tmp_p
     try:
         driver = LockstepDriver(node, timeout=2.0)
         genome = surviving_genome()
-        assert driver.drive(genome, "source").steps == 200
         watch = StopAtStep(watch_node, driver.names["odom"], steps=20)
         spinner.start()
+        assert driver.drive(genome, "source").steps == 200
+        # the watch has matched the simulator's odometry and seen a whole episode of it
+        wait_for(lambda: watch.seen >= 201, 30, "the watch to see the first episode's odometry")
         for stalled, message in ((controller, "no cmd_vel stamped"), (sim, "did not answer")):
             errors = []
             watch.arm(stalled.pid)
