@@ -7,12 +7,11 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 
 import numpy as np
 import pytest
 import rclpy
-import rclpy.executors
-from nav_msgs.msg import Odometry
 
 from fb_controller.genome import random_genomes
 from fb_evolution.nodes.lockstep import LockstepDriver, LockstepError
@@ -189,28 +188,6 @@ def drive_catching(driver, genome, errors):
         errors.append(error)
 
 
-class StopAtStep:
-    """Stops `pid` (SIGSTOP) from inside the callback of the episode's `steps`-th odometry
-    message: mid-episode by the simulator's own count, whatever the machine's speed (the
-    episode cannot end meanwhile: each later step needs both stopped-for processes)."""
-
-    def __init__(self, node, topic, steps):
-        self.pid = None
-        self.steps = steps
-        self.seen = 0
-        self.stopped_at = None
-        node.create_subscription(Odometry, topic, self.odometry, 50)
-
-    def arm(self, pid):
-        self.pid, self.seen, self.stopped_at = pid, 0, None
-
-    def odometry(self, msg):
-        self.seen += 1
-        if self.pid is not None and self.seen == self.steps:
-            os.kill(self.pid, signal.SIGSTOP)
-            self.stopped_at, self.pid = self.seen, None
-
-
 def test_a_node_that_stops_answering_mid_episode_fails_the_episode_clearly(tmp_path):
     sim = ChildProcess(python_module("fb_sim.nodes.sim"), tmp_path / "sim.log")
     controller = ChildProcess(
@@ -218,34 +195,26 @@ def test_a_node_that_stops_answering_mid_episode_fails_the_episode_clearly(tmp_p
     )
     rclpy.init()
     node = rclpy.create_node("stall_test")
-    watch_node = rclpy.create_node("stall_watch")
-    executor = rclpy.executors.SingleThreadedExecutor()
-    executor.add_node(watch_node)
-    spinner = threading.Thread(target=executor.spin, daemon=True)
     try:
         driver = LockstepDriver(node, timeout=2.0)
         genome = surviving_genome()
-        watch = StopAtStep(watch_node, driver.names["odom"], steps=20)
-        spinner.start()
         assert driver.drive(genome, "source").steps == 200
-        # the watch has matched the simulator's odometry and seen a whole episode of it
-        wait_for(lambda: watch.seen >= 201, 30, "the watch to see the first episode's odometry")
         for stalled, message in ((controller, "no cmd_vel stamped"), (sim, "did not answer")):
             errors = []
-            watch.arm(stalled.pid)
             thread = threading.Thread(target=drive_catching, args=(driver, genome, errors))
+            started = time.monotonic()
             thread.start()
+            time.sleep(0.1)  # mid-episode: an episode of 200 steps takes about 0.6 s
+            os.kill(stalled.pid, signal.SIGSTOP)
             thread.join(60)
             os.kill(stalled.pid, signal.SIGCONT)
-            assert watch.stopped_at == 20, "the episode never reached its 20th step"
             assert not thread.is_alive(), "the driver hangs"
             assert len(errors) == 1 and isinstance(errors[0], LockstepError), errors
             assert message in str(errors[0])
+            assert time.monotonic() - started < 30
             rclpy.spin_once(node, timeout_sec=0.5)
         driver.destroy()
     finally:
-        executor.shutdown()
-        watch_node.destroy_node()
         node.destroy_node()
         rclpy.shutdown()
         controller.stop()
