@@ -173,19 +173,11 @@ def live_episode(graph, genome):
     driver = LockstepDriver(node)
     client = None
     try:
-        driver.wait_for_publishers()  # the simulator is up: its start-up messages are out
-        # ... and the controller: scans reach it (besides the bridge), its cmd_vel the
-        # simulator; then a moment for the publishers' side to match, as the driver allows.
-        wait_for(
-            lambda: (
-                node.count_subscribers("/ir_scan") >= 2
-                and node.count_subscribers("/light_scan") >= 2
-                and node.count_publishers("/cmd_vel") >= 1
-                and node.count_subscribers("/cmd_vel") >= 2
-            ),
-            DEADLINE,
-            "the controller",
-        )
+        # The simulator and the controller answer a probe step (a step's scans reach the
+        # controller and its command the simulator; counting subscribers cannot tell, the
+        # bridge subscribes too), before the client subscribes, so that it sees the episode
+        # alone.
+        driver.wait_for_publishers(TASK)
         rclpy.spin_once(node, timeout_sec=0.5)
         client = FoxgloveClient(url, *topics)
         # The bridge has the subscriptions before a message of the episode exists.

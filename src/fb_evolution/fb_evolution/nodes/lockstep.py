@@ -139,7 +139,8 @@ class LockstepDriver:
         self.recorder = rclpy.create_node(
             f"{node.get_name()}_recorder", context=node.context, start_parameter_services=False
         )
-        self.matched = False
+        self.matched = False  # the graph seen (wait_for_publishers without a task)
+        self.probed = False  # and a probe step answered (with a task)
         self.captured: dict[str, list[bytes]] = {topic: [] for topic in RECORDED_TOPICS}
         self.subscriptions: dict[str, Subscription] = {}
         for topic, (msg_type, _, qos) in RECORDED_TOPICS.items():
@@ -195,7 +196,7 @@ class LockstepDriver:
     def wait_for_publishers(self, task: str | None = None) -> None:
         """Until every recorded topic is matched (messages before that would be lost) and the
         controller is on the graph; with `task`, until a probe step on it is answered too."""
-        if self.matched:
+        if self.probed or (self.matched and task is None):
             return
         deadline = time.monotonic() + self.discovery_timeout
         needed = [t for t in self.names if t != "cmd_vel"]
@@ -224,9 +225,11 @@ class LockstepDriver:
                 )
             time.sleep(0.05)
         if task is None:
-            time.sleep(0.3)  # let the publishers' side match the new subscriptions
+            if not self.matched:
+                time.sleep(0.3)  # let the publishers' side match the new subscriptions
         else:
             self.probe(task, deadline)
+            self.probed = True
         self.matched = True
 
     def probe(self, task: str, deadline: float) -> None:
