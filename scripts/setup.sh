@@ -110,6 +110,11 @@ if [ ${#changed[@]} -gt 0 ]; then
   fi
   if [[ " ${changed[*]} " == *" fb_sim "* ]]; then
     # Compile the fast engine into numba's cache now, so that no node or test pays for it.
+    # The cache is emptied first: numba checks a cached kernel against its own file only, and
+    # the kernels inline the rules of other modules (an edit of fb_sim/rules/ir.py would
+    # otherwise leave fast.py's kernel running the old rule).
+    find "$ROOT/src/fb_sim" "$ROOT/build/fb_sim" -path '*/__pycache__/*' \
+      \( -name '*.nbi' -o -name '*.nbc' \) -delete 2>/dev/null || true
     say "compiling the fast engine (numba cache)"
     (set +u; source "$ROOT/install/setup.bash"; set -u
      python -c "from fb_sim.fast import warm_up; warm_up()") >"$ROOT/log/fb-warm-up.txt" 2>&1 ||

@@ -19,6 +19,7 @@ import math
 import numpy as np
 from numba import njit
 
+from fb_sim.rules.crossing import wall_crossing
 from fb_sim.rules.world import World, cell_of
 
 
@@ -40,17 +41,8 @@ def exact_ray(
     dy = math.sin(angle)
     best = np.inf
     for j in range(lo, hi):
-        m = items[j]
-        wx = walls[m, 0] - x
-        wy = walls[m, 1] - y
-        ex = walls[m, 2]
-        ey = walls[m, 3]
-        denom = dx * ey - dy * ex
-        if denom == 0.0:
-            continue
-        t = (wx * ey - wy * ex) / denom
-        u = (wx * dy - wy * dx) / denom
-        if t >= 0.0 and u >= 0.0 and u <= 1.0 and t < best:
+        crosses, t, u = wall_crossing(x, y, dx, dy, walls, items[j])
+        if crosses and t >= 0.0 and u >= 0.0 and u <= 1.0 and t < best:
             best = t
     return best
 

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
+from fb_sim.rules.crossing import wall_crossing
 from fb_sim.rules.world import BLOCKED, UNDECIDED, World, cell_of
 
 PI = math.pi
@@ -65,17 +66,8 @@ def nearest_visible_light(  # pragma: no cover - compiled
             sdx = lights[i, 0] - x
             sdy = lights[i, 1] - y
             for j in range(los_start[row], los_start[row + 1]):
-                m = los_items[j]
-                wx = walls[m, 0] - x
-                wy = walls[m, 1] - y
-                ex = walls[m, 2]
-                ey = walls[m, 3]
-                denom = sdx * ey - sdy * ex
-                if denom == 0.0:
-                    continue
-                t = (wx * ey - wy * ex) / denom
-                u = (wx * sdy - wy * sdx) / denom
-                if t >= 0.0 and t <= 1.0 and u >= 0.0 and u <= 1.0:
+                crosses, t, u = wall_crossing(x, y, sdx, sdy, walls, los_items[j])
+                if crosses and t >= 0.0 and t <= 1.0 and u >= 0.0 and u <= 1.0:
                     visible = False
                     break
         if visible:
