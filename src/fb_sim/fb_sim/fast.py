@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
+from typing import TYPE_CHECKING, cast
 
 import numba
 import numpy as np
@@ -45,21 +47,36 @@ from fb_sim.rules.step import (
 )
 from fb_sim.rules.world import World
 
+if TYPE_CHECKING:
+    from numba.core.base import BaseContext
+    from numba.core.typing.context import BaseContext as TypingContext
+    from numba.core.typing.templates import Signature
+
 LANES = 4
 """Episodes run interleaved in each thread."""
 
 
 @intrinsic
-def _take_next(typingctx: object, counter: object):  # pragma: no cover - compiled
+def _atomic_take_next(
+    typingctx: TypingContext, counter: types.Type
+) -> tuple[Signature, Callable[..., ir.Value]]:  # pragma: no cover - compiled
     """Atomically counter[0] += 1, returning the old value (threads share out the genomes)."""
     sig = types.int64(counter)
 
-    def codegen(context: object, builder: object, signature: object, args: object):
-        array = context.make_array(signature.args[0])(context, builder, args[0])
+    def codegen(
+        context: BaseContext, builder: ir.IRBuilder, signature: Signature, args: list[ir.Value]
+    ) -> ir.Value:
+        # numba's lowering context (make_array) is not annotated
+        array = context.make_array(signature.args[0])(context, builder, args[0])  # type: ignore[no-untyped-call]
         one = ir.Constant(ir.IntType(64), 1)
         return builder.atomic_rmw("add", array.data, one, "monotonic")
 
     return sig, codegen
+
+
+# _atomic_take_next as compiled code calls it: numba's stubs type a call from Python (which
+# raises), with the typing function's parameters
+_take_next = cast("Callable[[np.ndarray], int]", _atomic_take_next)
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -112,7 +129,8 @@ def _lanes(  # pragma: no cover - compiled
     )
 
 
-@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
+# numba's stubs lack the private option _nrt
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)  # type: ignore[call-overload, untyped-decorator]
 def _steps(  # pragma: no cover - compiled
     counter: np.ndarray,
     G: int,

@@ -136,7 +136,7 @@ def cell_of(
 @njit(cache=True)
 def _segments_meet(
     ax: float, ay: float, bx: float, by: float, cx: float, cy: float, dx: float, dy: float
-):  # pragma: no cover - compiled
+) -> bool:  # pragma: no cover - compiled
     """Whether segments ab and cd meet (touching counts), in exact-enough float arithmetic for
     the conservative classification below (only used with margins)."""
     rx = bx - ax
@@ -156,7 +156,7 @@ def _segments_meet(
 @njit(cache=True)
 def _point_segment(
     px: float, py: float, ax: float, ay: float, bx: float, by: float
-):  # pragma: no cover - compiled
+) -> float:  # pragma: no cover - compiled
     ex = bx - ax
     ey = by - ay
     s = ((px - ax) * ex + (py - ay) * ey) / (ex * ex + ey * ey)
@@ -169,7 +169,7 @@ def _point_segment(
 @njit(cache=True)
 def _segment_rect_distance(
     ax: float, ay: float, bx: float, by: float, x0: float, y0: float, x1: float, y1: float
-):  # pragma: no cover - compiled
+) -> float:  # pragma: no cover - compiled
     """Euclidean distance between segment ab and the rectangle [x0, x1] x [y0, y1]."""
     for px, py in ((ax, ay), (bx, by)):
         if x0 <= px <= x1 and y0 <= py <= y1:
@@ -194,7 +194,7 @@ def _segment_rect_distance(
 @njit(cache=True)
 def _cell_rect(
     ix: int, iy: int, gx0: float, gy0: float, cell: float
-):  # pragma: no cover - compiled
+) -> tuple[float, float, float, float]:  # pragma: no cover - compiled
     """Cell (ix, iy)'s rectangle, grown by GRID_PAD: (x0, y0, x1, y1)."""
     return (
         gx0 + ix * cell - GRID_PAD,
@@ -207,7 +207,7 @@ def _cell_rect(
 @njit(cache=True)
 def _near_lists(
     raw: np.ndarray, gx0: float, gy0: float, cell: float, nx: int, ny: int, distance: float
-):  # pragma: no cover - compiled
+) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover - compiled
     """Per cell (row-major, then one extra 'everywhere' cell listing every wall, for points
     outside the grid), the walls within `distance` + LIST_MARGIN of the cell's rectangle, as CSR:
     the walls of cell c are items[starts[c]:starts[c + 1]]."""
@@ -253,7 +253,7 @@ def _separated(
     ay: float,
     bx: float,
     by: float,
-):  # pragma: no cover - compiled
+) -> bool:  # pragma: no cover - compiled
     """Whether the points (px, py) and the segment ab project onto the axis (nx_, ny_) with a gap
     of more than LIST_MARGIN between them."""
     length = math.sqrt(nx_ * nx_ + ny_ * ny_)
@@ -274,7 +274,7 @@ def _separated(
 @njit(cache=True)
 def _wall_vs_cell(
     ax: float, ay: float, bx: float, by: float, px: np.ndarray, py: np.ndarray
-):  # pragma: no cover - compiled
+) -> int:  # pragma: no cover - compiled
     """How wall ab relates to the segments from the points of a cell to a light; px, py (5,): the
     cell's four corners, then the light. VISIBLE: the wall meets none of the segments (with a
     margin); BLOCKED: it meets every one, well inside both; otherwise UNDECIDED."""
@@ -325,7 +325,7 @@ def _los_tables(
     nx: int,
     ny: int,
     light_range: float,
-):  # pragma: no cover
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover
     """Per (cell, light) (row c * L + light; the last cell is 'everywhere'): status VISIBLE,
     BLOCKED or UNDECIDED, and for UNDECIDED the walls to test with the exact crossing, as CSR
     over the rows."""
@@ -504,7 +504,7 @@ def _build(
     )
 
 
-_DEFAULT_ROVER: dict[tuple, RoverSpec] = {}
+_DEFAULT_ROVER: dict[tuple[str, int, int], RoverSpec] = {}
 
 
 def default_rover() -> RoverSpec:
@@ -520,7 +520,7 @@ def default_rover() -> RoverSpec:
     return rover
 
 
-_WORLDS: dict[tuple, World] = {}
+_WORLDS: dict[tuple[object, ...], World] = {}
 _WORLDS_MAX = 32
 
 
@@ -547,12 +547,22 @@ def sensor_world(walls: np.ndarray, lights: np.ndarray, rover: RoverSpec) -> Wor
     return _cached(np.asarray(walls, dtype=np.float64), lights, start, rover, 1.0, 1, 1.0, True)
 
 
-def _cached(*args: object) -> World:
-    walls, lights, *rest = args
-    key = (walls.tobytes(), walls.shape, lights.tobytes(), lights.shape, *rest)  # type: ignore[union-attr]
+def _cached(
+    walls: np.ndarray,
+    lights: np.ndarray,
+    start: tuple[float, ...],
+    rover: RoverSpec,
+    step_duration: float,
+    max_steps: int,
+    light_reward: float,
+    is_source: bool,
+) -> World:
+    """_build's World, from _WORLDS when its arguments' content was seen before."""
+    rest = (start, rover, step_duration, max_steps, light_reward, is_source)
+    key = (walls.tobytes(), walls.shape, lights.tobytes(), lights.shape, *rest)
     world = _WORLDS.get(key)
     if world is None:
-        world = _build(*args)  # type: ignore[arg-type]
+        world = _build(walls, lights, *rest)
         if len(_WORLDS) >= _WORLDS_MAX:
             _WORLDS.pop(next(iter(_WORLDS)))
         _WORLDS[key] = world
