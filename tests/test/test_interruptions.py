@@ -7,7 +7,6 @@ import signal
 import subprocess
 import sys
 import threading
-import time
 
 import numpy as np
 import pytest
@@ -16,8 +15,6 @@ import rclpy
 from fb_controller.genome import random_genomes
 from fb_evolution.nodes.lockstep import LockstepDriver, LockstepError
 from fb_evolution.recording import read_bag_poses
-from fb_sim.arena import load_arena
-from fb_sim.engine import surviving_genomes
 from fb_system_tests.processes import ChildProcess, python_module, wait_for
 from fb_system_tests.runs import assert_same_populations, populations
 
@@ -176,9 +173,9 @@ def test_sigkill_at_a_random_moment_loses_only_the_generation_in_progress(tmp_pa
     ), "stale partial bags"
 
 
-def surviving_genome():
-    arena = load_arena()
-    return surviving_genomes(arena, "source", random_genomes(2000, np.random.default_rng(1)))[0]
+# The step at which the stalling controller stops answering (or stops the simulator): mid-way
+# through the 200-step source episode, fixed by the test rather than by the machine's speed.
+STALL_STEP = 20
 
 
 def drive_catching(driver, genome, errors):
@@ -188,33 +185,39 @@ def drive_catching(driver, genome, errors):
         errors.append(error)
 
 
-def test_a_node_that_stops_answering_mid_episode_fails_the_episode_clearly(tmp_path):
+@pytest.mark.parametrize(
+    ("stalled", "message"),
+    [("controller", "no cmd_vel stamped"), ("simulator", "did not answer")],
+)
+def test_a_node_that_stops_answering_mid_episode_fails_the_episode_clearly(
+    tmp_path, stalled, message
+):
     sim = ChildProcess(python_module("fb_sim.nodes.sim"), tmp_path / "sim.log")
+    stop = ["--stop-pid", str(sim.pid)] if stalled == "simulator" else []
     controller = ChildProcess(
-        python_module("fb_controller.nodes.controller"), tmp_path / "controller.log"
+        python_module("fb_system_tests.stalling_controller", "--answers", str(STALL_STEP), *stop),
+        tmp_path / "controller.log",
     )
     rclpy.init()
     node = rclpy.create_node("stall_test")
     try:
         driver = LockstepDriver(node, timeout=2.0)
-        genome = surviving_genome()
-        assert driver.drive(genome, "source").steps == 200
-        for stalled, message in ((controller, "no cmd_vel stamped"), (sim, "did not answer")):
-            errors = []
-            thread = threading.Thread(target=drive_catching, args=(driver, genome, errors))
-            started = time.monotonic()
-            thread.start()
-            time.sleep(0.1)  # mid-episode: an episode of 200 steps takes about 0.6 s
-            os.kill(stalled.pid, signal.SIGSTOP)
-            thread.join(60)
-            os.kill(stalled.pid, signal.SIGCONT)
-            assert not thread.is_alive(), "the driver hangs"
-            assert len(errors) == 1 and isinstance(errors[0], LockstepError), errors
-            assert message in str(errors[0])
-            assert time.monotonic() - started < 30
-            rclpy.spin_once(node, timeout_sec=0.5)
+        # The driver's probe step takes one answer; the episode's step STALL_STEP is the last.
+        errors = []
+        thread = threading.Thread(
+            target=drive_catching,
+            args=(driver, random_genomes(1, np.random.default_rng(1))[0], errors),
+        )
+        thread.start()
+        thread.join(120)  # the driver's own timeouts end it in about 12 s
+        assert not thread.is_alive(), "the driver hangs"
+        assert len(errors) == 1 and isinstance(errors[0], LockstepError), errors
+        assert message in str(errors[0])
+        stall = "stopped process" if stalled == "simulator" else "silent from now on"
+        assert stall in controller.output(), "the episode failed before the stall"
         driver.destroy()
     finally:
+        os.kill(sim.pid, signal.SIGCONT)
         node.destroy_node()
         rclpy.shutdown()
         controller.stop()
