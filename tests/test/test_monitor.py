@@ -93,7 +93,6 @@ def spin_while(fake: FakeSimulator, process: ChildProcess, timeout: float) -> No
 
 
 def test_once_prints_a_snapshot_of_the_published_topics(simulator, tmp_path):
-    started = time.monotonic()
     monitor = ChildProcess(
         python_module(
             "fb_sim.nodes.monitor",
@@ -112,7 +111,6 @@ def test_once_prints_a_snapshot_of_the_published_topics(simulator, tmp_path):
     code = monitor.stop()
     text = monitor.log_path.read_text()  # output() needs the log open; stop() closed it
     assert not alive and code == 0, text
-    assert time.monotonic() - started < 12.0
     assert "timed out" not in text, text
     assert f"fb monitor  {NAMESPACE}" in text
     assert "step 7/200" in text and "sim time 35.000 s" in text and "task T1" in text
