@@ -134,9 +134,7 @@ def graph(tmp_path_factory):
     """A simulator (lockstep), a controller and a bridge on a free port: (bridge, its URL)."""
     logs = tmp_path_factory.mktemp("live")
     sim = ChildProcess(
-        python_module(
-            "fb_sim.nodes.sim", "--ros-args", "-p", f"task:={TASK}", "-p", "engine:=numpy"
-        ),
+        python_module("fb_sim.nodes.sim", "--ros-args", "-p", f"task:={TASK}"),
         logs / "sim.log",
     )
     controller = ChildProcess(

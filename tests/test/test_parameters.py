@@ -71,7 +71,9 @@ BAD_SIM_PARAMETERS = [
     ("task:=T9", ["parameter task:='T9' is not allowed", "one of source, T1"]),
     ("max_batch:=2.5", ["parameter max_batch:=2.5 is not a whole number", "an integer"]),
     ("step_timeout:=-1", ["parameter step_timeout:=-1 is out of range"]),
-    ("engine:=gpu", ["parameter engine:='gpu' is not allowed", "one of fast, numpy"]),
+    # The engine is no longer chosen (there is one): an old command line's engine:= is refused
+    # like any parameter the node does not have.
+    ("engine:=numpy", ["parameter engine:='numpy' is not a parameter of node /sim", "task"]),
 ]
 
 

@@ -48,8 +48,7 @@ from fb_evolution.library import (
 )
 from fb_evolution.nsga2 import NSGA2Config, NSGA2State, initialize
 from fb_sim.arena import Arena, default_arena_path, load_arena
-from fb_sim.engine import EpisodeResults
-from fb_sim.engine_choice import pick_engine
+from fb_sim.engine import EpisodeResults, evaluate_genomes
 
 if TYPE_CHECKING:  # fb_evolution.mocma (DEAP) is imported only by a run with mo-cma-es
     from fb_evolution.mocma import MOCMAConfig, MOCMAState
@@ -82,10 +81,9 @@ class LocalEvaluator:
 
     def __init__(self, arena: Arena) -> None:
         self.arena = arena
-        self.engine = pick_engine("fast")[0]
 
     def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
-        return self.engine(self.arena, task, genomes)
+        return evaluate_genomes(self.arena, task, genomes)
 
 
 @dataclass(frozen=True)

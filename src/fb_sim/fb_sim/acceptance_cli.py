@@ -33,7 +33,6 @@ from fb_sim.acceptance import (
     check_family,
 )
 from fb_sim.arena import load_arena
-from fb_sim.engine_choice import ENGINES
 from fb_sim.routes import DEFAULT_GRID_STEP
 
 
@@ -123,12 +122,6 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"source check (b): source lights the hand-written wall follower must step on "
         f"(default {DEFAULT_SOURCE_MIN_LIGHTS}; all of them when a task has fewer)",
     )
-    parser.add_argument(
-        "--engine",
-        choices=ENGINES,
-        default="auto",
-        help="genome evaluator for check 1 (default auto: fb_sim.fast if it imports, else numpy)",
-    )
     return parser
 
 
@@ -150,7 +143,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             threshold=args.threshold,
             coverage_radius=args.coverage_radius,
             grid_step=args.grid,
-            engine=args.engine,
             source_tasks=args.source_tasks,
             source_route_share=args.source_route_share,
             source_min_lights=args.source_min_lights,

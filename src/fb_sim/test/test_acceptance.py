@@ -22,8 +22,6 @@ from fb_sim.acceptance import (
 from fb_sim.acceptance_cli import main
 from fb_sim.arena import default_arena_path, load_arena
 from fb_sim.baselines import hand_written
-from fb_sim.engine import evaluate_genomes
-from fb_sim.engine_choice import pick_engine
 from fb_sim.routes import FreeSpace, trail_route
 
 EPISODE = {"step_duration": 5.0, "max_steps": 200, "light_reward": 50.0}
@@ -288,6 +286,7 @@ def test_the_shipped_family_passes_every_check(tmp_path, capsys, shipped_arena):
     assert result["arena_sha256"] == shipped_arena.sha256
     assert len(result["arena_sha256"]) == 64
     assert result["settings"]["genomes"] == 2000
+    assert result["settings"]["engine"] == "fast"  # the one engine, as the published files say
     for task in ("T1", "T2", "T3", "T4", "T5", "T6"):
         checks = result["tasks"][task]
         assert checks["bootstrap"]["at_least_counts"][2] == 0  # none of 2,000
@@ -344,6 +343,10 @@ def test_bad_usage_exits_2(tmp_path, capsys):
         "--help`)\nacceptance: error: --grid: expected a positive length in m, got 'wide' (see "
         "`acceptance --help`)\n"
     )
+    with pytest.raises(SystemExit) as exit_info:  # there is one engine: nothing to choose
+        main(["--engine", "numpy"])
+    assert exit_info.value.code == 2
+    assert "unrecognized arguments: --engine numpy" in capsys.readouterr().err
 
 
 def test_random_genomes_depend_on_seed_and_task_only(shipped_arena):
@@ -351,6 +354,4 @@ def test_random_genomes_depend_on_seed_and_task_only(shipped_arena):
     assert np.array_equal(a, task_rng(1, "T1").random(3))
     assert not np.array_equal(a, task_rng(1, "T2").random(3))
     assert not np.array_equal(a, task_rng(2, "T1").random(3))
-    evaluate, name = pick_engine("numpy")
-    assert evaluate is evaluate_genomes and name == "numpy"
     assert DEFAULT_THRESHOLD * 10_000 == 0

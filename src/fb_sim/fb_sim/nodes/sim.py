@@ -59,9 +59,6 @@ from fb_sim.engine import BatchEpisode, evaluate_genomes
 from fb_sim.fast import warm_up
 
 RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
-# evaluate_batch's engine names: since the rules have one implementation both name the one
-# compiled engine; "numpy" stays accepted so that older command lines keep working.
-ENGINES = {"fast": evaluate_genomes, "numpy": evaluate_genomes}
 LATCHED = QoSProfile(
     depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
 )
@@ -101,13 +98,6 @@ PARAMETERS = (
         minimum=1,
         maximum=10_000_000,
         dynamic=True,
-    ),
-    ParameterSpec(
-        "engine",
-        "fast",
-        "evaluate_batch's engine: fast and numpy (an older name) both run the one "
-        "compiled engine (fb_sim.engine.evaluate_genomes), loaded from numba's cache at start",
-        choices=tuple(ENGINES),
     ),
     ParameterSpec(
         "odom_frame",
@@ -154,7 +144,9 @@ class CommandInbox:
         self.subscription = self.helper.create_subscription(
             TwistStamped, "cmd_vel", lambda msg: None, RELIABLE
         )
-        self.wait_set = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, node.context.handle)
+        handle = node.context.handle
+        assert handle is not None  # a running node's context is initialised
+        self.wait_set = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, handle)
         self.latest: tuple[int, float, float] | None = None  # (stamp ns, left, right) m/s
 
     def take(self, timeout: float) -> bool:
@@ -211,16 +203,14 @@ class SimNode(Node):
             self.destroy_node()
             raise
         self.mode = self.params["mode"]
-        engine = self.params["engine"]
-        self.evaluate = ENGINES[engine]
-        seconds = warm_up()
+        seconds = warm_up()  # evaluate_batch's engine, fb_sim.engine.evaluate_genomes
         self.get_logger().info(f"engine ready ({seconds:.1f} s to compile or load)")
         self.odom_frame = self.params["odom_frame"]
         self.base_frame = self.params["base_frame"]
         self.step_ns = round(self.arena.step_duration * 1e9)
         self.clock_ns = 0  # advanced before every publication: never 0 on /clock
 
-        self.episode: BatchEpisode | None = None
+        self.episode: BatchEpisode  # set by self.reset below, before any callback runs
         self.seed = 0
 
         self.ir_pub = self.create_publisher(LaserScan, "ir_scan", RELIABLE)
@@ -435,7 +425,7 @@ class SimNode(Node):
         try:
             genomes = self.batch_genomes(request)
             task = self.arena.task(request.task)
-            results = self.evaluate(
+            results = evaluate_genomes(
                 self.arena, task, genomes, record_trajectories=request.return_trajectories
             )
         except (GenomeError, UnknownTaskError, ValueError) as error:
