@@ -26,6 +26,7 @@ import time
 import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -119,13 +120,13 @@ class Verdict:
     check: str
     passed: bool
     reason: str
-    data: dict = field(default_factory=dict)
+    data: dict[str, Any] = field(default_factory=dict)
 
     def line(self) -> str:
         status = "PASS" if self.passed else "FAIL"
         return f"{self.task:>6}  {self.check:<11}  {status}  {self.reason}"
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {"passed": self.passed, "reason": self.reason, **self.data}
 
 
@@ -249,7 +250,7 @@ def coverage_verdict(
     """Check (3): every node of the trail's shortest route within `radius` (along free space)
     of a source light. `source_distance`: FreeSpace.distance_to_points of the source lights
     (None: the arena has no source task)."""
-    data: dict = {"radius_m": radius}
+    data: dict[str, Any] = {"radius_m": radius}
     if source_distance is None:
         return Verdict(task, "coverage", False, "the arena has no source task", data)
     if route.unreachable:
@@ -298,7 +299,7 @@ def source_verdict(
     lights = arena.task(task).lights
     reach = episode_reach(arena, rover)
     needed = min(min_lights, len(lights))
-    data: dict = {
+    data: dict[str, Any] = {
         "lights": len(lights),
         "unreachable_lights": [i + 1 for i in route.unreachable],
         "route_length_m": None if route.unreachable else round(route.length, 4),
@@ -358,7 +359,7 @@ class FamilyReport:
 
     arena: Arena
     verdicts: dict[str, dict[str, Verdict]]
-    settings: dict
+    settings: dict[str, Any]
     seconds: float
     sources: dict[str, Verdict] = field(default_factory=dict)
 
@@ -405,7 +406,7 @@ class FamilyReport:
             parts.append(f"source check fails: {', '.join(bad)}")
         return f"FAIL: {'; '.join(parts)} ({self.seconds:.1f} s)"
 
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "arena": self.arena.name,
             "arena_file": self.arena.source_file,

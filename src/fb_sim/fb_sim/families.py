@@ -106,7 +106,7 @@ def _settings_values(data: object, source: str, prefix: str = "") -> dict[str, A
     """Validate a (partial) settings mapping; ConfigError names `source` and the field."""
     check = ConfigReader(source)
     top = check.mapping({} if data is None else data, prefix, optional=SETTING_NAMES)
-    positive = {"minimum": 0.0, "min_inclusive": False}
+    positive: dict[str, Any] = {"minimum": 0.0, "min_inclusive": False}
     rules: dict[str, Callable[[Any, str], Any]] = {
         "light_spacing": lambda v, p: check.number(v, p, **positive),
         "light_offset": lambda v, p: check.number(v, p, minimum=0.0),
@@ -152,7 +152,7 @@ def load_generator_settings(
 # --------------------------------------------------------------------------- candidates
 
 
-def _point(p: Sequence[float]) -> str:
+def _point(p: Sequence[float] | np.ndarray) -> str:
     return f"({float(p[0]):.3f}, {float(p[1]):.3f})"
 
 
@@ -182,7 +182,8 @@ def light_candidates(arena: Arena, space: FreeSpace, settings: GeneratorSettings
     clearance = point_segment_distances(points, np.asarray(arena.walls)).min(axis=1)
     points = points[clearance >= settings.min_wall_clearance]
     keep = [_reachable(space, p) for p in points]
-    return points[np.asarray(keep, dtype=bool)].reshape(-1, 2)
+    candidates: np.ndarray = points[np.asarray(keep, dtype=bool)].reshape(-1, 2)
+    return candidates
 
 
 # --------------------------------------------------------------------------- structure
@@ -241,7 +242,7 @@ def trail_structure(
         ):
             return found, None
     hidden = segments_cross(lights[:-1], lights[1:], walls).any(axis=1)
-    for i in np.flatnonzero(~hidden):
+    for i in np.flatnonzero(~hidden).tolist():
         if add(
             "line_of_sight",
             f"light {i + 2} at {_point(lights[i + 1])} is in line of sight of light {i + 1} at "
@@ -414,7 +415,7 @@ class GeneratedTrail:
     lights: np.ndarray
     route_length: float
     attempt: int
-    acceptance: dict
+    acceptance: dict[str, Any]
 
 
 @dataclass(frozen=True)

@@ -37,7 +37,7 @@ from fb_sim.families import (
 from fb_sim.routes import FreeSpace, trail_route
 
 
-def _round(value: float, digits: int = 6) -> float:
+def _round(value: float | np.floating[Any], digits: int = 6) -> float:
     return float(round(float(value), digits))
 
 
@@ -60,7 +60,7 @@ FILE_ONLY_DROPPED = ("seconds", "reason", "at_least_fractions")
 """Verdict fields left out of the file's summary (timing, prose, and what the counts give)."""
 
 
-def _acceptance_summary(acceptance: Mapping[str, Mapping[str, Any]]) -> dict:
+def _acceptance_summary(acceptance: Mapping[str, Mapping[str, Any]]) -> dict[str, Any]:
     return {
         check: _plain({k: v for k, v in acceptance[check].items() if k not in FILE_ONLY_DROPPED})
         for check in CHECKS
@@ -72,12 +72,12 @@ def _lights(lights: np.ndarray) -> list[list[float]]:
     return [[float(round(float(v), LATTICE_DECIMALS)) for v in row] for row in lights]
 
 
-def family_document(family: GeneratedFamily) -> dict:
+def family_document(family: GeneratedFamily) -> dict[str, Any]:
     """The plain data of the family file: an arena file (name, walls, start, episode, tasks)
     plus the `generator` mapping. No timing: the same family gives the same document."""
     base = family.base
     x, y, theta = (float(v) for v in base.start)
-    tasks: dict[str, dict] = {
+    tasks: dict[str, dict[str, Any]] = {
         family.source_task: {
             "kind": "source",
             "description": f"{len(family.source_lights)} lights on"
@@ -163,7 +163,7 @@ class _FamilyDumper(yaml.SafeDumper):
     """Block mappings; lists of plain values (points, walls, counts) on one line each."""
 
 
-def _represent_list(dumper: yaml.SafeDumper, data: list) -> yaml.Node:
+def _represent_list(dumper: yaml.SafeDumper, data: list[Any]) -> yaml.Node:
     flat = all(v is None or isinstance(v, bool | int | float | str) for v in data)
     return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flat)
 
