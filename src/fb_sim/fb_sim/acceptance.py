@@ -39,7 +39,7 @@ from fb_sim.baselines import (
     hand_written,
     hand_written_source,
 )
-from fb_sim.engine_choice import Engine, pick_engine
+from fb_sim.engine import evaluate_genomes
 from fb_sim.routes import (
     DEFAULT_GRID_STEP,
     FreeSpace,
@@ -100,12 +100,10 @@ def random_reach_fractions(
     task: str,
     genomes: int,
     rng: np.random.Generator,
-    evaluate: Engine | None = None,
 ) -> ReachFractions:
     """Evaluate `genomes` uniform random genomes on `task` and count lights reached."""
-    evaluate = pick_engine()[0] if evaluate is None else evaluate
     start = time.perf_counter()
-    results = evaluate(arena, task, random_genomes(genomes, rng))
+    results = evaluate_genomes(arena, task, random_genomes(genomes, rng))
     counts = tuple(int((results.lights_reached >= k).sum()) for k in range(1, TRAIL_LENGTH + 1))
     return ReachFractions(
         task, genomes, tuple(c / genomes for c in counts), time.perf_counter() - start, counts
@@ -451,7 +449,6 @@ def check_family(
     threshold: float = DEFAULT_THRESHOLD,
     coverage_radius: float = DEFAULT_COVERAGE_RADIUS,
     grid_step: float = DEFAULT_GRID_STEP,
-    engine: str = "auto",
     rover: RoverSpec | None = None,
     source_tasks: Sequence[str] | None = None,
     source_route_share: float = DEFAULT_SOURCE_ROUTE_SHARE,
@@ -469,7 +466,6 @@ def check_family(
     for task in source_tasks:
         if not arena.task(task).is_source:
             raise ValueError(f"{task!r} is a target task; the source check is for source tasks")
-    evaluate, engine_name = pick_engine(engine)
     space = FreeSpace(arena, rover.radius, grid_step)
     sources = [arena.task(name).lights for name in arena.source_task_names]
     source_distance = space.distance_to_points(np.concatenate(sources)) if sources else None
@@ -481,7 +477,7 @@ def check_family(
     }
     verdicts: dict[str, dict[str, Verdict]] = {}
     for task in tasks:
-        fractions = random_reach_fractions(arena, task, genomes, task_rng(seed, task), evaluate)
+        fractions = random_reach_fractions(arena, task, genomes, task_rng(seed, task))
         route = trail_route(space, arena, task)
         hand = hand_written(arena, task)
         verdicts[task] = {
@@ -498,7 +494,10 @@ def check_family(
         "bootstrap_lights": BOOTSTRAP_LIGHTS,
         "coverage_radius_m": coverage_radius,
         "grid_step_m": grid_step,
-        "engine": engine_name,
+        # Not a choice: the one engine, fb_sim.engine.evaluate_genomes, under the name the
+        # published reports (docs/results/acceptance.json) record, so that they regenerate as
+        # they are.
+        "engine": "fast",
         "tasks": tasks,
         "source_tasks": source_tasks,
         "source_route_share": source_route_share,

@@ -41,7 +41,6 @@ from fb_sim.acceptance import (
 )
 from fb_sim.arena import TRAIL_LENGTH, Arena, Task
 from fb_sim.baselines import hand_written
-from fb_sim.engine_choice import Engine, pick_engine
 from fb_sim.geometry import point_segment_distances, segments_cross
 from fb_sim.routes import FreeSpace, Route, episode_reach, trail_route
 
@@ -463,7 +462,6 @@ def acceptance_verdicts(
     settings: GeneratorSettings,
     rover: RoverSpec,
     rng: np.random.Generator,
-    evaluate: Engine,
     genomes: int,
     stop_early: bool,
 ) -> dict[str, Verdict]:
@@ -478,7 +476,7 @@ def acceptance_verdicts(
         elif check == "feasibility":
             verdict = feasibility_verdict(arena, name, hand_written(arena, name), route, rover)
         else:
-            fractions = random_reach_fractions(arena, name, genomes, rng, evaluate)
+            fractions = random_reach_fractions(arena, name, genomes, rng)
             verdict = bootstrap_verdict(fractions, settings.threshold)
         verdicts[check] = verdict
         if stop_early and not verdict.passed:
@@ -540,7 +538,6 @@ def generate_family(
         )
     sampler = TrailSampler(arena, candidates, settings)
     source_distance = space.distance_to_points(source_lights)
-    evaluate = pick_engine()[0]
     names = trail_names(trails)
     rng = np.random.default_rng(seed)
     seen: set[tuple[int, ...]] = set()
@@ -580,7 +577,6 @@ def generate_family(
             settings,
             rover,
             task_rng(seed, name),
-            evaluate,
             settings.genomes,
             stop_early=True,
         )

@@ -24,7 +24,6 @@ from fb_common.files import atomic_write_text
 from fb_controller.rover import RoverSpec, load_rover
 from fb_sim.acceptance import BOOTSTRAP_LIGHTS, CHECKS, Verdict, task_rng
 from fb_sim.arena import Arena, load_arena
-from fb_sim.engine_choice import pick_engine
 from fb_sim.families import (
     LATTICE_DECIMALS,
     REJECTION_ORDER,
@@ -252,7 +251,6 @@ def check_family_file(
     source_lights = np.concatenate([arena.task(n).lights for n in arena.source_task_names])
     space = FreeSpace(arena, rover.radius, settings.grid_step)
     source_distance = space.distance_to_points(source_lights)
-    evaluate = pick_engine()[0]
     results = []
     for name in arena.target_task_names:
         lights = arena.task(name).lights
@@ -268,7 +266,6 @@ def check_family_file(
             settings,
             rover,
             task_rng(seed, name),
-            evaluate,
             settings.genomes,
             stop_early=False,
         )
