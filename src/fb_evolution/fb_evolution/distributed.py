@@ -93,7 +93,9 @@ def _engine_threads() -> None:
     import numba
 
     wanted = int(os.environ.get("FB_ENGINE_THREADS", "1"))
-    numba.set_num_threads(max(1, min(wanted, numba.config.NUMBA_NUM_THREADS)))
+    # numba.config sets its options at import (from the environment): no static attributes
+    available = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]
+    numba.set_num_threads(max(1, min(wanted, available)))
 
 
 def evolve_segment(
@@ -146,7 +148,8 @@ def connect(address: str, timeout: float = 10.0) -> Any:
 
     quiet_logging()
     try:
-        return Client(address, timeout=timeout)
+        # distributed's Client.__init__ is not annotated
+        return Client(address, timeout=timeout)  # type: ignore[no-untyped-call]
     except (OSError, TimeoutError) as error:
         raise SchedulerLost(
             f"no Dask scheduler answers at {address} ({type(error).__name__})"
@@ -173,7 +176,8 @@ class DaskEvaluator:
         future = self.client.submit(
             evaluate_task, self.arena, task, np.asarray(genomes), pure=False, retries=2
         )
-        return future.result()
+        results: EpisodeResults = future.result()
+        return results
 
 
 @dataclass
@@ -182,7 +186,7 @@ class _Chain:
 
     pipeline: Pipeline
     group: Group
-    config: NSGA2Config
+    config: NSGA2Config | MOCMAConfig
     started: float
     first_generation: int
 
@@ -230,7 +234,8 @@ class ClusterRunner:
                 self.release(pipeline)
             while self.chains:
                 try:
-                    done = wait(
+                    # distributed's wait is not annotated
+                    done = wait(  # type: ignore[no-untyped-call]
                         list(self.chains), timeout=self.poll_seconds, return_when="FIRST_COMPLETED"
                     ).done
                 except TimeoutError:
@@ -294,7 +299,10 @@ class ClusterRunner:
         self.submit(chain, evolution.states(), evolution.history())
 
     def submit(
-        self, chain: _Chain, states: list[NSGA2State], history: dict[str, np.ndarray]
+        self,
+        chain: _Chain,
+        states: list[NSGA2State] | list[MOCMAState],
+        history: dict[str, np.ndarray],
     ) -> None:
         """The group's next segment, source groups at a higher Dask priority than target
         groups; its key: group|run directory|g<generation>|<unique>."""
@@ -413,10 +421,10 @@ class LocalDaskCluster:
         self.timeout = timeout
         self.port = free_port(self.HOST)
         self.address = f"tcp://{self.HOST}:{self.port}"
-        self.scheduler: subprocess.Popen | None = None
-        self.workers: list[subprocess.Popen] = []
+        self.scheduler: subprocess.Popen[bytes] | None = None
+        self.workers: list[subprocess.Popen[bytes]] = []
 
-    def _start(self, name: str, *args: str) -> subprocess.Popen:
+    def _start(self, name: str, *args: str) -> subprocess.Popen[bytes]:
         log = (
             subprocess.DEVNULL
             if self.log_dir is None
@@ -431,7 +439,7 @@ class LocalDaskCluster:
                 start_new_session=True,
             )
         finally:
-            if log is not subprocess.DEVNULL:
+            if not isinstance(log, int):  # a file opened here, not subprocess.DEVNULL
                 log.close()
 
     def start_scheduler(self) -> None:
@@ -447,7 +455,7 @@ class LocalDaskCluster:
             f"{self.HOST}:0",
         )
 
-    def add_worker(self) -> subprocess.Popen:
+    def add_worker(self) -> subprocess.Popen[bytes]:
         """One more worker process (one thread, no dashboard server)."""
         worker = self._start(
             f"worker{len(self.workers)}",
@@ -491,7 +499,7 @@ class LocalDaskCluster:
         self.close()
 
     @staticmethod
-    def _kill(process: subprocess.Popen | None) -> None:
+    def _kill(process: subprocess.Popen[bytes] | None) -> None:
         if process is None or process.poll() is not None:
             return
         try:

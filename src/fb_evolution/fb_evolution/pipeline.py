@@ -28,7 +28,7 @@ import zlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
 import yaml
@@ -158,7 +158,8 @@ def reported_objectives(F: np.ndarray, names: Sequence[str]) -> np.ndarray:
     """Minimised objectives (..., m) in the paper's sign, and back: the function is its own
     inverse (maximised objectives change sign)."""
     signs = np.array([-1.0 if MAXIMISED[n] else 1.0 for n in names])
-    return F * signs
+    reported: np.ndarray = F * signs
+    return reported
 
 
 @dataclass(frozen=True)
@@ -190,6 +191,7 @@ class _Evolution:
 
     group: Group
     config: Any
+    first_generation: int
 
     def __init__(self, group: Group, history: dict[str, np.ndarray]) -> None:
         self.group = group
@@ -208,7 +210,8 @@ class _Evolution:
     @property
     def size(self) -> int:
         """Genomes per batch: runs x population."""
-        return self.group.runs * self.config.pop_size
+        size: int = self.group.runs * self.config.pop_size
+        return size
 
     def history(self) -> dict[str, np.ndarray]:
         """best, mean (generations, runs, m) and solved (generations, runs) so far."""
@@ -277,7 +280,7 @@ class GroupEvolution(_Evolution):
         self.stack = tell_stack(self.stack, self.config, self.asked, F.reshape(group.runs, n, -1))
         self.asked = None
         self.boundary = [rng.bit_generator.state for rng in self.stack.rngs]
-        return _record_generation(self, self.stack.F)
+        return _record_generation(self, _told(self.stack.F))
 
     def checkpoint_arrays(self) -> dict[str, np.ndarray]:
         """The arrays of the group's checkpoint file (states at the last boundary, history)."""
@@ -297,6 +300,13 @@ class GroupEvolution(_Evolution):
             )
             for r in range(s.runs)
         ]
+
+
+def _told(array: np.ndarray | None) -> np.ndarray:
+    """A state's array set by its first tell (F, rank, crowding): reports, checkpoints and
+    results are made after one."""
+    assert array is not None, "a state's F, rank and crowding are set by its first tell"
+    return array
 
 
 def _record_generation(evolution: _Evolution, minimised: np.ndarray) -> GenerationReport:
@@ -377,7 +387,7 @@ class CMAGroupEvolution(_Evolution):
             for state, X, f in zip(self.pending, self.asked, F, strict=True)
         ]
         self.asked = self.pending = None
-        return _record_generation(self, np.stack([s.F for s in self.boundary]))
+        return _record_generation(self, np.stack([_told(s.F) for s in self.boundary]))
 
     def states(self) -> list[MOCMAState]:
         return list(self.boundary)
@@ -386,21 +396,23 @@ class CMAGroupEvolution(_Evolution):
         return _cma_states_to_npz(self.states(), self.history())
 
 
+Evolution: TypeAlias = GroupEvolution | CMAGroupEvolution
+"""A group's evolution, whatever its algorithm (the two share their interface)."""
+
+
 def evolution_for(
     group: Group,
     config: NSGA2Config | MOCMAConfig,
     states: Sequence[Any],
     history: dict[str, np.ndarray],
-) -> GroupEvolution | CMAGroupEvolution:
+) -> Evolution:
     """A group's evolution from its runs' states at a generation boundary (its algorithm's)."""
     if group.algorithm == "mo-cma-es":
         return CMAGroupEvolution(group, config, states, history)  # type: ignore[arg-type]
     return GroupEvolution(group, config, states, history)  # type: ignore[arg-type]
 
 
-def evolve_step(
-    cohort: Sequence[GroupEvolution], results: EpisodeResults
-) -> list[GenerationReport]:
+def evolve_step(cohort: Sequence[Evolution], results: EpisodeResults) -> list[GenerationReport]:
     """Tell every group of a cohort its share of one batch's episodes (the groups' asks laid end
     to end, in cohort order) -> their reports."""
     reports, start = [], 0
@@ -412,7 +424,7 @@ def evolve_step(
     return reports
 
 
-def cohort_batch(cohort: Sequence[GroupEvolution]) -> np.ndarray:
+def cohort_batch(cohort: Sequence[Evolution]) -> np.ndarray:
     """Every group's next genomes, end to end: (sum of runs x population, 55)."""
     return np.concatenate([evolution.ask() for evolution in cohort])
 
@@ -434,7 +446,8 @@ def atomic_write_npz(path: Path, **arrays: np.ndarray) -> None:
     import io
 
     buffer = io.BytesIO()
-    np.savez(buffer, **arrays)
+    # allow_pickle: numpy's default, spelled out (its stub would match **arrays against it)
+    np.savez(buffer, allow_pickle=True, **arrays)
     atomic_write_bytes(path, buffer.getvalue())
 
 
@@ -491,13 +504,15 @@ class RunDirectory:
         return self.root / "figures"
 
 
-def _states_to_npz(states: Sequence[NSGA2State], history: dict[str, np.ndarray]) -> dict:
+def _states_to_npz(
+    states: Sequence[NSGA2State], history: dict[str, np.ndarray]
+) -> dict[str, np.ndarray]:
     arrays: dict[str, np.ndarray] = {
         "generation": np.array([s.generation for s in states]),
         "X": np.stack([s.X for s in states]),
-        "F": np.stack([s.F for s in states]),
-        "rank": np.stack([s.rank for s in states]),
-        "crowding": np.stack([s.crowding for s in states]),
+        "F": np.stack([_told(s.F) for s in states]),
+        "rank": np.stack([_told(s.rank) for s in states]),
+        "crowding": np.stack([_told(s.crowding) for s in states]),
         # Large Python ints in the bit generator's state survive JSON exactly.
         "rng_states": np.array(json.dumps([s.rng_state for s in states])),
     }
@@ -534,7 +549,9 @@ def _bytes_array(data: bytes) -> np.ndarray:
     return np.frombuffer(data, dtype=np.uint8)
 
 
-def _cma_states_to_npz(states: Sequence[MOCMAState], history: dict[str, np.ndarray]) -> dict:
+def _cma_states_to_npz(
+    states: Sequence[MOCMAState], history: dict[str, np.ndarray]
+) -> dict[str, np.ndarray]:
     """An MO-CMA-ES group's checkpoint: per run generation, X, F, rng_state (as NSGA-II's) and
     DEAP's pickled strategy (`strategy_<run>`, bytes as uint8) and the last ask's offspring if
     any (`asked_<run>`; none at a generation boundary)."""
@@ -542,7 +559,7 @@ def _cma_states_to_npz(states: Sequence[MOCMAState], history: dict[str, np.ndarr
         "algorithm": np.array("mo-cma-es"),
         "generation": np.array([s.generation for s in states]),
         "X": np.stack([s.X for s in states]),
-        "F": np.stack([s.F for s in states]),
+        "F": np.stack([_told(s.F) for s in states]),
         "rng_states": np.array(json.dumps([s.rng_state for s in states])),
     }
     for r, state in enumerate(states):
@@ -720,7 +737,7 @@ class Pipeline:
         """Evolve a group to its last generation (from its checkpoint if there is one)."""
         self.run_groups([group])
 
-    def open_group(self, group: Group) -> GroupEvolution:
+    def open_group(self, group: Group) -> Evolution:
         """A group's evolution from its checkpoint, or at generation 0 (seeded from its
         ancestors: the run's, or for `auto` the library's choice, made here if not yet)."""
         checkpoint = self.files.checkpoint(group.name)
@@ -728,13 +745,13 @@ class Pipeline:
             config = self.mocma_config(group)
             if checkpoint.exists():
                 with np.load(checkpoint) as data:
-                    evolution: _Evolution = CMAGroupEvolution(
+                    evolution: Evolution = CMAGroupEvolution(
                         group, config, *_cma_states_from_npz(data)
                     )
             else:
                 evolution = CMAGroupEvolution.new(group, config, self.config.seed)
             self.on_group_start(group, evolution.generation)
-            return evolution  # type: ignore[return-value]
+            return evolution
         cfg = self.nsga2_config(group)
         if checkpoint.exists():
             with np.load(checkpoint) as data:
@@ -752,7 +769,7 @@ class Pipeline:
         self.on_group_start(group, evolution.generation)
         return evolution
 
-    def checkpoint(self, evolutions: Sequence[GroupEvolution]) -> None:
+    def checkpoint(self, evolutions: Sequence[Evolution]) -> None:
         """Every group's state at its last generation boundary, each file atomically."""
         for evolution in evolutions:
             if evolution.generation > 0:
@@ -760,7 +777,7 @@ class Pipeline:
                     self.files.checkpoint(evolution.group.name), **evolution.checkpoint_arrays()
                 )
 
-    def finish(self, evolution: GroupEvolution) -> None:
+    def finish(self, evolution: Evolution) -> None:
         """A group at its last generation: its results and population files; no checkpoint."""
         self.finish_group(
             evolution.group, evolution.states(), evolution.history(), evolution.timing()
@@ -777,8 +794,8 @@ class Pipeline:
         KeyboardInterrupt) first writes every open group's last boundary state."""
         queue = cohorts([g for g in groups if not self.done(g)])
         lanes = self.lanes if hasattr(self.evaluator, "submit") else 1
-        running: list[tuple[list[GroupEvolution], Pending]] = []
-        open_groups: list[GroupEvolution] = []
+        running: list[tuple[list[Evolution], Pending]] = []
+        open_groups: list[Evolution] = []
         written = -float("inf")  # the first generation is checkpointed at once
         try:
             while queue or running:
@@ -824,12 +841,12 @@ class Pipeline:
     def finish_group(
         self,
         group: Group,
-        states: list[NSGA2State],
+        states: Sequence[NSGA2State] | Sequence[MOCMAState],
         history: dict[str, np.ndarray],
         timing: dict[str, float],
     ) -> None:
         X = np.stack([s.X for s in states])
-        F = np.stack([reported_objectives(s.F, group.objectives) for s in states])
+        F = np.stack([reported_objectives(_told(s.F), group.objectives) for s in states])
         summary: dict[str, Any] = {
             "group": group.name,
             "stage": group.stage,
@@ -908,6 +925,7 @@ class Pipeline:
                 }
             else:
                 size = k if k is not None else self.emo_set_size()
+                assert size is not None, "the EMO ancestors are written before the ESO ones"
                 chosen_X, chosen_F = eso_ancestors(list(X), minimised, k=size)
             population = self.config.target.population
             if population is not None and len(chosen_X) > population:
@@ -966,7 +984,8 @@ class Pipeline:
         choice_file = self.files.auto_choice(group.task)
         seeds_file = self.files.auto_ancestors(group.task)
         if choice_file.exists() and seeds_file.exists():
-            return json.loads(choice_file.read_text())
+            written: dict[str, Any] = json.loads(choice_file.read_text())
+            return written
         from fb_evolution.choice import choose_by_rule
 
         population = int(group.population or 0)
