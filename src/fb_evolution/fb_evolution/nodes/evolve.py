@@ -169,6 +169,7 @@ def record_best_paths(session: Session, pipeline: Pipeline, quiet: bool, stop: S
     if bags.exists():  # bags being written when an earlier evolve was killed
         for stale in bags.glob(".*.partial"):
             shutil.rmtree(stale, ignore_errors=True)
+    assert session.node is not None  # a Session's node exists once it is made
     driver = LockstepDriver(session.node, session.lockstep_namespace)
     try:
         _record(driver, pipeline, arena, quiet, stop)

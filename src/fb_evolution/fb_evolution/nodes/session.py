@@ -117,7 +117,7 @@ class Progress:
             bar.update(report.generation - bar.n)
             if report.generation >= group.generations:
                 self.bars.pop(group.name).close()
-        if self.publisher is None:
+        if self.publisher is None or self.node is None:  # both None, or neither
             return
         seconds = time.time()
         for run in range(group.runs):

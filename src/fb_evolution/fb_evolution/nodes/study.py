@@ -255,6 +255,7 @@ def main(argv: list[str] | None = None) -> int:
             progress = Progress(None, args.quiet)
 
             def evolve(configs: dict[Path, ExperimentConfig]) -> None:
+                assert progress is not None  # set just above
                 pipelines = [
                     Pipeline(
                         config,

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 import rclpy
+from rclpy.client import Client
 from rclpy.node import Node
 
 from fb_controller.genome import GENOME_LENGTH
@@ -42,7 +43,7 @@ class ServiceEvaluator:
         self.node = node
         self.timeout = timeout
         self.should_stop = should_stop
-        self.clients = {
+        self.clients: dict[str, Client[Any, Any]] = {
             ns: node.create_client(EvaluateBatch, f"{ns.rstrip('/')}/evaluate_batch")
             for ns in namespaces
         }
