@@ -402,9 +402,12 @@ def _los_tables(
 # --------------------------------------------------------------------------- building, caching
 
 
-def build_world(arena: Arena, task: Task, rover: RoverSpec) -> World:
-    """The tables of (arena, task, rover), built afresh (world_for caches them)."""
-    return _build(
+_BuildArgs = tuple[np.ndarray, np.ndarray, tuple[float, ...], RoverSpec, float, int, float, bool]
+
+
+def _build_args(arena: Arena, task: Task, rover: RoverSpec) -> _BuildArgs:
+    """_build's arguments for (arena, task, rover)."""
+    return (
         np.asarray(arena.walls, dtype=np.float64),
         np.asarray(task.lights, dtype=np.float64),
         tuple(float(v) for v in arena.start),
@@ -414,6 +417,11 @@ def build_world(arena: Arena, task: Task, rover: RoverSpec) -> World:
         float(arena.light_reward),
         bool(task.is_source),
     )
+
+
+def build_world(arena: Arena, task: Task, rover: RoverSpec) -> World:
+    """The tables of (arena, task, rover), built afresh (world_for caches them)."""
+    return _build(*_build_args(arena, task, rover))
 
 
 def _build(
@@ -527,16 +535,7 @@ _WORLDS_MAX = 32
 def world_for(arena: Arena, task: Task, rover: RoverSpec) -> World:
     """The World of (arena, task, rover), from a cache keyed by their content (arenas are often
     loaded afresh)."""
-    return _cached(
-        np.asarray(arena.walls, dtype=np.float64),
-        np.asarray(task.lights, dtype=np.float64),
-        tuple(float(v) for v in arena.start),
-        rover,
-        float(arena.step_duration),
-        int(arena.max_steps),
-        float(arena.light_reward),
-        bool(task.is_source),
-    )
+    return _cached(*_build_args(arena, task, rover))
 
 
 def sensor_world(walls: np.ndarray, lights: np.ndarray, rover: RoverSpec) -> World:
