@@ -2,11 +2,10 @@
 
 import math
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from fb_msgs.srv import LoadGenome
+from fb_system_tests.ros_client import serve
 
 
 class GenomeEchoServer(Node):
@@ -22,15 +21,7 @@ class GenomeEchoServer(Node):
 
 
 def main() -> None:
-    rclpy.init()
-    node = GenomeEchoServer()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    serve(GenomeEchoServer)
 
 
 if __name__ == "__main__":

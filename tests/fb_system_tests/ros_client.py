@@ -1,11 +1,14 @@
-"""A test-side rclpy node: service calls with deadlines and topic capture."""
+"""A test-side rclpy node: service calls with deadlines and topic capture; and `serve`, the
+main loop of the test's own stand-in nodes."""
 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import Any
 
 import rclpy
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
@@ -64,3 +67,16 @@ class RosTestClient:
             if time.monotonic() > deadline:
                 raise TimeoutError(f"timed out after {timeout} s waiting for {what}")
             rclpy.spin_once(self.node, timeout_sec=0.02)
+
+
+def serve(make_node: Callable[[], Node]) -> None:
+    """Run the node `make_node()` makes until SIGINT or shutdown (a stand-in node's main)."""
+    rclpy.init()
+    node = make_node()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()

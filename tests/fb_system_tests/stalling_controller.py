@@ -16,14 +16,13 @@ import argparse
 import os
 import signal
 
-import rclpy
 from geometry_msgs.msg import TwistStamped
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import LaserScan
 
 from fb_msgs.srv import LoadGenome
+from fb_system_tests.ros_client import serve
 
 SCAN_QOS = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)  # the controller's
 
@@ -67,15 +66,7 @@ def main() -> None:
     parser.add_argument("--answers", type=int, required=True)
     parser.add_argument("--stop-pid", type=int)
     args = parser.parse_args()
-    rclpy.init()
-    node = StallingController(args.answers, args.stop_pid)
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    serve(lambda: StallingController(args.answers, args.stop_pid))
 
 
 if __name__ == "__main__":
