@@ -489,7 +489,7 @@ RULES = [
     ),
     Rule(r"\./run test\b.*", skip="the whole suite, which this test is part of"),
     Rule(
-        r"\./run python benchmarks/\w+\.py.*",
+        r"\./run (?:python benchmarks/\w+\.py|bash benchmarks/\w+\.sh).*",
         skip="a benchmark: minutes of measuring, figures and no assertions (README: "
         "Benchmarks); the suite has the reduced ZDT comparison",
     ),
