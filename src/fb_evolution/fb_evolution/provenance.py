@@ -1,27 +1,61 @@
-"""Where a run came from: the commit of the code that made it (pure library)."""
+"""Where a run came from: the commit of the code that made it, and the tracked files that
+differed from that commit when it ran (pure library)."""
 
 from __future__ import annotations
 
 import subprocess
 from pathlib import Path
+from typing import Any
+
+
+def _git(here: Path, *args: str) -> str | None:
+    """git's stdout at `here`, or None outside a git checkout (or without git)."""
+    try:
+        done = subprocess.run(
+            ["git", "-C", str(here), *args], capture_output=True, text=True, timeout=5
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return done.stdout if done.returncode == 0 else None
+
+
+def _here(where: Path | None) -> Path:
+    return Path(where) if where is not None else Path(__file__).resolve().parent
 
 
 def git_commit(where: Path | None = None) -> str:
     """The commit checked out at `where` (default: this package's source, which a colcon
     symlink install resolves into the checkout), or "unknown" outside a git checkout."""
-    here = Path(where) if where is not None else Path(__file__).resolve().parent
-    try:
-        return (
-            subprocess.run(
-                ["git", "-C", str(here), "rev-parse", "HEAD"],
-                capture_output=True,
-                text=True,
-                timeout=5,
-            ).stdout.strip()
-            or "unknown"
-        )
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
+    out = _git(_here(where), "rev-parse", "HEAD")
+    return (out or "").strip() or "unknown"
 
 
-__all__ = ["git_commit"]
+def uncommitted_files(where: Path | None = None) -> list[str] | None:
+    """The tracked files of the checkout at `where` (default: as git_commit's) that differ
+    from its commit, staged or not, as paths from the checkout's root, sorted; [] for a clean
+    tree, None outside a git checkout. Untracked files are not listed: a run's code is
+    tracked, its outputs (runs/) are not."""
+    out = _git(_here(where), "status", "--porcelain", "--untracked-files=no", "-z")
+    if out is None:
+        return None
+    # -z: entries "XY path\0", a rename's "XY new\0old\0"
+    entries = out.split("\0")
+    paths: list[str] = []
+    skip = False
+    for entry in entries:
+        if skip:
+            skip = False
+            continue
+        if len(entry) > 3:
+            paths.append(entry[3:])
+            skip = entry[0] in "RC"
+    return sorted(paths)
+
+
+def code_state(where: Path | None = None) -> dict[str, Any]:
+    """{"commit": git_commit(where), "uncommitted": uncommitted_files(where)}: what a run's
+    provenance (and each session of a resumed study) records of the code that ran."""
+    return {"commit": git_commit(where), "uncommitted": uncommitted_files(where)}
+
+
+__all__ = ["code_state", "git_commit", "uncommitted_files"]

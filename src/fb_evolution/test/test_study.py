@@ -317,6 +317,7 @@ def test_extra_source_names_must_not_clash(tmp_path):
 
 
 def test_session_timing_adds_one_entry_per_session(tmp_path):
+    from fb_evolution.provenance import git_commit, uncommitted_files
     from fb_evolution.study import SessionTiming
 
     path = tmp_path / "timing.json"
@@ -331,6 +332,9 @@ def test_session_timing_adds_one_entry_per_session(tmp_path):
     assert [s["outcome"] for s in sessions] == ["stopped", "done"]
     assert all(list(s["seconds"]) == ["set-up", "experiments"] for s in sessions)
     assert all(s["evaluation"] == "local" and s["total_seconds"] >= 0 for s in sessions)
+    # each session records the code it ran: this checkout's commit and its edited files
+    code = {"commit": git_commit(), "uncommitted": uncommitted_files()}
+    assert all({k: s[k] for k in code} == code for s in sessions)
 
 
 def test_a_rule_that_would_spend_the_whole_budget_is_refused_before_anything_runs():

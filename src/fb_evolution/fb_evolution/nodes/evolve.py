@@ -60,7 +60,7 @@ from fb_evolution.pipeline import (
     load_config_arena,
     write_config,
 )
-from fb_evolution.provenance import git_commit
+from fb_evolution.provenance import code_state
 from fb_evolution.recording import write_bag
 from fb_evolution.stop_signals import StopSignals
 from fb_sim.arena import Arena
@@ -260,7 +260,7 @@ def main(argv: list[str] | None = None) -> int:
                 {
                     "command": ["evolve", *raw],
                     "preset": args.preset,
-                    "commit": git_commit(),
+                    **code_state(),
                     "started": datetime.now(UTC).isoformat(),
                 },
             )

@@ -32,7 +32,7 @@ from fb_evolution.experiment import ConfigError, ExperimentConfig, load_run_conf
 from fb_evolution.nodes.session import Progress, Session, add_worker_arguments, close_evaluation
 from fb_evolution.nodes.workers import WorkerError
 from fb_evolution.pipeline import Pipeline, StopRequested, load_config_arena, write_config
-from fb_evolution.provenance import git_commit
+from fb_evolution.provenance import code_state
 from fb_evolution.stop_signals import StopSignals
 from fb_evolution.study import (
     STUDY_PRESETS,
@@ -168,7 +168,7 @@ def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
         {
             "command": ["study", *raw],
             "preset": args.preset,
-            "commit": git_commit(),
+            **code_state(),
             "started": datetime.now(UTC).isoformat(),
         },
     )
@@ -231,7 +231,7 @@ def main(argv: list[str] | None = None) -> int:
                     {
                         "command": ["study", *raw],
                         "study": str(root),
-                        "commit": git_commit(),
+                        **code_state(),
                         "started": datetime.now(UTC).isoformat(),
                     },
                 )
@@ -297,7 +297,7 @@ def main(argv: list[str] | None = None) -> int:
             {
                 "command": ["study", *raw],
                 "study": str(root),
-                "commit": git_commit(),
+                **code_state(),
                 "started": datetime.now(UTC).isoformat(),
             },
         )

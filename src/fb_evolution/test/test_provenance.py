@@ -1,0 +1,52 @@
+"""provenance: the commit and the uncommitted tracked files, from a real git checkout."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from fb_evolution.provenance import code_state, git_commit, uncommitted_files
+
+
+def git(repo: Path, *args: str) -> str:
+    return subprocess.run(
+        ["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t", *args],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+
+
+@pytest.fixture
+def repo(tmp_path: Path) -> Path:
+    git(tmp_path, "init", "-q")
+    (tmp_path / "src").mkdir()
+    for name in ("src/rules.py", "src/old name.py", "README.md"):
+        (tmp_path / name).write_text("x = 1\n")
+    git(tmp_path, "add", ".")
+    git(tmp_path, "commit", "-q", "-m", "first")
+    return tmp_path
+
+
+def test_a_clean_checkout_has_no_uncommitted_files_and_its_commit(repo: Path) -> None:
+    assert uncommitted_files(repo) == []
+    assert git_commit(repo) == git(repo, "rev-parse", "HEAD").strip()
+    assert code_state(repo) == {"commit": git_commit(repo), "uncommitted": []}
+
+
+def test_edited_staged_deleted_and_renamed_tracked_files_are_listed_untracked_ones_not(
+    repo: Path,
+) -> None:
+    (repo / "src/rules.py").write_text("x = 2\n")  # edited, not staged
+    (repo / "README.md").unlink()  # deleted
+    git(repo, "mv", "src/old name.py", "src/new name.py")  # renamed (staged)
+    (repo / "runs").mkdir()
+    (repo / "runs/out.json").write_text("{}")  # untracked: an output, not code
+    assert uncommitted_files(repo) == ["README.md", "src/new name.py", "src/rules.py"]
+
+
+def test_outside_a_checkout_the_state_is_unknown(tmp_path: Path) -> None:
+    assert uncommitted_files(tmp_path) is None
+    assert git_commit(tmp_path) == "unknown"
