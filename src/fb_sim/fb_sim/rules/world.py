@@ -535,7 +535,7 @@ _WORLDS_MAX = 32
 def world_for(arena: Arena, task: Task, rover: RoverSpec) -> World:
     """The World of (arena, task, rover), from a cache keyed by their content (arenas are often
     loaded afresh)."""
-    return _cached(*_build_args(arena, task, rover))
+    return _cached(_build_args(arena, task, rover))
 
 
 def sensor_world(walls: np.ndarray, lights: np.ndarray, rover: RoverSpec) -> World:
@@ -543,25 +543,16 @@ def sensor_world(walls: np.ndarray, lights: np.ndarray, rover: RoverSpec) -> Wor
     placeholders)."""
     lights = np.asarray(lights, dtype=np.float64).reshape(-1, 2)
     start = (float(lights[0, 0]), float(lights[0, 1]), 0.0)
-    return _cached(np.asarray(walls, dtype=np.float64), lights, start, rover, 1.0, 1, 1.0, True)
+    return _cached((np.asarray(walls, dtype=np.float64), lights, start, rover, 1.0, 1, 1.0, True))
 
 
-def _cached(
-    walls: np.ndarray,
-    lights: np.ndarray,
-    start: tuple[float, ...],
-    rover: RoverSpec,
-    step_duration: float,
-    max_steps: int,
-    light_reward: float,
-    is_source: bool,
-) -> World:
-    """_build's World, from _WORLDS when its arguments' content was seen before."""
-    rest = (start, rover, step_duration, max_steps, light_reward, is_source)
-    key = (walls.tobytes(), walls.shape, lights.tobytes(), lights.shape, *rest)
+def _cached(args: _BuildArgs) -> World:
+    """_build's World for `args`, from _WORLDS when their content was seen before."""
+    walls, lights = args[0], args[1]
+    key = (walls.tobytes(), walls.shape, lights.tobytes(), lights.shape, *args[2:])
     world = _WORLDS.get(key)
     if world is None:
-        world = _build(walls, lights, *rest)
+        world = _build(*args)
         if len(_WORLDS) >= _WORLDS_MAX:
             _WORLDS.pop(next(iter(_WORLDS)))
         _WORLDS[key] = world
