@@ -6,9 +6,10 @@ and times the study on it, the family generated once beforehand and given with -
 runs (so both time the same evolution). From the task stream of the 2-worker run it also prints
 the measured per-task times, the scheduler's round-trip per task (measured with empty tasks) and
 a projection for 10 and 100 workers: a list-scheduling simulation of the measured tasks (each
-group's tasks one after another, a run's target groups after its source groups, each task
-costing its measured compute time plus the measured round trip) plus the serial part of the
-study measured here (start, ancestor choice, analysis). Figures printed, never asserted.
+group's tasks one after another, an `auto` group's choice task first, a run's target groups
+after its source groups and the rules' runs after every source group, each task costing its
+measured compute time plus the measured round trip) plus the serial part of the study measured
+here (start, the library, analysis). Figures printed, never asserted.
 
 Usage: ./run python benchmarks/scaling.py [--workers 1 2] [--project 10 100]
 Last line: `scaling: speedup S with 2 workers (efficiency E)`.
@@ -86,21 +87,27 @@ def chains(tasks: list[dict]) -> dict[str, list[float]]:
 
 
 def simulate(chain_times: dict[str, list[float]], workers: int, overhead: float) -> float:
-    """Makespan of the chains on `workers` workers: a chain's tasks in order, each task its
-    compute time + overhead; the target chains of a run ready when its source chains are done;
-    the next ready task goes to the first free worker (Dask's own order is close to this)."""
+    """Makespan of the chains on `workers` workers: a chain's tasks in order (an `auto` group's
+    choice task first), each task its compute time + overhead; the target chains of a run ready
+    when its source chains are done, those of the rules' runs (auto-<rule>) when every other
+    run's are (the study adds them then); the next ready task goes to the first free worker
+    (Dask's own order is close to this)."""
     runs: dict[str, dict[str, list[str]]] = defaultdict(lambda: {"source": [], "target": []})
     for name in chain_times:
         run = name.split("|")[1]
         runs[run]["source" if name.startswith("source-") else "target"].append(name)
+    rules = {run for run in runs if run.startswith("auto-")}
     free = [0.0] * workers
     heapq.heapify(free)
     ready: list[tuple[float, str, int]] = []  # (ready time, chain, next task index)
     source_left = {run: len(groups["source"]) for run, groups in runs.items()}
     source_done = dict.fromkeys(runs, 0.0)
-    for groups in runs.values():
-        for name in groups["source"] or groups["target"]:
-            heapq.heappush(ready, (0.0, name, 0))
+    sources_left = sum(source_left[run] for run in runs if run not in rules)
+    sources_done = 0.0
+    for run, groups in runs.items():
+        if run not in rules or sources_left == 0:
+            for name in groups["source"] or groups["target"]:
+                heapq.heappush(ready, (0.0, name, 0))
     end = 0.0
     while ready:
         at, name, index = heapq.heappop(ready)
@@ -118,6 +125,12 @@ def simulate(chain_times: dict[str, list[float]], workers: int, overhead: float)
             if source_left[run] == 0:
                 for target in runs[run]["target"]:
                     heapq.heappush(ready, (source_done[run], target, 0))
+            sources_left -= 1
+            sources_done = max(sources_done, stop)
+            if sources_left == 0:
+                for rule in rules:
+                    for target in runs[rule]["target"]:
+                        heapq.heappush(ready, (sources_done, target, 0))
     return end
 
 
@@ -177,7 +190,7 @@ def main() -> None:
         f"tasks: {len(every)} in {len(times)} group chains; compute per task median "
         f"{sorted(every)[len(every) // 2]:.2f} s, max {max(every):.2f} s; total "
         f"{busy:.1f} worker-s; scheduler round trip {overhead * 1e3:.1f} ms per task; "
-        f"serial part (client: start, ancestors, analysis) {serial:.1f} s"
+        f"serial part (client: start, library, analysis) {serial:.1f} s"
     )
     for k in args.project:
         projected = serial + simulate(times, k, overhead)

@@ -28,6 +28,7 @@ experiment:
     record: {best_paths: false}
 """
 EXPERIMENTS = ("experiment", "experiment-source-sparse")
+RULE_RUNS = ("auto-probe", "auto-portfolio")
 
 
 def study(*args):
@@ -70,10 +71,22 @@ def tables(root):
     return out
 
 
+def choices(run_dir):
+    """An automatic-choice run's choices (ancestors/auto-<trail>.json), without the library's
+    path and hash (the library records when each set was added)."""
+    out = {}
+    for path in sorted((run_dir / "ancestors").glob("auto-*.json")):
+        record = json.loads(path.read_text())
+        out[path.name] = {k: v for k, v in record.items() if k not in ("library", "library_sha256")}
+    return out
+
+
 def assert_same_study(expected, got):
     assert tables(expected) == tables(got)
-    for run in EXPERIMENTS:
+    for run in EXPERIMENTS + RULE_RUNS:
         assert_same_populations(populations(expected / run), populations(got / run))
+    for run in RULE_RUNS:
+        assert choices(expected / run) == choices(got / run) and choices(got / run)
 
 
 @pytest.fixture(scope="module")
@@ -105,6 +118,9 @@ def test_a_study_on_the_cluster_equals_the_local_study(local, tmp_path):
     assert code == 0, err
     assert f"groups on the Dask cluster at {cluster.address}" in err
     assert_same_study(expected, out)
+    # on a cluster the rules join the experiments once their source stages are done: one part
+    sessions = json.loads((out / "timing.json").read_text())
+    assert list(sessions[0]["seconds"]) == ["set-up", "experiments and rules", "analysis"]
 
 
 def test_a_worker_killed_mid_run_changes_nothing(local, tmp_path):

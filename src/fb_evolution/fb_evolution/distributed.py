@@ -7,8 +7,11 @@ the same fast engine as the simulator node (`fb_evolution.pipeline.LocalEvaluato
 the new state and the generations' reports. The client (`ClusterRunner`) writes each returned
 state as the group's checkpoint, submits the next segment, and finishes the group's files as the
 local pipeline does; the target groups of a run are submitted once its source stage is done and
-its ancestors are chosen (the library's probe for `auto` is one task too). Many runs (the
-experiments of a study) share the cluster at once.
+its ancestors are chosen. An `auto` group's choice of ancestors (fb_evolution.choice: its
+probes, or racing's short runs) is one task too (`choose_task`), evaluated in the worker's
+process like a segment, so the client never waits on it. Many runs (the experiments of a study)
+share the cluster at once, and a run can join while the others evolve (`ClusterRunner.add`: a
+study's rules, once every experiment's source stage is done).
 
 What is lost when:
 - a worker: Dask runs its task again on another worker (the scheduler's allowed-failures); the
@@ -40,6 +43,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from fb_evolution.experiment import CMA_ANCESTRY
+from fb_evolution.library import AncestorSet
 from fb_evolution.nsga2 import NSGA2Config, NSGA2State
 from fb_evolution.pipeline import (
     GenerationReport,
@@ -56,6 +60,7 @@ from fb_sim.arena import Arena
 from fb_sim.engine import EpisodeResults
 
 if TYPE_CHECKING:
+    from fb_evolution.choice import Choice
     from fb_evolution.mocma import MOCMAConfig, MOCMAState
 
 __all__ = [
@@ -65,6 +70,7 @@ __all__ = [
     "LocalDaskCluster",
     "SchedulerLost",
     "TaskFailed",
+    "choose_task",
     "close_client",
     "connect",
     "evaluate_task",
@@ -124,9 +130,26 @@ def evolve_segment(
 
 
 def evaluate_task(arena: Arena, task: str, genomes: np.ndarray) -> EpisodeResults:
-    """Worker side: one batch with the fast engine (the `auto` probe)."""
+    """Worker side: one batch with the fast engine (DaskEvaluator's)."""
     _engine_threads()
     return LocalEvaluator(arena).evaluate(task, genomes)
+
+
+def choose_task(
+    rule: str,
+    sets: Sequence[AncestorSet],
+    task: str,
+    arena: Arena,
+    config: NSGA2Config,
+    seed: int,
+) -> Choice:
+    """Worker side: an `auto` group's choice of ancestors (fb_evolution.choice.choose_by_rule),
+    every evaluation with the fast engine in this process: the same choice as the client's
+    evaluator would make (an episode does not depend on its batch or its host)."""
+    from fb_evolution.choice import choose_by_rule
+
+    _engine_threads()
+    return choose_by_rule(rule, sets, task, LocalEvaluator(arena), config, seed)
 
 
 def quiet_logging() -> None:
@@ -165,8 +188,8 @@ def close_client(client: Any) -> None:
 
 
 class DaskEvaluator:
-    """An fb_evolution.evaluation.Evaluator whose batches run as Dask tasks (used for the `auto`
-    probe)."""
+    """An fb_evolution.evaluation.Evaluator whose batches run as Dask tasks (a pipeline's own
+    evaluations on the client: the ancestors' re-evaluation, a study's analysis)."""
 
     def __init__(self, client: Any, arena: Arena) -> None:
         self.client = client
@@ -178,6 +201,16 @@ class DaskEvaluator:
         )
         results: EpisodeResults = future.result()
         return results
+
+
+@dataclass
+class _Choosing:
+    """An `auto` group waiting for its choice task: the candidate sets it was given."""
+
+    pipeline: Pipeline
+    group: Group
+    sets: list[AncestorSet]
+    too_large: list[AncestorSet]
 
 
 @dataclass
@@ -214,34 +247,34 @@ class ClusterRunner:
         self.after_source = after_source or (lambda pipeline: None)
         self.poll_seconds = poll_seconds
         self.chains: dict[Any, _Chain] = {}
+        self.choices: dict[Any, _Choosing] = {}
         self.source_left: dict[int, set[str]] = {}
         self.launched: dict[int, set[str]] = {}
         self.arenas: dict[int, Arena] = {}
 
     def run(self, pipelines: Sequence[Pipeline]) -> None:
-        """Every pipeline to its end (all at once); SchedulerLost, StopRequested, or the error of
-        a task that failed on every try."""
+        """Every pipeline to its end (all at once, and those `add`ed meanwhile); SchedulerLost,
+        StopRequested, or the error of a task that failed on every try."""
         from distributed import wait
 
         try:
             for pipeline in pipelines:
-                self.arenas[id(pipeline)] = load_config_arena(pipeline.config)
-                source = [g for g in pipeline.groups if g.stage == "source"]
-                self.source_left[id(pipeline)] = {g.name for g in source if not pipeline.done(g)}
-                self.launched[id(pipeline)] = set()
-                for group in source:
-                    self.launch(pipeline, group)
-                self.release(pipeline)
-            while self.chains:
+                self.add(pipeline)
+            while self.chains or self.choices:
                 try:
                     # distributed's wait is not annotated
                     done = wait(  # type: ignore[no-untyped-call]
-                        list(self.chains), timeout=self.poll_seconds, return_when="FIRST_COMPLETED"
+                        [*self.chains, *self.choices],
+                        timeout=self.poll_seconds,
+                        return_when="FIRST_COMPLETED",
                     ).done
                 except TimeoutError:
                     done = set()
                 for future in done:
-                    self.completed(future)
+                    if future in self.choices:
+                        self.chosen(future)
+                    else:
+                        self.completed(future)
                 if self.should_stop():
                     raise StopRequested("stopped; every returned segment is checkpointed")
                 self.check_scheduler()
@@ -251,9 +284,21 @@ class ClusterRunner:
                 f"lost the Dask scheduler at {self.address} ({type(error).__name__})"
             ) from error
         finally:
-            for future in list(self.chains):
+            for future in [*self.chains, *self.choices]:
                 future.cancel()
             self.chains.clear()
+            self.choices.clear()
+
+    def add(self, pipeline: Pipeline) -> None:
+        """A pipeline's groups onto the cluster: its source groups now, its target groups as
+        their ancestors can be made (`release`). Also while `run` runs (from `after_source`)."""
+        self.arenas[id(pipeline)] = load_config_arena(pipeline.config)
+        source = [g for g in pipeline.groups if g.stage == "source"]
+        self.source_left[id(pipeline)] = {g.name for g in source if not pipeline.done(g)}
+        self.launched[id(pipeline)] = set()
+        for group in source:
+            self.launch(pipeline, group)
+        self.release(pipeline)
 
     def check_scheduler(self) -> None:
         if self.client.status not in ("running", "newly-created"):
@@ -288,8 +333,31 @@ class ClusterRunner:
         launched |= ready
 
     def launch(self, pipeline: Pipeline, group: Group) -> None:
-        """A group's first task (from its checkpoint, or generation 0)."""
+        """A group's first task (from its checkpoint, or generation 0); for an `auto` group
+        whose ancestors are still to be chosen, its choice task first (`chosen` launches it)."""
         if pipeline.done(group):
+            return
+        if (
+            group.ancestry == "auto"
+            and not pipeline.files.checkpoint(group.name).exists()
+            and pipeline.auto_choice_made(group) is None
+        ):
+            sets, too_large = pipeline.auto_candidates(group)
+            future = self.client.submit(
+                choose_task,
+                pipeline.config.ancestor_rule,
+                sets,
+                group.task,
+                self.arenas[id(pipeline)],
+                pipeline.nsga2_config(group),
+                pipeline.config.seed,
+                pure=False,
+                retries=2,
+                # the group cannot start without it, as a run's targets wait for its source
+                priority=1,
+                key=f"{group.name}|{pipeline.files.root.name}|choice|{time.monotonic_ns()}",
+            )
+            self.choices[future] = _Choosing(pipeline, group, sets, too_large)
             return
         evolution = pipeline.open_group(group)
         if evolution.finished:
@@ -324,19 +392,19 @@ class ClusterRunner:
         )
         self.chains[future] = chain
 
+    def chosen(self, future: Any) -> None:
+        """An `auto` group's choice returned: written as the local pipeline writes it, and the
+        group launched from it."""
+        choosing = self.choices.pop(future)
+        pipeline, group = choosing.pipeline, choosing.group
+        choice = _result(future, f"the choice of ancestors of group {group.name}", pipeline)
+        pipeline.write_auto_choice(group, choice, choosing.sets, choosing.too_large)
+        self.launch(pipeline, group)
+
     def completed(self, future: Any) -> None:
         chain = self.chains.pop(future)
         pipeline, group = chain.pipeline, chain.group
-        try:
-            states, history, reports = future.result()
-        except (CancelledError, OSError):
-            raise
-        except Exception as error:
-            first = str(error).strip().splitlines()[0] if str(error).strip() else ""
-            raise TaskFailed(
-                f"the task of group {group.name} ({pipeline.files.root}) failed: "
-                f"{type(error).__name__}: {first}"
-            ) from error
+        states, history, reports = _result(future, f"the task of group {group.name}", pipeline)
         for report in reports:
             pipeline.on_generation(report)
         if states[0].generation < group.generations:
@@ -352,6 +420,20 @@ class ClusterRunner:
         if group.stage == "source":
             self.source_left[id(pipeline)].discard(group.name)
             self.release(pipeline)
+
+
+def _result(future: Any, what: str, pipeline: Pipeline) -> Any:
+    """A finished task's result; TaskFailed naming `what` if it raised (the scheduler's or the
+    connection's errors pass: ClusterRunner.run turns them into SchedulerLost)."""
+    try:
+        return future.result()
+    except (CancelledError, OSError):
+        raise
+    except Exception as error:
+        first = str(error).strip().splitlines()[0] if str(error).strip() else ""
+        raise TaskFailed(
+            f"{what} ({pipeline.files.root}) failed: {type(error).__name__}: {first}"
+        ) from error
 
 
 def local_workers(spec: str) -> int | None:

@@ -51,6 +51,7 @@ from fb_sim.arena import Arena, default_arena_path, load_arena
 from fb_sim.engine import EpisodeResults, evaluate_genomes
 
 if TYPE_CHECKING:  # fb_evolution.mocma (DEAP) is imported only by a run with mo-cma-es
+    from fb_evolution.choice import Choice
     from fb_evolution.mocma import MOCMAConfig, MOCMAState
 
 OBJECTIVES = {
@@ -975,19 +976,38 @@ class Pipeline:
 
     def ensure_auto_ancestors(self, group: Group) -> dict[str, Any]:
         """The library set seeding an `auto` group: the one written before (a resume: not
-        probed again), or probe every set of the run's maze in the library on the task with
-        this pipeline's evaluator, choose the most related (fb_evolution.choice.choose) and
-        write ancestors/auto-<task>.npz (X, F, objectives) and then auto-<task>.json (every
-        probe, the choice, the library and its sha256), each atomically. -> the JSON's data.
-        LibraryError if the library is missing, holds no set of this maze, or the chosen set is
-        larger than the population."""
-        choice_file = self.files.auto_choice(group.task)
-        seeds_file = self.files.auto_ancestors(group.task)
-        if choice_file.exists() and seeds_file.exists():
-            written: dict[str, Any] = json.loads(choice_file.read_text())
+        probed again), or the rule's choice among the run's candidate sets (`auto_candidates`)
+        made with this pipeline's evaluator and written by `write_auto_choice`. -> the JSON's
+        data. LibraryError as auto_candidates."""
+        written = self.auto_choice_made(group)
+        if written is not None:
             return written
         from fb_evolution.choice import choose_by_rule
 
+        sets, too_large = self.auto_candidates(group)
+        choice = choose_by_rule(
+            self.config.ancestor_rule,
+            sets,
+            group.task,
+            self.evaluator,
+            self.nsga2_config(group),
+            self.config.seed,
+        )
+        return self.write_auto_choice(group, choice, sets, too_large)
+
+    def auto_choice_made(self, group: Group) -> dict[str, Any] | None:
+        """The choice of an `auto` group written before (ancestors/auto-<task>.json and .npz),
+        or None when it is still to be made."""
+        choice_file = self.files.auto_choice(group.task)
+        if choice_file.exists() and self.files.auto_ancestors(group.task).exists():
+            written: dict[str, Any] = json.loads(choice_file.read_text())
+            return written
+        return None
+
+    def auto_candidates(self, group: Group) -> tuple[list[AncestorSet], list[AncestorSet]]:
+        """(the library sets of the run's maze an `auto` group may start from, those larger
+        than its population). LibraryError if the library is missing, holds no set of this
+        maze, or every set is larger than the population."""
         population = int(group.population or 0)
         try:
             sets, too_large = self.candidate_sets(population)
@@ -1000,23 +1020,26 @@ class Pipeline:
                 f"target.population {group.population} ({sizes}): start a new run with --set "
                 f"target.population={min(len(s) for s in too_large)} (or more)"
             )
+        return sets, too_large
+
+    def write_auto_choice(
+        self,
+        group: Group,
+        choice: Choice,
+        sets: Sequence[AncestorSet],
+        too_large: Sequence[AncestorSet],
+    ) -> dict[str, Any]:
+        """Write an `auto` group's choice among `sets` (the rule's, however it was evaluated):
+        ancestors/auto-<task>.npz (X, F, objectives) and then auto-<task>.json (every probe,
+        the choice, the library and its sha256), each atomically. -> the JSON's data."""
         library_path = Path(self.config.ancestor_library or "")
         arena = load_config_arena(self.config)
-        rule = self.config.ancestor_rule
-        choice = choose_by_rule(
-            rule,
-            sets,
-            group.task,
-            self.evaluator,
-            self.nsga2_config(group),
-            self.config.seed,
-        )
         by_name = {s.name: s for s in sets}
         chosen_set = by_name.get(choice.chosen)
         record = {
             "group": group.name,
             "task": group.task,
-            "rule": rule,
+            "rule": self.config.ancestor_rule,
             "chosen": choice.chosen,
             "chosen_ancestry": chosen_set.ancestry if chosen_set else "portfolio",
             "chosen_size": len(choice.seeds),
@@ -1032,13 +1055,13 @@ class Pipeline:
         }
         objectives = chosen_set.objectives if chosen_set else ()
         atomic_write_npz(
-            seeds_file,
+            self.files.auto_ancestors(group.task),
             X=choice.seeds,
             F=chosen_set.F if chosen_set else np.zeros((len(choice.seeds), 0)),
             objectives=np.array(objectives),
         )
         # Written last: its presence (with the npz) marks the choice made.
-        atomic_write_text(choice_file, json.dumps(record, indent=1))
+        atomic_write_text(self.files.auto_choice(group.task), json.dumps(record, indent=1))
         return record
 
     # --- results ---------------------------------------------------------------------------

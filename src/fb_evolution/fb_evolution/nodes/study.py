@@ -254,9 +254,9 @@ def main(argv: list[str] | None = None) -> int:
             )
             progress = Progress(None, args.quiet)
 
-            def evolve(configs: dict[Path, ExperimentConfig]) -> None:
+            def pipelines(configs: dict[Path, ExperimentConfig]) -> list[Pipeline]:
                 assert progress is not None  # set just above
-                pipelines = [
+                return [
                     Pipeline(
                         config,
                         run_dir,
@@ -267,9 +267,40 @@ def main(argv: list[str] | None = None) -> int:
                     )
                     for run_dir, config in configs.items()
                 ]
+
+            def evolve(configs: dict[Path, ExperimentConfig]) -> None:
                 ClusterRunner(
                     client, address, args.segment_seconds, should_stop=stop.requested
-                ).run(pipelines)
+                ).run(pipelines(configs))
+
+            def evolve_with_rules(configs: dict[Path, ExperimentConfig]) -> bool:
+                """The experiments, and the rules' experiments as soon as every experiment's
+                source stage is done (the library is complete then): the rules' groups fill
+                the cluster while the experiments' last target groups finish. -> whether
+                there were rules."""
+                experiments = pipelines(configs)
+                waiting = {id(p) for p in experiments}
+                rules: dict[Path, ExperimentConfig] = {}
+
+                def after_source(pipeline: Pipeline) -> None:
+                    waiting.discard(id(pipeline))
+                    if waiting or rules:
+                        return
+                    rules.update(rule_configs())
+                    if rules:
+                        say_rules()
+                        for rule_pipeline in pipelines(rules):
+                            runner.add(rule_pipeline)
+
+                runner = ClusterRunner(
+                    client,
+                    address,
+                    args.segment_seconds,
+                    should_stop=stop.requested,
+                    after_source=after_source,
+                )
+                runner.run(experiments)
+                return bool(rules)
         else:
             session = Session(args, files.experiment, main_config.arena_file, stop)
             stop.check()
@@ -287,24 +318,35 @@ def main(argv: list[str] | None = None) -> int:
                     )
                     pipeline.run()
 
-        timing.lap("set-up")
-        evolve(configs)
-        timing.lap("experiments")
-        # then the automatic choice's rules, from the library of the experiments' sets
-        rules = auto_experiment_configs(
-            study,
-            files,
-            {
-                "command": ["study", *raw],
-                "study": str(root),
-                **code_state(),
-                "started": datetime.now(UTC).isoformat(),
-            },
-        )
-        if rules:
+        def rule_configs() -> dict[Path, ExperimentConfig]:
+            """The automatic choice's rules, from the library of the experiments' sets."""
+            return auto_experiment_configs(
+                study,
+                files,
+                {
+                    "command": ["study", *raw],
+                    "study": str(root),
+                    **code_state(),
+                    "started": datetime.now(UTC).isoformat(),
+                },
+            )
+
+        def say_rules() -> None:
             _say(f"automatic choice: rules {', '.join(study.auto_rules)} on every trail")
-            evolve(rules)
-            timing.lap("rules")
+
+        timing.lap("set-up")
+        if args.scheduler:
+            # the rules start once the experiments' source stages are done: one part
+            with_rules = evolve_with_rules(configs)
+            timing.lap("experiments and rules" if with_rules else "experiments")
+        else:
+            evolve(configs)
+            timing.lap("experiments")
+            rules = rule_configs()
+            if rules:
+                say_rules()
+                evolve(rules)
+                timing.lap("rules")
         progress.close()
         from fb_evolution.study_report import analyse_study
 
