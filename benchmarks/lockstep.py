@@ -101,7 +101,10 @@ def main() -> None:
         "CPU per step: "
         + ", ".join(f"{name} {1e3 * seconds:.2f} ms" for name, seconds in cpu.items())
     )
-    print(f"lockstep: {rate:.0f} steps/s through DDS ({rate / engine_rate:.3f}x in-process)")
+    print(
+        f"lockstep: {rate:.0f} steps/s through DDS ({rate / stepping_rate:.2f}x the in-process "
+        f"stepping episode, {rate / engine_rate:.4f}x the batched engine)"
+    )
 
 
 if __name__ == "__main__":

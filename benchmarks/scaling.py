@@ -158,6 +158,7 @@ def main() -> None:
     seconds: dict[int, float] = {}
     evolution: dict[int, float] = {}
     stream: list[dict] = []
+    work: dict[int, float] = {}
     overhead = 0.0
     for k in args.workers:
         with LocalDaskCluster(workers=k) as cluster:
@@ -173,6 +174,7 @@ def main() -> None:
             )
             tasks = task_stream(cluster.address, since)
             evolution[k] = busy_span(tasks)
+            work[k] = sum(d for v in chains(tasks).values() for d in v)
             if k == args.workers[1]:
                 stream = tasks
                 overhead = round_trip(cluster.address)
@@ -198,6 +200,10 @@ def main() -> None:
             f"projected with {k} workers: {projected:.1f} s "
             f"(speedup {seconds[k1] / projected:.2f} over {k1} worker(s))"
         )
+    print(
+        f"work: {work[k1]:.1f} worker-s with {k1} worker(s), {work[k2]:.1f} with {k2} (the same "
+        f"tasks: x{work[k2] / work[k1]:.2f}, what running side by side costs each task here)"
+    )
     inner = evolution[k1] / evolution[k2]
     print(
         f"evolution on the cluster: speedup {inner:.2f} with {k2} workers (efficiency "

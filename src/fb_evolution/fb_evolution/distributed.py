@@ -188,8 +188,9 @@ def close_client(client: Any) -> None:
 
 
 class DaskEvaluator:
-    """An fb_evolution.evaluation.Evaluator whose batches run as Dask tasks (a pipeline's own
-    evaluations on the client: the ancestors' re-evaluation, a study's analysis)."""
+    """An fb_evolution.evaluation.Evaluator whose batches run as Dask tasks: the evaluator of
+    the pipelines a ClusterRunner runs, for whatever a pipeline evaluates on the client (the
+    runner itself sends every evaluation as a task: segments, and `auto` choices)."""
 
     def __init__(self, client: Any, arena: Arena) -> None:
         self.client = client

@@ -54,7 +54,8 @@ RECORDED_TOPICS = {
 }
 
 
-# Wall-clock seconds a lockstep step may take beyond the cmd_vel timeout (a step takes ~3 ms).
+# Wall-clock seconds a lockstep step may take beyond the cmd_vel timeout (a step takes about
+# 1 ms on a quiet machine, benchmarks/lockstep.py; the allowance covers a heavily loaded one).
 STEP_ALLOWANCE = 0.05
 # Wall-clock seconds the probe step of the first episode waits for its command before another.
 PROBE_TIMEOUT = 1.0
