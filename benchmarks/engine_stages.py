@@ -4,8 +4,10 @@ The batched evaluation (fb_sim.fast) runs each step as stages: IR, light, the ne
 then the collision, lights and scores. This script records the poses of genomes that live the
 whole episode, then times each stage's rule function alone over those poses, in compiled loops
 of its own (one thread), beside the whole kernel on the same genomes (one thread). The kernel
-interleaves LANES episodes so that their stages overlap in the CPU, so its time is below the
-stages' sum; the shares say which rule a faster engine would have to make cheaper.
+interleaves LANES episodes so that their stages can overlap in the CPU, and it does work of its
+own (the lanes, the sums, a rover at rest); the shares say which rule a faster engine would have
+to make cheaper. Last, the kernel with 1, 2, 4 and 8 lanes. This machine's speed varies from
+minute to minute: compare figures of one run.
 
 - IR: fb_sim.rules.ir.sense_ir at every recorded pose;
 - light: fb_sim.rules.light.sense_light at every pose, the task's first light lit (all on a
@@ -32,7 +34,7 @@ from numba import njit
 from fb_controller.genome import random_genomes
 from fb_sim.arena import load_arena
 from fb_sim.engine import surviving_genomes
-from fb_sim.fast import run_batch, warm_up
+from fb_sim.fast import LANES, _run_batch, run_batch, warm_up
 from fb_sim.rules.collision import touches_wall
 from fb_sim.rules.ir import sense_ir
 from fb_sim.rules.kinematics import arc_move
@@ -195,6 +197,24 @@ def main() -> None:
     print(
         f"  {'stages alone, summed':24s} {total * per:6.1f} ns "
         f"(the kernel: {kernel / total * len(poses) / computed:.2f} of it per step)"
+    )
+    # the kernel's interleaving: LANES episodes per thread (the results do not depend on it)
+    lanes_time = {}
+    expected = None
+    for lanes in (1, 2, 4, 8):
+        traj_out = np.empty((1, 1, 3))
+        out_f = np.empty((len(genomes), 3))
+        out_i = np.empty((len(genomes), 4), dtype=np.int64)
+        lanes_time[lanes] = timed(
+            _run_batch, genomes, world, False, False, traj_out, out_f, out_i, 1, lanes
+        )
+        if expected is None:
+            expected = (out_f.copy(), out_i.copy())
+        assert np.array_equal(out_f, expected[0]) and np.array_equal(out_i, expected[1])
+    print(
+        f"the kernel with 1, 2, 4, 8 lanes (fast.LANES = {LANES}): "
+        + ", ".join(f"{t * 1e9 / computed:.1f}" for t in lanes_time.values())
+        + " ns per rover-step, the same results"
     )
 
 
