@@ -3,6 +3,7 @@ nodes: a complete run directory, a parsable Table 2, bags that rosbags and mcap_
 recorded poses equal to the batched engine's trajectory. Then SIGINT mid-run and --resume."""
 
 import csv
+import json
 import signal
 import subprocess
 import sys
@@ -10,6 +11,7 @@ import sys
 import numpy as np
 import pytest
 
+from fb_evolution.provenance import code_state, git_commit
 from fb_evolution.recording import read_bag_messages, read_bag_metadata, read_bag_poses
 from fb_sim.arena import load_arena
 from fb_sim.engine import evaluate_genomes
@@ -159,6 +161,13 @@ def test_sigint_mid_run_then_resume_gives_the_uninterrupted_result(smoke_run, tm
     assert not (run_dir / "table2.csv").exists()
     done = evolve("--resume", str(run_dir), "--quiet", "--no-record")
     assert done.returncode == 0, done.stderr
+    # provenance.json records the resumed session and the code it ran, after the first's
+    provenance = json.loads((run_dir / "provenance.json").read_text())
+    assert provenance["commit"] == git_commit()
+    [resumed] = provenance["resumed"]
+    assert resumed["command"] == ["evolve", "--resume", str(run_dir), "--quiet", "--no-record"]
+    assert {k: resumed[k] for k in ("commit", "uncommitted")} == code_state()
+    assert resumed["started"] > provenance["started"]
     for expected in sorted((smoke_run / "populations").glob("*.npz")):
         with np.load(expected) as a, np.load(run_dir / "populations" / expected.name) as b:
             for key in a.files:

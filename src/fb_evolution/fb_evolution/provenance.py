@@ -58,4 +58,20 @@ def code_state(where: Path | None = None) -> dict[str, Any]:
     return {"commit": git_commit(where), "uncommitted": uncommitted_files(where)}
 
 
-__all__ = ["code_state", "git_commit", "uncommitted_files"]
+def record_resume(provenance_file: Path, session: dict[str, Any]) -> None:
+    """Append a resumed session (its command, code_state(), start time) to the run's
+    provenance.json, under "resumed", in order: a run continued on other code says so. The
+    file is rewritten atomically; a run without one (made before provenance) gets none."""
+    import json
+
+    from fb_common.files import atomic_write_text
+
+    path = Path(provenance_file)
+    if not path.exists():
+        return
+    data = json.loads(path.read_text())
+    data["resumed"] = [*data.get("resumed", []), session]
+    atomic_write_text(path, json.dumps(data, indent=1))
+
+
+__all__ = ["code_state", "git_commit", "record_resume", "uncommitted_files"]

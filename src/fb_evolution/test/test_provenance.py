@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 from pathlib import Path
 
 import pytest
 
-from fb_evolution.provenance import code_state, git_commit, uncommitted_files
+from fb_evolution.provenance import code_state, git_commit, record_resume, uncommitted_files
 
 
 def git(repo: Path, *args: str) -> str:
@@ -50,3 +51,17 @@ def test_edited_staged_deleted_and_renamed_tracked_files_are_listed_untracked_on
 def test_outside_a_checkout_the_state_is_unknown(tmp_path: Path) -> None:
     assert uncommitted_files(tmp_path) is None
     assert git_commit(tmp_path) == "unknown"
+
+
+def test_each_resume_is_appended_to_the_runs_provenance_in_order(tmp_path: Path) -> None:
+    path = tmp_path / "provenance.json"
+    path.write_text(json.dumps({"commit": "abc", "started": "t0"}))
+    record_resume(path, {"command": ["evolve", "--resume", "R"], "commit": "def", "started": "t1"})
+    record_resume(path, {"command": ["evolve", "--resume", "R"], "commit": "ghi", "started": "t2"})
+    data = json.loads(path.read_text())
+    assert data["commit"] == "abc" and data["started"] == "t0"  # the first session's, kept
+    assert [(s["commit"], s["started"]) for s in data["resumed"]] == [("def", "t1"), ("ghi", "t2")]
+    # a run made before provenance was recorded gets no file of half a record
+    missing = tmp_path / "old-run" / "provenance.json"
+    record_resume(missing, {"commit": "x"})
+    assert not missing.exists()

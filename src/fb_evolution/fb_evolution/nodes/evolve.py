@@ -60,7 +60,7 @@ from fb_evolution.pipeline import (
     load_config_arena,
     write_config,
 )
-from fb_evolution.provenance import code_state
+from fb_evolution.provenance import code_state, record_resume
 from fb_evolution.recording import write_bag
 from fb_evolution.stop_signals import StopSignals
 from fb_sim.arena import Arena
@@ -242,6 +242,14 @@ def main(argv: list[str] | None = None) -> int:
                 raise ConfigError(str(run_dir), "config.yaml", "no run to resume here")
             config = load_run_config(run_dir / "config.yaml")
             check_library(config, run_dir)
+            record_resume(
+                run_dir / "provenance.json",
+                {
+                    "command": ["evolve", *raw],
+                    **code_state(),
+                    "started": datetime.now(UTC).isoformat(),
+                },
+            )
         else:
             config = library_config(args)
             stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
