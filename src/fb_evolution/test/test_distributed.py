@@ -3,6 +3,7 @@ evolved as a chain of segments, each started from the states the previous one re
 client resubmits them, or as Dask reruns one on another worker), is the group the local pipeline
 evolves. The cluster itself is tested in tests/test/test_dask.py."""
 
+import json
 import pickle
 
 import numpy as np
@@ -58,3 +59,27 @@ def test_a_chain_of_segments_is_the_local_pipelines_group(tmp_path, ties):
         assert len(got) == group.generations
         with np.load(pipeline.files.population(group.name)) as data:
             np.testing.assert_array_equal(data["X"], np.stack([s.X for s in states]))
+
+
+@pytest.mark.parametrize("rule", ["probe", "portfolio", "racing"])
+def test_a_choice_made_in_a_worker_is_the_clients(rule):
+    """choose_task (an `auto` group's choice as a Dask task), given its arguments pickled as a
+    worker gets them, chooses what the rule chooses with the client's own evaluator."""
+    from test_choice import config, library_sets
+
+    from fb_evolution.choice import choose_by_rule
+    from fb_evolution.distributed import choose_task
+
+    arena = load_arena()
+    sets = library_sets([6, 5, 6, 4, 3])
+    args = (rule, sets, "T1", arena, config(6), 11)
+    got = choose_task(*pickle.loads(pickle.dumps(args)))
+    got = pickle.loads(pickle.dumps(got))  # and what comes back
+    expected = choose_by_rule(rule, sets, "T1", LocalEvaluator(arena), config(6), 11)
+    assert (got.rule, got.chosen, got.evaluations) == (
+        expected.rule,
+        expected.chosen,
+        expected.evaluations,
+    )
+    np.testing.assert_array_equal(got.seeds, expected.seeds)
+    assert json.dumps(got.record, sort_keys=True) == json.dumps(expected.record, sort_keys=True)
