@@ -3,9 +3,13 @@ differed from that commit when it ran (pure library)."""
 
 from __future__ import annotations
 
+import json
 import subprocess
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
+
+from fb_common.files import atomic_write_text
 
 
 def _git(here: Path, *args: str) -> str | None:
@@ -58,20 +62,27 @@ def code_state(where: Path | None = None) -> dict[str, Any]:
     return {"commit": git_commit(where), "uncommitted": uncommitted_files(where)}
 
 
-def record_resume(provenance_file: Path, session: dict[str, Any]) -> None:
-    """Append a resumed session (its command, code_state(), start time) to the run's
-    provenance.json, under "resumed", in order: a run continued on other code says so. The
-    file is rewritten atomically; a run without one (made before provenance) gets none."""
-    import json
+def session(command: list[str], **fields: Any) -> dict[str, Any]:
+    """What a run's provenance records of one session: its command line, `fields` (e.g. the
+    preset), its code (code_state()) and its start time (UTC, ISO 8601)."""
+    return {
+        "command": command,
+        **fields,
+        **code_state(),
+        "started": datetime.now(UTC).isoformat(),
+    }
 
-    from fb_common.files import atomic_write_text
 
+def record_resume(provenance_file: Path, resumed: dict[str, Any]) -> None:
+    """Append a resumed session (`session(...)`) to the run's provenance.json, under
+    "resumed", in order: a run continued on other code says so. The file is rewritten
+    atomically; a run without one (made before provenance) gets none."""
     path = Path(provenance_file)
     if not path.exists():
         return
     data = json.loads(path.read_text())
-    data["resumed"] = [*data.get("resumed", []), session]
+    data["resumed"] = [*data.get("resumed", []), resumed]
     atomic_write_text(path, json.dumps(data, indent=1))
 
 
-__all__ = ["code_state", "git_commit", "record_resume", "uncommitted_files"]
+__all__ = ["code_state", "git_commit", "record_resume", "session", "uncommitted_files"]

@@ -65,3 +65,13 @@ def test_each_resume_is_appended_to_the_runs_provenance_in_order(tmp_path: Path)
     missing = tmp_path / "old-run" / "provenance.json"
     record_resume(missing, {"commit": "x"})
     assert not missing.exists()
+
+
+def test_a_session_record_names_its_command_fields_code_and_start() -> None:
+    from fb_evolution.provenance import session
+
+    record = session(["evolve", "--preset", "smoke"], preset="smoke")
+    assert list(record) == ["command", "preset", "commit", "uncommitted", "started"]
+    assert record["command"] == ["evolve", "--preset", "smoke"] and record["preset"] == "smoke"
+    assert {k: record[k] for k in ("commit", "uncommitted")} == code_state()
+    assert record["started"].endswith("+00:00")  # UTC

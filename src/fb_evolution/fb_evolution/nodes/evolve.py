@@ -60,7 +60,8 @@ from fb_evolution.pipeline import (
     load_config_arena,
     write_config,
 )
-from fb_evolution.provenance import code_state, record_resume
+from fb_evolution.provenance import record_resume
+from fb_evolution.provenance import session as session_record
 from fb_evolution.recording import write_bag
 from fb_evolution.stop_signals import StopSignals
 from fb_sim.arena import Arena
@@ -242,14 +243,7 @@ def main(argv: list[str] | None = None) -> int:
                 raise ConfigError(str(run_dir), "config.yaml", "no run to resume here")
             config = load_run_config(run_dir / "config.yaml")
             check_library(config, run_dir)
-            record_resume(
-                run_dir / "provenance.json",
-                {
-                    "command": ["evolve", *raw],
-                    **code_state(),
-                    "started": datetime.now(UTC).isoformat(),
-                },
-            )
+            record_resume(run_dir / "provenance.json", session_record(["evolve", *raw]))
         else:
             config = library_config(args)
             stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
@@ -265,12 +259,7 @@ def main(argv: list[str] | None = None) -> int:
             write_config(
                 config,
                 run_dir,
-                {
-                    "command": ["evolve", *raw],
-                    "preset": args.preset,
-                    **code_state(),
-                    "started": datetime.now(UTC).isoformat(),
-                },
+                session_record(["evolve", *raw], preset=args.preset),
             )
         load_config_arena(config)  # fail early on a bad arena file
         if args.scheduler:

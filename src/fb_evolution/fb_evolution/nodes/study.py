@@ -32,7 +32,7 @@ from fb_evolution.experiment import ConfigError, ExperimentConfig, load_run_conf
 from fb_evolution.nodes.session import Progress, Session, add_worker_arguments, close_evaluation
 from fb_evolution.nodes.workers import WorkerError
 from fb_evolution.pipeline import Pipeline, StopRequested, load_config_arena, write_config
-from fb_evolution.provenance import code_state
+from fb_evolution.provenance import session as session_record
 from fb_evolution.stop_signals import StopSignals
 from fb_evolution.study import (
     STUDY_PRESETS,
@@ -165,12 +165,7 @@ def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
     write_study_config(
         study,
         StudyDirectory(root),
-        {
-            "command": ["study", *raw],
-            "preset": args.preset,
-            **code_state(),
-            "started": datetime.now(UTC).isoformat(),
-        },
+        session_record(["study", *raw], preset=args.preset),
     )
     return root
 
@@ -228,12 +223,7 @@ def main(argv: list[str] | None = None) -> int:
                 write_config(
                     config,
                     run_dir,
-                    {
-                        "command": ["study", *raw],
-                        "study": str(root),
-                        **code_state(),
-                        "started": datetime.now(UTC).isoformat(),
-                    },
+                    session_record(["study", *raw], study=str(root)),
                 )
             load_config_arena(config)
             configs[run_dir] = config
@@ -267,11 +257,6 @@ def main(argv: list[str] | None = None) -> int:
                     )
                     for run_dir, config in configs.items()
                 ]
-
-            def evolve(configs: dict[Path, ExperimentConfig]) -> None:
-                ClusterRunner(
-                    client, address, args.segment_seconds, should_stop=stop.requested
-                ).run(pipelines(configs))
 
             def evolve_with_rules(configs: dict[Path, ExperimentConfig]) -> bool:
                 """The experiments, and the rules' experiments as soon as every experiment's
@@ -321,14 +306,7 @@ def main(argv: list[str] | None = None) -> int:
         def rule_configs() -> dict[Path, ExperimentConfig]:
             """The automatic choice's rules, from the library of the experiments' sets."""
             return auto_experiment_configs(
-                study,
-                files,
-                {
-                    "command": ["study", *raw],
-                    "study": str(root),
-                    **code_state(),
-                    "started": datetime.now(UTC).isoformat(),
-                },
+                study, files, session_record(["study", *raw], study=str(root))
             )
 
         def say_rules() -> None:
