@@ -30,6 +30,7 @@ setup(
             "library = fb_evolution.library_cli:main",
             "study = fb_evolution.nodes.study:main",
             "bridge = fb_evolution.nodes.bridge:main",
+            "verify = fb_evolution.verify:main",
         ]
     },
 )

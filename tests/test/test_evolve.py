@@ -1,9 +1,13 @@
 """`evolve --preset smoke` end to end as a real process, through real simulator and controller
 nodes: a complete run directory, a parsable Table 2, bags that rosbags and mcap_ros2 read, and
-recorded poses equal to the batched engine's trajectory. Then SIGINT mid-run and --resume."""
+recorded poses equal to the batched engine's trajectory; its fingerprints and numerics, and
+`verify` reproducing it bit for bit (and finding a flipped value). Then SIGINT mid-run and
+--resume."""
 
 import csv
+import hashlib
 import json
+import shutil
 import signal
 import subprocess
 import sys
@@ -11,7 +15,8 @@ import sys
 import numpy as np
 import pytest
 
-from fb_evolution.provenance import code_state, git_commit
+from fb_evolution.fingerprints import run_fingerprints
+from fb_evolution.provenance import code_state, git_commit, numerics
 from fb_evolution.recording import read_bag_messages, read_bag_metadata, read_bag_poses
 from fb_sim.arena import load_arena
 from fb_sim.engine import evaluate_genomes
@@ -124,6 +129,62 @@ def test_report_rebuilds_the_same_table(smoke_run, tmp_path):
     assert (smoke_run / "table2.csv").read_text() == before
 
 
+def test_the_summary_has_the_fingerprints_and_the_provenance_the_numerics(smoke_run):
+    summary = json.loads((smoke_run / "summary.json").read_text())
+    assert summary["fingerprints"] == run_fingerprints(smoke_run)
+    assert set(summary["fingerprints"]["ancestors"]) == {"EMO", "ESO"}
+    groups = ["source-ESO", "source-EMO"] + [f"target-{t}-{a}" for t in TASKS for a in ANCESTRIES]
+    assert sorted(summary["fingerprints"]["populations"]) == sorted(groups)
+    provenance = json.loads((smoke_run / "provenance.json").read_text())
+    assert provenance["numerics"] == numerics()  # this machine's, as the run's process saw it
+
+
+def verify(*args):
+    return subprocess.run(
+        [sys.executable, "-m", "fb_evolution.verify", *args],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+
+
+def digests(root):
+    return {
+        p.relative_to(root): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(root.rglob("*"))
+        if p.is_file()
+    }
+
+
+def test_verify_reproduces_the_run_bit_for_bit_and_names_a_changed_generation(smoke_run, tmp_path):
+    before = digests(smoke_run)
+    done = verify(str(smoke_run))
+    assert done.returncode == 0, done.stdout + done.stderr
+    for group in [f"target-{t}-{a}" for t in TASKS for a in ANCESTRIES]:
+        assert f"{group}: reproduced bit for bit" in done.stdout, done.stdout
+        assert f"verify: {group}: generation 4/4" in done.stderr  # progress per group
+    assert "ancestors/EMO.npz: reproduced bit for bit" in done.stdout
+    assert done.stdout.splitlines()[-1] == "verify: nothing differs (20 checked)"
+    assert digests(smoke_run) == before  # the run directory is only read
+    # one bit of one saved value: run 1's best at generation 3 of target-T4-ESO
+    copy = tmp_path / "copy"
+    shutil.copytree(smoke_run, copy, ignore=shutil.ignore_patterns("bags", "figures"))
+    path = copy / "populations" / "target-T4-ESO.npz"
+    with np.load(path) as data:
+        arrays = {k: np.array(data[k]) for k in data.files}
+    arrays["history_best"].view(np.uint64)[2, 1, 0] ^= np.uint64(1)
+    np.savez(path, **arrays)
+    done = verify(str(copy), "target-T4-ESO", "target-T1-EMO", "--quiet")
+    assert done.returncode == 1, done.stdout + done.stderr
+    assert "target-T4-ESO: differs (run 1 from generation 3)" in done.stdout, done.stdout
+    assert "target-T1-EMO: reproduced bit for bit" in done.stdout
+    assert done.stdout.splitlines()[-1] == "verify: 1 of 4 differ: target-T4-ESO"
+    assert done.stderr == ""
+    done = verify(str(copy), "target-T7-EMO")
+    assert done.returncode == 2 and done.stderr.startswith("verify: error: 'target-T7-EMO' is")
+    assert done.stderr.count("\n") == 1
+
+
 def test_bad_command_lines_fail_with_a_message(tmp_path):
     done = evolve(
         "--preset", "smoke", "--set", "target.population=2", "--output", str(tmp_path / "x")
@@ -168,6 +229,7 @@ def test_sigint_mid_run_then_resume_gives_the_uninterrupted_result(smoke_run, tm
     assert resumed["command"] == ["evolve", "--resume", str(run_dir), "--quiet", "--no-record"]
     assert {k: resumed[k] for k in ("commit", "uncommitted")} == code_state()
     assert resumed["started"] > provenance["started"]
+    assert resumed["numerics"] == provenance["numerics"]  # each session records its machine
     for expected in sorted((smoke_run / "populations").glob("*.npz")):
         with np.load(expected) as a, np.load(run_dir / "populations" / expected.name) as b:
             for key in a.files:

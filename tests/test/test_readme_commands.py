@@ -312,6 +312,22 @@ def check_report(command: str, request, tmp_path) -> None:
     assert (directory / "table2.csv").is_file()
 
 
+def check_verify(command: str, request, tmp_path) -> None:
+    """On the smoke run: every group it names (default: every target group; with --source the
+    source groups too) reproduced bit for bit, and nothing differs."""
+    directory = request.getfixturevalue("run_dir")
+    env, argv = argv_of(command, RUN_DIR=str(directory))
+    done = run([*argv, "--quiet"], env)
+    assert done.returncode == 0, done.stdout + done.stderr
+    named = [w for w in argv[2:] if w.startswith(("source-", "target-"))]
+    expected = named or [f"target-T{i}-{a}" for i in range(1, 7) for a in ("EMO", "ESO", "random")]
+    if "--source" in argv:
+        expected += ["source-ESO", "source-EMO"]
+    for group in expected:
+        assert f"{group}: reproduced bit for bit" in done.stdout, done.stdout
+    assert re.search(r"^verify: nothing differs \(\d+ checked\)$", done.stdout, re.M)
+
+
 def check_library_list(command: str, request, tmp_path) -> None:
     directory = request.getfixturevalue("run_dir")
     database = tmp_path / "lib.sqlite"
@@ -512,6 +528,7 @@ RULES = [
     Rule(r"\./run families check FILE", check_families_check),
     Rule(r"\./run acceptance(?: --arena F\.yaml)?", check_acceptance),
     Rule(r"\./run report RUN_DIR", check_report),
+    Rule(r"\./run verify(?: --source)? RUN_DIR(?: (?:source|target)-[\w-]+)*", check_verify),
     Rule(r"\./run replay RUN_DIR/bags/[\w-]+ --rate \d+(?:\.\d*)? --live", check_replay_live),
     Rule(r"\./run replay RUN_DIR/bags/[\w-]+(?: --rate \d+(?:\.\d*)?)?", check_replay),
     Rule(r"\./run bridge(?: --ros-args .*)?", check_bridge),

@@ -11,7 +11,9 @@ import sys
 import numpy as np
 import pytest
 
+from fb_evolution.fingerprints import run_fingerprints
 from fb_evolution.library import AncestorLibrary
+from fb_evolution.provenance import numerics
 from fb_sim.arena import load_arena
 from fb_system_tests.processes import wait_for
 from fb_system_tests.runs import assert_same_populations, populations
@@ -133,6 +135,31 @@ def test_the_summary_agrees_with_the_experiments_results(tiny):
     tests = {(r["a"], r["b"], r["metric"]) for r in summary["paired_tests"]}
     assert ("EMO", "ESO", "success_rate") in tests and ("ESO", "random", "best_time") in tests
     assert ("EMO", "EMO@source-sparse", "mean_P") in tests
+
+
+def test_the_summary_fingerprints_every_experiment_and_verify_reads_them(tiny):
+    """Each experiment directory (the rules' too) writes no summary of its own: the study's
+    records its fingerprints, every session in timing.json its machine, and `verify` of an
+    experiment compares with the study's record."""
+    _, out = tiny
+    summary = json.loads((out / "summary.json").read_text())
+    experiments = sorted(d.name for d in out.iterdir() if (d / "config.yaml").is_file())
+    assert sorted(summary["fingerprints"]) == experiments
+    assert {"experiment", "auto-probe"} <= set(experiments)
+    for name in experiments:
+        assert summary["fingerprints"][name] == run_fingerprints(out / name), name
+    assert all(s["numerics"] == numerics() for s in json.loads((out / "timing.json").read_text()))
+    trail = load_arena(out / "family.yaml").target_task_names[0]
+    group = f"target-{trail}-auto"
+    done = subprocess.run(
+        [sys.executable, "-m", "fb_evolution.verify", str(out / "auto-probe"), group, "--quiet"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert f"ancestors/auto-{trail}.npz: as summary.json records" in done.stdout, done.stdout
+    assert f"{group}: reproduced bit for bit" in done.stdout, done.stdout
 
 
 def test_the_library_holds_the_studys_ancestors_and_auto_follows_the_probe(tiny):

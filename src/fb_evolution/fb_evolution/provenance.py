@@ -1,9 +1,14 @@
-"""Where a run came from: the commit of the code that made it, and the tracked files that
-differed from that commit when it ran (pure library)."""
+"""Where a run came from: the commit of the code that made it, the tracked files that
+differed from that commit when it ran, and the machine's numerics (CPU, C library, numpy's and
+numba's versions and the CPU features their code uses), which decide the last bits of a
+floating-point result (pure library)."""
 
 from __future__ import annotations
 
+import importlib
 import json
+import os
+import platform
 import subprocess
 from datetime import UTC, datetime
 from pathlib import Path
@@ -62,13 +67,124 @@ def code_state(where: Path | None = None) -> dict[str, Any]:
     return {"commit": git_commit(where), "uncommitted": uncommitted_files(where)}
 
 
+NUMERICS_VARIABLES = (
+    "GLIBC_TUNABLES",
+    "NUMBA_CPU_NAME",
+    "NUMBA_CPU_FEATURES",
+    "NPY_DISABLE_CPU_FEATURES",
+    "OPENBLAS_CORETYPE",
+)
+"""Environment variables that change which machine code numpy, numba or glibc run."""
+
+
+def cpu_info(cpuinfo: Path = Path("/proc/cpuinfo")) -> dict[str, str]:
+    """{"model": ..., "flags": ..., "machine": ...}: the first CPU's model name and flags (a
+    space-separated string) from /proc/cpuinfo on Linux (x86's "model name" and "flags", ARM's
+    "Processor"/"CPU part" and "Features"); elsewhere, or when the file cannot be read,
+    platform.processor() and no flags. "machine" is platform.machine()."""
+    fields: dict[str, str] = {}
+    try:
+        text = cpuinfo.read_text(errors="replace")
+    except OSError:
+        text = ""
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        key = key.strip()
+        if key and key not in fields:
+            fields[key] = value.strip()
+    model = next(
+        (fields[k] for k in ("model name", "Processor", "cpu model", "CPU part") if k in fields),
+        platform.processor(),
+    )
+    flags = next((fields[k] for k in ("flags", "Features") if k in fields), "")
+    return {"model": model, "flags": flags, "machine": platform.machine()}
+
+
+def libc_version() -> str:
+    """The C library and its version, e.g. "glibc 2.36" (os.confstr, else platform.libc_ver),
+    or "" when neither knows."""
+    try:
+        found = os.confstr("CS_GNU_LIBC_VERSION")
+    except (AttributeError, ValueError, OSError):
+        found = None
+    if found:
+        return found
+    name, version = platform.libc_ver()
+    return f"{name} {version}".strip()
+
+
+def _numpy_cpu() -> dict[str, Any]:
+    """numpy's SIMD dispatch: the features compiled in as the baseline, those its dispatched
+    kernels can use, and which of them this machine has and numpy uses (those on in
+    `__cpu_features__`: NPY_DISABLE_CPU_FEATURES turns some off)."""
+    try:
+        umath = importlib.import_module("numpy._core._multiarray_umath")
+    except ImportError:  # numpy < 2
+        umath = importlib.import_module("numpy.core._multiarray_umath")
+    features: dict[str, bool] = dict(getattr(umath, "__cpu_features__", {}))
+    baseline = list(getattr(umath, "__cpu_baseline__", []))
+    dispatch = list(getattr(umath, "__cpu_dispatch__", []))
+    return {
+        "baseline": baseline,
+        "dispatch": dispatch,
+        "dispatch_in_use": [f for f in dispatch if features.get(f)],
+        "features_on": sorted(f for f, on in features.items() if on),
+    }
+
+
+def _numba_target() -> dict[str, Any]:
+    """numba's and llvmlite's versions and the CPU name and features numba compiles for
+    (numba.config.CPU_NAME / CPU_FEATURES when set, i.e. NUMBA_CPU_NAME, else the host's as
+    LLVM sees it, as numba's own codegen takes them); None values without numba."""
+    try:
+        import llvmlite
+        import llvmlite.binding as llvm
+        import numba
+
+        config = importlib.import_module("numba.core.config")
+        codegen = importlib.import_module("numba.core.codegen")
+    except ImportError:
+        return {"numba": None, "llvmlite": None, "cpu_name": None, "cpu_features": None}
+    name = config.CPU_NAME or llvm.get_host_cpu_name()
+    features = config.CPU_FEATURES or codegen.get_host_cpu_features()
+    return {
+        "numba": numba.__version__,
+        "llvmlite": llvmlite.__version__,
+        "cpu_name": str(name),
+        "cpu_features": str(features),
+    }
+
+
+def numerics() -> dict[str, Any]:
+    """The machine's numerics, what can change the last bits of a run's numbers without any
+    change of its code: the CPU (`cpu_info`), the C library (`libc_version`), numpy's version
+    and CPU features (`numpy_cpu`), numba's and llvmlite's versions and numba's target CPU
+    name and features, and those of NUMERICS_VARIABLES that are set."""
+    import numpy
+
+    numba = _numba_target()
+    return {
+        "cpu": cpu_info(),
+        "libc": libc_version(),
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "numpy_cpu": _numpy_cpu(),
+        "numba": numba.pop("numba"),
+        "llvmlite": numba.pop("llvmlite"),
+        "numba_target": numba,
+        "environment": {k: os.environ[k] for k in NUMERICS_VARIABLES if k in os.environ},
+    }
+
+
 def session(command: list[str], **fields: Any) -> dict[str, Any]:
     """What a run's provenance records of one session: its command line, `fields` (e.g. the
-    preset), its code (code_state()) and its start time (UTC, ISO 8601)."""
+    preset), its code (code_state()), its machine's numerics (numerics()) and its start time
+    (UTC, ISO 8601)."""
     return {
         "command": command,
         **fields,
         **code_state(),
+        "numerics": numerics(),
         "started": datetime.now(UTC).isoformat(),
     }
 
@@ -85,4 +201,14 @@ def record_resume(provenance_file: Path, resumed: dict[str, Any]) -> None:
     atomic_write_text(path, json.dumps(data, indent=1))
 
 
-__all__ = ["code_state", "git_commit", "record_resume", "session", "uncommitted_files"]
+__all__ = [
+    "NUMERICS_VARIABLES",
+    "code_state",
+    "cpu_info",
+    "git_commit",
+    "libc_version",
+    "numerics",
+    "record_resume",
+    "session",
+    "uncommitted_files",
+]

@@ -25,6 +25,7 @@ from fb_common.config import ConfigError
 from fb_common.files import atomic_write_text
 from fb_evolution.ancestors import union_fronts
 from fb_evolution.experiment import load_run_config
+from fb_evolution.fingerprints import run_fingerprints
 from fb_evolution.pipeline import OBJECTIVES, Pipeline, load_config_arena, reported_objectives
 from fb_evolution.stats import (
     format_table2_markdown,
@@ -405,6 +406,8 @@ def write_report(run_dir: Path) -> dict[str, Any]:
     choices = auto_choices(pipeline)
     if choices:
         summary["auto_ancestors"] = choices
+    # sha256 of every ancestor set's genomes and every finished group's X and F (`verify`)
+    summary["fingerprints"] = run_fingerprints(run_dir)
     figures = run_dir / "figures"
     figures.mkdir(exist_ok=True)
     made = [

@@ -42,7 +42,7 @@ from fb_common.files import atomic_write_text
 from fb_evolution.experiment import ExperimentConfig, layered, merge, parse_experiment
 from fb_evolution.experiment import preset_path as experiment_preset_path
 from fb_evolution.pipeline import Pipeline
-from fb_evolution.provenance import code_state
+from fb_evolution.provenance import code_state, numerics
 from fb_evolution.stats import (
     format_table2_cell,
     spearman,
@@ -458,6 +458,7 @@ class SessionTiming:
             {
                 "started": self.started,
                 **code_state(),  # each session's code: a resumed study may run other code
+                "numerics": numerics(),  # and its machine: it may run on another one
                 "evaluation": self.evaluation,
                 "outcome": self.outcome,
                 "seconds": self.parts,

@@ -23,6 +23,7 @@ from fb_common.files import atomic_write_text
 from fb_evolution.choice import choose, probe_sets
 from fb_evolution.evaluation import Evaluator
 from fb_evolution.experiment import load_run_config
+from fb_evolution.fingerprints import run_fingerprints
 from fb_evolution.library import AncestorLibrary, AncestorSet, sets_from_run
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, file_sha256, load_config_arena
 from fb_evolution.relatedness import trail_measures
@@ -275,6 +276,13 @@ def analyse_study(root: Path) -> dict[str, Any]:
             "source_tasks": list(arena.source_task_names),
         },
         "experiments": {p.files.root.name: p.config.to_dict() for p in pipelines},
+        # per experiment directory (the rules' too): its ancestor sets' and final populations'
+        # sha256 (fb_evolution.fingerprints; `verify` re-runs a directory's groups)
+        "fingerprints": {
+            d.name: run_fingerprints(d)
+            for d in [*files.experiments(), *map(files.auto_experiment, study.auto_rules)]
+            if (d / "config.yaml").exists()
+        },
         "starts": {s: start_summary(o) for s, o in outcomes.items()},
         "paired_tests": paired_tests(outcomes, study_pairs(list(outcomes))),
         "per_trail": {
