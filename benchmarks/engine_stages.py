@@ -35,6 +35,7 @@ from fb_controller.genome import random_genomes
 from fb_sim.arena import load_arena
 from fb_sim.engine import surviving_genomes
 from fb_sim.fast import LANES, _run_batch, run_batch, warm_up
+from fb_sim.finish_cut import no_cut_table
 from fb_sim.rules.collision import touches_wall
 from fb_sim.rules.ir import sense_ir
 from fb_sim.rules.kinematics import arc_move
@@ -204,9 +205,20 @@ def main() -> None:
     for lanes in (1, 2, 4, 8):
         traj_out = np.empty((1, 1, 3))
         out_f = np.empty((len(genomes), 3))
-        out_i = np.empty((len(genomes), 4), dtype=np.int64)
+        out_i = np.empty((len(genomes), 5), dtype=np.int64)
         lanes_time[lanes] = timed(
-            _run_batch, genomes, world, False, False, traj_out, out_f, out_i, 1, lanes
+            _run_batch,
+            genomes,
+            world,
+            False,
+            False,
+            traj_out,
+            out_f,
+            out_i,
+            1,
+            lanes,
+            False,
+            no_cut_table(world),
         )
         if expected is None:
             expected = (out_f.copy(), out_i.copy())

@@ -3,7 +3,9 @@ time), in two schedules.
 
 - `evaluate_genomes`: one episode per genome with the paper's network, run to its end in
   compiled code, in parallel (fb_sim.fast). This is the one evaluation function: evolution, the
-  studies, the simulator node's evaluate_batch and the acceptance checks all run it.
+  studies, the simulator node's evaluate_batch and the acceptance checks all run it. With
+  `cut="finish"` it stops target episodes that provably cannot finish (fb_sim.finish_cut):
+  for the batches evolution reads only the target time from.
 - `BatchEpisode`: N episodes stepped from Python, one call per step (`observe`, then `advance`
   with wheel speeds from any policy): the simulator node's lockstep and free modes, the wall
   follower, `run_episodes`. Each call runs the same compiled rule functions over its rows, so
@@ -26,6 +28,7 @@ from fb_controller.genome import GENOME_LENGTH, INPUT_COUNT, validate_genomes
 from fb_controller.rover import RoverSpec
 from fb_sim import fast
 from fb_sim.arena import Arena, Task
+from fb_sim.finish_cut import validate_cut
 from fb_sim.rules.ir import ir_ranges, sense_ir
 from fb_sim.rules.light import sense_light
 from fb_sim.rules.step import Rovers, heading, move_rover, new_scratch, settle_rover
@@ -298,10 +301,29 @@ def _evaluate(
     record_trajectories: bool,
     rover: RoverSpec | None,
     exact_only: bool,
+    cut: str | None = None,
 ) -> tuple[EpisodeResults, np.ndarray]:
     """evaluate_genomes' work, plus the steps each episode computed (N,) int (an episode at rest
     repeats its last step without computing it). exact_only: no IR or cone shortcut, every beam
     and cone the oracle's way (for tests)."""
+    results, counts = _evaluate_counts(
+        arena, task, genomes, record_trajectories, rover, exact_only, cut
+    )
+    return results, counts[:, 0].copy()
+
+
+def _evaluate_counts(
+    arena: Arena,
+    task: Task | str,
+    genomes: np.ndarray,
+    record_trajectories: bool,
+    rover: RoverSpec | None,
+    exact_only: bool,
+    cut: str | None,
+) -> tuple[EpisodeResults, np.ndarray]:
+    """evaluate_genomes' work, plus per episode (N, 2) int: the steps it computed, and the step
+    after which the cut ended it (0: not cut)."""
+    validate_cut(cut)
     array = np.ascontiguousarray(validate_genomes(genomes, GENOME_LENGTH))
     if isinstance(task, str):
         task = arena.task(task)
@@ -311,7 +333,7 @@ def _evaluate(
             f"the paper's network needs {INPUT_COUNT} inputs, the rover has {rover.input_count}"
         )
     out_f, out_i, traj = fast.run_batch(
-        world_for(arena, task, rover), array, record_trajectories, exact_only
+        world_for(arena, task, rover), array, record_trajectories, exact_only, cut
     )
     results = EpisodeResults(
         f1=out_f[:, 0].copy(),
@@ -322,7 +344,7 @@ def _evaluate(
         crashed=out_i[:, 2].astype(bool),
         trajectories=traj,
     )
-    return results, out_i[:, 3].copy()
+    return results, out_i[:, 3:5].copy()
 
 
 def evaluate_genomes(
@@ -331,12 +353,22 @@ def evaluate_genomes(
     genomes: np.ndarray,
     record_trajectories: bool = False,
     rover: RoverSpec | None = None,
+    *,
+    cut: str | None = None,
 ) -> EpisodeResults:
     """One episode per genome (N, 55) (or one genome (55,)) on a task with the paper's network.
 
+    cut (fb_sim.finish_cut): None (the default) runs every episode to its end. "finish" ends a
+    target episode as soon as its rover provably cannot light the trail's last light within
+    max_steps: target_time is the same, but f1, f2, lights_reached and steps_survived of those
+    episodes are cut short, so only a caller that reads target_time alone may ask for it.
+    "next-light" ends it once the lit light cannot be reached in time: target_time and
+    lights_reached are the same. Nothing is cut on a source task. Trajectories of a cut
+    episode repeat its last pose.
+
     Raises GenomeError for malformed genomes, UnknownTaskError for an unknown task name,
-    ValueError for a rover without 16 inputs."""
-    return _evaluate(arena, task, genomes, record_trajectories, rover, exact_only=False)[0]
+    ValueError for a rover without 16 inputs or an unknown cut."""
+    return _evaluate(arena, task, genomes, record_trajectories, rover, exact_only=False, cut=cut)[0]
 
 
 def surviving_genomes(arena: Arena, task: Task | str, genomes: np.ndarray) -> np.ndarray:

@@ -1,6 +1,6 @@
 """The batched evaluation: one episode per genome, every step in compiled code, many at once.
 
-    run_batch(world, genomes, record, exact_only) -> (out_f, out_i, trajectories)
+    run_batch(world, genomes, record, exact_only, cut=None) -> (out_f, out_i, trajectories)
 
 is what `fb_sim.engine.evaluate_genomes` runs; the rules are fb_sim.rules' functions of one
 rover, and this module only schedules them. `warm_up()` compiles the kernels, or loads them
@@ -16,6 +16,12 @@ lane at once; a rover that has come to rest (the same pose after a step, no ligh
 every later step is the same step) has its episode completed by adding that step's F1 and F2
 terms once per remaining step, as the oracle's sums do. The heading's (cos, sin) is carried from
 one step's arc to the next step's sensing (fb_sim.rules.kinematics.arc_move).
+
+With cut="finish" (or "next-light") a target episode also ends after a step at which its rover
+provably cannot light the trail's last light (or its next light) within max_steps: one lookup
+in fb_sim.finish_cut's table per step. The target time (and with "next-light" the lights
+reached) is the same as without the cut; F1, F2 and the steps survived are those of the steps
+run.
 """
 
 from __future__ import annotations
@@ -33,6 +39,7 @@ from numba.extending import intrinsic
 
 from fb_common.drive import NETWORK_OUTPUT_UNIT
 from fb_controller.genome import GENOME_LENGTH
+from fb_sim.finish_cut import CutTable, cut_table, no_cut_table, validate_cut
 from fb_sim.rules.ir import sense_ir
 from fb_sim.rules.light import sense_light
 from fb_sim.rules.network import network_outputs
@@ -45,7 +52,7 @@ from fb_sim.rules.step import (
     settle_rover,
     start_rover,
 )
-from fb_sim.rules.world import World
+from fb_sim.rules.world import World, cell_of
 
 if TYPE_CHECKING:
     from numba.core.base import BaseContext
@@ -96,10 +103,13 @@ def _lanes(  # pragma: no cover - compiled
     traj: np.ndarray,
     out_f: np.ndarray,
     out_i: np.ndarray,
+    cut_on: bool,
+    cut: CutTable,
 ) -> None:
     """One thread's work: episodes n_lanes at a time, each lane taking the next genome not yet
     taken by any thread (counter[0]) as soon as its episode ends. Each step runs stage by stage
-    over the lanes, so that their independent work overlaps in the CPU."""
+    over the lanes, so that their independent work overlaps in the CPU. cut_on: end an episode
+    when `cut` (fb_sim.finish_cut) proves that it cannot finish."""
     G = n_lanes
     r = new_rovers(w, G)
     scratch = new_scratch(w)
@@ -119,6 +129,8 @@ def _lanes(  # pragma: no cover - compiled
         traj,
         out_f,
         out_i,
+        cut_on,
+        cut,
         r,
         scratch,
         lanes,
@@ -141,6 +153,8 @@ def _steps(  # pragma: no cover - compiled
     traj: np.ndarray,
     out_f: np.ndarray,
     out_i: np.ndarray,
+    cut_on: bool,
+    cut: CutTable,
     r: Rovers,
     scratch: Scratch,
     lanes: np.ndarray,
@@ -160,6 +174,7 @@ def _steps(  # pragma: no cover - compiled
     n_ir = w.ir_angles.shape[0]
     pose = r.pose
     lights_on = r.lights_on
+    next_light = r.next_light
     steps = r.steps
     done = r.done
     crashed = r.crashed
@@ -183,6 +198,8 @@ def _steps(  # pragma: no cover - compiled
     old_pose = lanes[:, 4:]
     out_l = outputs[:, 0]
     out_r = outputs[:, 1]
+    cut_need = cut.need
+    cut_x0, cut_y0, cut_inv, cut_nx, cut_ny = cut.gx0, cut.gy0, cut.inv, cut.nx, cut.ny
     cos0 = math.cos(theta0)
     sin0 = math.sin(theta0)
 
@@ -297,6 +314,14 @@ def _steps(  # pragma: no cover - compiled
                 f2_sum[lane] = f2s
                 steps[lane] = step
                 done[lane] = True
+            cut_at = 0
+            if cut_on and not done[lane] and next_light[lane] >= 0:
+                # the least steps still needed (fb_sim.finish_cut): past max_steps, the episode
+                # cannot finish (or reach its next light)
+                cell = cell_of(x, y, cut_x0, cut_y0, cut_inv, cut_nx, cut_ny)
+                if step + cut_need[next_light[lane], cell] > max_steps:
+                    done[lane] = True
+                    cut_at = step
             if not done[lane]:
                 continue
             # ---- the episode's results; the lane is free for the next genome
@@ -315,6 +340,7 @@ def _steps(  # pragma: no cover - compiled
             out_i[g, 1] = step - (1 if crashed[lane] else 0)
             out_i[g, 2] = 1 if crashed[lane] else 0
             out_i[g, 3] = simulated
+            out_i[g, 4] = cut_at
             active[lane] = False
             n_active -= 1
 
@@ -330,28 +356,41 @@ def _run_batch(  # pragma: no cover - compiled
     out_i: np.ndarray,
     n_threads: int,
     n_lanes: int,
+    cut_on: bool,
+    cut: CutTable,
 ) -> None:
     # the threads take genomes one at a time from a shared counter, so they finish together
     # however unequal the episodes (each genome's numbers do not depend on which thread ran it)
     counter = np.zeros(1, dtype=np.int64)
     for _ in prange(n_threads):
-        _lanes(counter, n_lanes, genomes, w, record, exact_only, traj, out_f, out_i)
+        _lanes(counter, n_lanes, genomes, w, record, exact_only, traj, out_f, out_i, cut_on, cut)
 
 
 def run_batch(
-    world: World, genomes: np.ndarray, record: bool, exact_only: bool = False
+    world: World,
+    genomes: np.ndarray,
+    record: bool,
+    exact_only: bool = False,
+    cut: str | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """One episode per genome (N, 55) (validated, C-contiguous float64) in `world`:
-    (out_f (N, 3): F1, F2, target time; out_i (N, 4) int: lights reached, steps survived,
-    crashed, steps computed (an episode at rest repeats its last step without computing it);
-    trajectories (N, max_steps + 1, 3) if record, else None). exact_only: no IR or cone
-    shortcut, every beam and cone the oracle's way (for tests)."""
+    (out_f (N, 3): F1, F2, target time; out_i (N, 5) int: lights reached, steps survived,
+    crashed, steps computed (an episode at rest repeats its last step without computing it),
+    the step after which the cut ended the episode (0: not cut); trajectories
+    (N, max_steps + 1, 3) if record, else None). exact_only: no IR or cone shortcut, every
+    beam and cone the oracle's way (for tests). cut: None, "finish" or "next-light"
+    (fb_sim.finish_cut; nothing is cut on a source task); ValueError for another value."""
+    validate_cut(cut)
     n = genomes.shape[0]
     traj = np.empty((n, world.max_steps + 1, 3) if record else (1, 1, 3))
     out_f = np.empty((n, 3))
-    out_i = np.empty((n, 4), dtype=np.int64)
+    out_i = np.empty((n, 5), dtype=np.int64)
     threads = max(1, min(numba.get_num_threads(), n))
-    _run_batch(genomes, world, record, exact_only, traj, out_f, out_i, threads, LANES)
+    cut_on = cut is not None and not world.is_source
+    table = cut_table(world, cut) if cut is not None and cut_on else no_cut_table(world)
+    _run_batch(
+        genomes, world, record, exact_only, traj, out_f, out_i, threads, LANES, cut_on, table
+    )
     return out_f, out_i, traj if record else None
 
 
@@ -370,7 +409,13 @@ def warm_up() -> float:
             "walls": box,
             "start": {"x": 0.25, "y": 0.25, "theta": 0.0},
             "episode": {"step_duration": 5.0, "max_steps": 3, "light_reward": 50.0},
-            "tasks": {"source": {"kind": "source", "lights": [[0.1, 0.1]]}},
+            "tasks": {
+                "source": {"kind": "source", "lights": [[0.1, 0.1]]},
+                "target": {
+                    "kind": "target",
+                    "trail": [[0.1, 0.1], [0.4, 0.1], [0.4, 0.4], [0.1, 0.4]],
+                },
+            },
         },
         "warm-up",
         rover,
@@ -378,6 +423,7 @@ def warm_up() -> float:
     genomes = np.full((2, GENOME_LENGTH), 0.5)
     for record in (False, True):
         evaluate_genomes(arena, "source", genomes, record_trajectories=record, rover=rover)
+    evaluate_genomes(arena, "target", genomes, rover=rover, cut="finish")  # the cut's tables
     episode = BatchEpisode(arena, "source", 1, rover)
     episode.observe()
     episode.advance(np.zeros((1, 2)))
