@@ -17,6 +17,8 @@
 
   <!-- Python packages (rosdep keys) -->
   <exec_depend>python3-numpy</exec_depend>
+  <!-- detmath: the elementary functions, compiled -->
+  <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

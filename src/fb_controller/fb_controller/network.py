@@ -3,11 +3,12 @@
 hidden_j = sum_i x_i w_ij (a plain weighted sum);
 output_k = sigmoid(slope * sum_j hidden_j v_jk) - 0.5, in (-0.5, 0.5);
 no biases, no recurrence. sigmoid(z) - 0.5 is computed as tanh(z / 2) / 2, the same function
-without overflow for large |z|, with the C library's tanh (Python's math.tanh) element by element:
-numpy's vectorised tanh differs from it in the last bit for about a quarter of arguments, and a
-rover's path is chaotic enough to grow such a bit into a different path within 200 steps; with
-libm's tanh the batched network, the scalar reference (fb_sim.reference) and numba-compiled code
-(which calls libm too) agree bit for bit.
+without overflow for large |z|, with fb_common.detmath's tanh element by element. A rover's path
+is chaotic enough to grow a last-bit difference into a different path within 200 steps, so the
+tanh must be one function whose result depends on IEEE arithmetic only: libm's and numpy's
+tanh are not (they differ from each other in the last bit for about a quarter of arguments,
+and each follows the CPU's variant). With detmath's, the batched network, the scalar reference
+(fb_sim.reference) and the numba-compiled rules agree bit for bit, on any CPU.
 
 Sums are taken in a fixed order with elementwise array operations (no BLAS), so every genome's
 numbers do not depend on the batch it is in: `Network` (one genome) and `BatchedNetwork` give
@@ -16,11 +17,10 @@ bit-identical outputs.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import numpy.typing as npt
 
+from fb_common.detmath import tanh_array
 from fb_controller.genome import (
     HIDDEN_COUNT,
     INPUT_COUNT,
@@ -29,13 +29,6 @@ from fb_controller.genome import (
     decode,
     validate_genomes,
 )
-
-
-def libm_tanh(values: npt.ArrayLike) -> npt.NDArray[np.float64]:
-    """tanh of every element with the C library's tanh (math.tanh); same shape, float64."""
-    array = np.asarray(values, dtype=np.float64)
-    flat = np.fromiter(map(math.tanh, array.ravel().tolist()), dtype=np.float64, count=array.size)
-    return flat.reshape(array.shape)
 
 
 class BatchedNetwork:
@@ -61,7 +54,7 @@ class BatchedNetwork:
         pre = hidden[:, 0:1] * w_out[:, 0, :]
         for j in range(1, HIDDEN_COUNT):
             pre = pre + hidden[:, j : j + 1] * w_out[:, j, :]
-        return 0.5 * libm_tanh(0.5 * (self.weights.slope[:, np.newaxis] * pre))
+        return 0.5 * tanh_array(0.5 * (self.weights.slope[:, np.newaxis] * pre))
 
 
 def forward(genomes: object, inputs: npt.ArrayLike) -> npt.NDArray[np.float64]:

@@ -5,8 +5,9 @@ import math
 import numpy as np
 import pytest
 
+from fb_common import detmath
 from fb_controller.genome import GENOME_LENGTH, GenomeError, random_genomes
-from fb_controller.network import BatchedNetwork, Network, forward, libm_tanh
+from fb_controller.network import BatchedNetwork, Network, forward
 
 
 def small_genome():
@@ -57,10 +58,20 @@ def test_batched_equals_single_bit_for_bit():
     assert np.array_equal(BatchedNetwork(genomes[10:17])(inputs[10:17]), batched[10:17])
 
 
-def test_libm_tanh_is_math_tanh():
-    values = np.random.default_rng(5).normal(scale=10.0, size=(40, 3))
-    expected = np.array([[math.tanh(v) for v in row] for row in values])
-    assert np.array_equal(libm_tanh(values), expected)
+def test_outputs_use_detmaths_tanh_element_by_element():
+    """The network squashes with detmath's scalar tanh, element by element."""
+    rng = np.random.default_rng(5)
+    genomes = random_genomes(40, rng)
+    inputs = rng.uniform(0.0, 1.0, size=(40, 16))
+    out = BatchedNetwork(genomes)(inputs)
+    for genome, x, row in zip(genomes, inputs, out, strict=True):
+        hidden = [sum(x[i] * genome[3 * i + j] for i in range(16)) for j in range(3)]
+        for k in range(2):
+            z = sum(hidden[j] * genome[48 + 2 * j + k] for j in range(3))
+            # another order of the sums and libm's tanh: the same function within rounding
+            assert row[k] == pytest.approx(0.5 * math.tanh(0.5 * genome[54] * z), abs=1e-14)
+    z = 0.5 * (genomes[:, 54:55] * rng.normal(size=(40, 2)))
+    assert np.array_equal(detmath.tanh_array(z), [[detmath.tanh(v) for v in row] for row in z])
 
 
 def test_shape_errors():

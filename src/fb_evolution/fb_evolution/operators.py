@@ -10,6 +10,8 @@ Each operator has two layers: ``*_from_draws`` applies the formula to random num
 arguments (so tests can check the formula on hand-built draws), and the plain function draws
 those numbers from an explicit ``numpy.random.Generator`` in a documented order, a fixed amount
 per call whatever the masks turn out to be (so a run's random stream depends only on its shapes).
+The powers are fb_common.detmath's (IEEE arithmetic only), not numpy's CPU-dispatched ``power``:
+a seed gives the same children on every CPU.
 
 Defaults (ours to choose, DESIGN.md): ``ETA_C = 15`` and ``ETA_M = 20``, the distribution
 indices of Deb's NSGA-II examples and of pymoo's NSGA2; per pair crossover rate 1 and per gene
@@ -21,6 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from fb_common import detmath
 
 __all__ = [
     "ETA_C",
@@ -75,12 +79,12 @@ def _sbx_betaq(
     beta: NDArray[np.float64], u: NDArray[np.float64], eta: float
 ) -> NDArray[np.float64]:
     """Deb's bounded spread factor for one side, from beta = 1 + 2 * (room to bound) / delta."""
-    alpha = 2.0 - np.power(beta, -(eta + 1.0))
+    alpha = 2.0 - detmath.power(beta, -(eta + 1.0))
     inner = u <= 1.0 / alpha
     # Both branches are evaluated; np.where picks per element, the other value is discarded.
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        low = np.power(u * alpha, 1.0 / (eta + 1.0))
-        high = np.power(1.0 / (2.0 - u * alpha), 1.0 / (eta + 1.0))
+        low = detmath.power(u * alpha, 1.0 / (eta + 1.0))
+        high = detmath.power(1.0 / (2.0 - u * alpha), 1.0 / (eta + 1.0))
     betaq: NDArray[np.float64] = np.where(inner, low, high)
     return betaq
 
@@ -204,11 +208,11 @@ def polynomial_mutation_from_draws(
     d1 = (x - low) / span
     d2 = (high - x) / span
     power = 1.0 / (eta + 1.0)
-    low_val = 2.0 * uu + (1.0 - 2.0 * uu) * np.power(1.0 - d1, eta + 1.0)
-    high_val = 2.0 * (1.0 - uu) + 2.0 * (uu - 0.5) * np.power(1.0 - d2, eta + 1.0)
+    low_val = 2.0 * uu + (1.0 - 2.0 * uu) * detmath.power(1.0 - d1, eta + 1.0)
+    high_val = 2.0 * (1.0 - uu) + 2.0 * (uu - 0.5) * detmath.power(1.0 - d2, eta + 1.0)
     with np.errstate(invalid="ignore"):
         deltaq = np.where(
-            uu <= 0.5, np.power(low_val, power) - 1.0, 1.0 - np.power(high_val, power)
+            uu <= 0.5, detmath.power(low_val, power) - 1.0, 1.0 - detmath.power(high_val, power)
         )
     out = np.array(arr)
     out.ravel()[at] = np.clip(x + deltaq * span, low, high)

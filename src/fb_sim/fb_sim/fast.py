@@ -37,6 +37,7 @@ from llvmlite import ir
 from numba import njit, prange, types
 from numba.extending import intrinsic
 
+from fb_common import detmath
 from fb_common.drive import NETWORK_OUTPUT_UNIT
 from fb_controller.genome import GENOME_LENGTH
 from fb_sim.finish_cut import CutTable, cut_table, no_cut_table, validate_cut
@@ -200,8 +201,7 @@ def _steps(  # pragma: no cover - compiled
     out_r = outputs[:, 1]
     cut_need = cut.need
     cut_x0, cut_y0, cut_inv, cut_nx, cut_ny = cut.gx0, cut.gy0, cut.inv, cut.nx, cut.ny
-    cos0 = math.cos(theta0)
-    sin0 = math.sin(theta0)
+    sin0, cos0 = detmath.sincos(theta0)
 
     n_active = 0
     drained = False  # no genome left to take

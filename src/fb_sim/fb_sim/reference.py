@@ -1,8 +1,10 @@
 """A scalar reference simulation of one rover, in plain Python, written to be read.
 
-It follows the rules (fb_sim.rules, the package README) step by step with the math module and
-loops, sharing no code with the compiled rules (fb_sim.rules) or the network
-(fb_controller.network), only the constants they are defined by (the genome layout, the units),
+It follows the rules (fb_sim.rules, the package README) step by step with loops, the math
+module's exact operations (sqrt) and fb_common.detmath's elementary functions (sin, cos, tanh,
+atan2: IEEE arithmetic only, the same bits on every CPU), sharing no code with the compiled rules
+(fb_sim.rules) or the network (fb_controller.network), only the constants they are defined by
+(the genome layout, the units) and those elementary functions (tested on their own),
 so that the two can check each other: the engine matches it bit for bit on every pose, F1, F2
 and time (the tests).
 """
@@ -14,6 +16,7 @@ import struct
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
+from fb_common import detmath
 from fb_common.drive import NETWORK_OUTPUT_UNIT
 from fb_common.units import CM
 from fb_controller.genome import (
@@ -67,7 +70,7 @@ def reference_network(genome: Sequence[float]) -> ScalarController:
             for j in range(1, HIDDEN_COUNT):
                 total = total + hidden[j] * genes[INPUT_HIDDEN_GENES + j * OUTPUT_COUNT + k]
             # sigmoid(slope * total) - 0.5, written as tanh to avoid overflow
-            outputs.append(0.5 * math.tanh(0.5 * (slope * total)))
+            outputs.append(0.5 * detmath.tanh(0.5 * (slope * total)))
         return outputs[0], outputs[1]
 
     return controller
@@ -79,7 +82,7 @@ def _length(dx: float, dy: float) -> float:
 
 def _ray_hit(x: float, y: float, angle: float, wall: Sequence[float]) -> float:
     """Distance from (x, y) along `angle` to the wall segment, or inf."""
-    dx, dy = math.cos(angle), math.sin(angle)
+    dx, dy = detmath.cos(angle), detmath.sin(angle)
     x1, y1, x2, y2 = wall
     ex, ey = x2 - x1, y2 - y1
     denom = dx * ey - dy * ex
@@ -156,7 +159,7 @@ def reference_sense(
         value = 0.0
         if best >= 0:
             lx, ly = lights[best]
-            bearing = math.atan2(ly - y, lx - x) - theta
+            bearing = detmath.atan2(ly - y, lx - x) - theta
             centre = k * (2.0 * math.pi / rover.light.count)
             offset = (bearing - centre + math.pi) % (2.0 * math.pi) - math.pi
             if abs(offset) <= rover.light.fov / 2.0:
@@ -175,11 +178,11 @@ def reference_move(
     phi = omega * duration  # the turn during the step
     half = phi / 2.0
     # the chord of the arc: length 2 R sin(phi/2) = v T sin(phi/2) / (phi/2), at theta + phi/2
-    shrink = 1.0 if half == 0.0 else math.sin(half) / half
+    shrink = 1.0 if half == 0.0 else detmath.sin(half) / half
     chord = v * duration * shrink
     return (
-        x + chord * math.cos(theta + half),
-        y + chord * math.sin(theta + half),
+        x + chord * detmath.cos(theta + half),
+        y + chord * detmath.sin(theta + half),
         theta + phi,
     )
 

@@ -14,11 +14,10 @@ exact_only=True traces every beam the oracle's way.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
+from fb_common import detmath
 from fb_sim.rules.crossing import wall_crossing
 from fb_sim.rules.world import World, cell_of
 
@@ -37,8 +36,7 @@ def exact_ray(
     x: float, y: float, angle: float, walls: np.ndarray, items: np.ndarray, lo: int, hi: int
 ) -> float:  # pragma: no cover - compiled
     """The oracle's ray trace: distance along `angle` to the nearest of walls items[lo:hi]."""
-    dx = math.cos(angle)
-    dy = math.sin(angle)
+    dy, dx = detmath.sincos(angle)
     best = np.inf
     for j in range(lo, hi):
         crosses, t, u = wall_crossing(x, y, dx, dy, walls, items[j])

@@ -8,6 +8,7 @@ import math
 
 from numba import njit
 
+from fb_common import detmath
 from fb_common.drive import NETWORK_OUTPUT_UNIT
 
 
@@ -38,17 +39,16 @@ def arc_move(  # pragma: no cover - compiled
         sh = 0.0
         sinc = 1.0
     else:
-        sh = math.sin(half)
+        sh = detmath.sin(half)
         sinc = sh / half
     chord = linear * duration * sinc
     direction = th + half
-    cd = math.cos(direction)
-    sd = math.sin(direction)
+    sd, cd = detmath.sincos(direction)
     if half == 0.0:
         c = cd
         s = sd
     else:
-        ch = math.sqrt(1.0 - sh * sh) if abs(half) < 1.5 else math.cos(half)
+        ch = math.sqrt(1.0 - sh * sh) if abs(half) < 1.5 else detmath.cos(half)
         c = cd * ch - sd * sh
         s = sd * ch + cd * sh
     return x + chord * cd, y + chord * sd, th + turn, c, s

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
+from fb_common import detmath
 from fb_sim.rules.crossing import wall_crossing
 from fb_sim.rules.world import BLOCKED, UNDECIDED, World, cell_of
 
@@ -149,7 +150,7 @@ def sense_light(  # pragma: no cover - compiled
                 decided = False
                 break
     if not decided:
-        relative = math.atan2(ldy, ldx) - th
+        relative = detmath.atan2(ldy, ldx) - th
         for k in range(n_light):
             off = (relative - light_angles[k] + PI) % TWO_PI - PI
             inside = abs(off) <= half_fov

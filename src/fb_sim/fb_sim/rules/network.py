@@ -1,18 +1,17 @@
 """The paper's network for one rover, compiled: 16 inputs -> 3 linear hidden nodes -> 2 outputs.
 
 hidden_j = sum_i x_i w_ij (in input order), output_k = sigmoid(slope * sum_j hidden_j v_jk) - 0.5
-computed as tanh(z / 2) / 2 with libm's tanh; the gene layout is fb_controller.genome's. These are
-fb_controller.network's sums in its order of operations, so the outputs equal its outputs bit
-for bit (that module explains why the order and libm's tanh matter).
+computed as tanh(z / 2) / 2 with fb_common.detmath's tanh; the gene layout is
+fb_controller.genome's. These are fb_controller.network's sums in its order of operations, so the
+outputs equal its outputs bit for bit (that module explains why the order and the tanh matter).
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
+from fb_common import detmath
 from fb_controller.genome import HIDDEN_COUNT, INPUT_HIDDEN_GENES, OUTPUT_COUNT, SLOPE_GENE
 
 if (HIDDEN_COUNT, OUTPUT_COUNT) != (3, 2):  # pragma: no cover - the sums below are written out
@@ -47,8 +46,8 @@ def network_outputs(  # pragma: no cover - compiled
     z_left = 0.5 * (slope * left)
     z_right = 0.5 * (slope * right)
     return (
-        0.5 * (z_left if z_left == 0.0 else math.tanh(z_left)),  # tanh(+-0) = +-0
-        0.5 * (z_right if z_right == 0.0 else math.tanh(z_right)),
+        0.5 * detmath.tanh(z_left),
+        0.5 * detmath.tanh(z_right),
     )
 
 

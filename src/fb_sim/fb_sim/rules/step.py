@@ -10,12 +10,12 @@ f1 and the move; settle_rover the collision, lights, f2 and the episode's end.
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
+from fb_common import detmath
 from fb_sim.rules.collision import touches_wall
 from fb_sim.rules.kinematics import arc_move, clamp_wheel_speed
 from fb_sim.rules.scoring import f1_obstacle_avoidance, f2_light_reaching, reach_lights
@@ -197,7 +197,8 @@ def settle_rover(  # pragma: no cover - compiled
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def heading(th: float) -> tuple[float, float]:  # pragma: no cover - compiled
     """(cos, sin)(th), for sensing a rover whose carried heading is not at hand."""
-    return math.cos(th), math.sin(th)
+    s, c = detmath.sincos(th)
+    return c, s
 
 
 __all__ = [

@@ -26,6 +26,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from fb_common import detmath
 from fb_controller.rover import RoverSpec, default_rover_path, load_rover
 from fb_sim.arena import Arena, Task
 
@@ -469,11 +470,11 @@ def _build(
         walls=walls,
         lights=lights,
         ir_angles=ir_angles,
-        ir_ca=np.cos(ir_angles),
-        ir_sa=np.sin(ir_angles),
+        ir_ca=detmath.cos_array(ir_angles),
+        ir_sa=detmath.sin_array(ir_angles),
         light_angles=light_angles,
-        li_ca=np.cos(light_angles),
-        li_sa=np.sin(light_angles),
+        li_ca=detmath.cos_array(light_angles),
+        li_sa=detmath.sin_array(light_angles),
         near_start=near_start,
         near_items=near_items,
         col_start=col_start,
@@ -489,8 +490,8 @@ def _build(
         reach_q=float(rover.radius) * float(rover.radius) * (1.0 + 1e-9),
         light_range=float(rover.light.range),
         half_fov=float(half_fov),
-        cos_hf=math.cos(half_fov),
-        sin_hf=math.sin(half_fov),
+        cos_hf=detmath.cos(half_fov),
+        sin_hf=detmath.sin(half_fov),
         cone_dot=bool(0 < half_fov < 1.5),
         max_wheel_speed=float(rover.max_wheel_speed),
         wheelbase=float(rover.wheelbase),
