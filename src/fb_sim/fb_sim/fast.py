@@ -427,6 +427,9 @@ def warm_up() -> float:
     episode = BatchEpisode(arena, "source", 1, rover)
     episode.observe()
     episode.advance(np.zeros((1, 2)))
+    # the array forms of the elementary functions: the controller node's network, the operators
+    detmath.tanh_array(np.zeros(2))
+    detmath.power(np.ones(2), 0.5)
     return time.perf_counter() - start
 
 
