@@ -17,11 +17,18 @@ Rover-steps are counted two ways, both printed:
 - lived: the sum of the episodes' lengths (steps until crash, finish or the end), the steps a
   simulator has to do at least; the fast engine skips even some of those (a rover at rest
   repeats its step: the step is not simulated again), reported as "computed".
-The last line is the headline for the target-task batch of random genomes:
-`engine: <nominal rover-steps/s> rover-steps/s (<ratio>x stepping)`.
+Then the finish cut (fb_sim.finish_cut, what the target stage's batches are evaluated with):
+per target task T1-T6, a batch of random genomes and one of survivors, the fast engine with
+cut="finish" against it without: the share of the computed rover-steps the cut skipped (and the
+"next-light" cut's share), and the ratio of the wall times; the target times are checked to be
+identical. Its tables are built before the timing (once per task and process, ~0.35 s each).
+The headline for the target-task batch of random genomes is the line before the cut's:
+`engine: <nominal rover-steps/s> rover-steps/s (<ratio>x stepping)`; the last line is
+`cut: skipped <share> of the computed target rover-steps, wall time with/without <ratio>`.
 
     ./run python benchmarks/engine.py                 # 860 x 200, 3 repeats
     ./run python benchmarks/engine.py --threads 1     # one core
+    ./run python benchmarks/engine.py --no-cut        # without the cut's section
 """
 
 from __future__ import annotations
@@ -69,6 +76,7 @@ def main():
     parser.add_argument("--repeats", type=int, default=3, help="best of this many (fast: x3)")
     parser.add_argument("--threads", type=int, default=0, help="numba threads (0: all)")
     parser.add_argument("--seed", type=int, default=2024)
+    parser.add_argument("--no-cut", action="store_true", help="skip the finish cut's section")
     args = parser.parse_args()
     if args.threads:
         numba.set_num_threads(args.threads)
@@ -128,6 +136,49 @@ def main():
             headline = (nominal / t_fast, ratio)
     print("headline: target task T1, random genomes, nominal rover-steps (genomes x max_steps)")
     print(f"engine: {headline[0]:.0f} rover-steps/s ({headline[1]:.1f}x stepping)")
+    if not args.no_cut:
+        finish_cut_section(arena, n, args)
+
+
+def finish_cut_section(arena, n, args):
+    """Per target task, random genomes and survivors: the fast engine with the finish cut
+    against it without (the same target times), skipped steps and the wall-time ratio."""
+    print("\nthe finish cut (fb_sim.finish_cut): computed rover-steps skipped, wall time cut/full")
+    totals = {"full": 0, "cut": 0, "t_full": 0.0, "t_cut": 0.0}
+    for task in [name for name, t in arena.tasks.items() if not t.is_source]:
+        batches = [
+            ("random", random_genomes(n, np.random.default_rng([args.seed, 3]))),
+            ("survivors", survivors(arena, task, n, args.seed + 3)),
+        ]
+        for kind, genomes in batches:
+            runs = {}
+            for cut in (None, "finish", "next-light"):
+                engine._evaluate(arena, task, genomes, False, None, False, cut)  # tables built
+                runs[cut] = best_time(
+                    lambda g=genomes, c=cut, t=task: engine._evaluate(
+                        arena, t, g, False, None, False, c
+                    ),
+                    3 * args.repeats,
+                )
+            (t_full, (full, computed)), (t_cut, (short, computed_cut)) = runs[None], runs["finish"]
+            same = np.array_equal(full.target_time, short.target_time) and np.array_equal(
+                full.target_time, runs["next-light"][1][0].target_time
+            )
+            skipped = 1.0 - computed_cut.sum() / computed.sum()
+            next_skipped = 1.0 - runs["next-light"][1][1].sum() / computed.sum()
+            print(
+                f"cut {task:3s} {kind:9s}: skipped {skipped:5.1%} of {int(computed.sum())} "
+                f"computed steps (next-light {next_skipped:5.1%}), {t_cut * 1e3:7.2f} / "
+                f"{t_full * 1e3:7.2f} ms = {t_cut / t_full:.2f}, target times identical: {same}"
+            )
+            totals["full"] += int(computed.sum())
+            totals["cut"] += int(computed_cut.sum())
+            totals["t_full"] += t_full
+            totals["t_cut"] += t_cut
+    print(
+        f"cut: skipped {1.0 - totals['cut'] / totals['full']:.1%} of the computed target "
+        f"rover-steps, wall time with/without {totals['t_cut'] / totals['t_full']:.2f}"
+    )
 
 
 if __name__ == "__main__":

@@ -14,9 +14,15 @@ that figure is an estimate). Figures are printed, never asserted.
 `--scheduler local` times `evolve --scheduler local` (every group in a worker process of a
 private Dask cluster, the engine in-process) instead of the simulator-node path.
 
+The target stage's batches are evaluated with the engine's finish cut (fb_sim.finish_cut), as
+evolve does. `--cut-shares` runs the in-process protocol only and evaluates every target batch a
+second time without the cut: per task, the share of the computed rover-steps the cut skipped
+and the ratio of the engine's wall times (the populations are the same either way).
+
 Usage: ./run python benchmarks/protocol.py [--tasks T1 ...] [--seed 2015] [--no-record]
-       [--scheduler local]
-Last line: `protocol: X min` (the real run, or its projection), the engine's share beside it.
+       [--scheduler local] [--cut-shares]
+Last line: `protocol: X min` (the real run, or its projection), the engine's share beside it;
+with --cut-shares: `cut: skipped S of the target stage's computed rover-steps, engine time R`.
 """
 
 from __future__ import annotations
@@ -33,6 +39,7 @@ import numpy as np
 
 from fb_evolution.experiment import load_experiment
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, load_config_arena, write_config
+from fb_sim import engine
 from fb_sim.engine import EpisodeResults
 from fb_sim.fast import warm_up
 
@@ -40,19 +47,74 @@ ALL_TASKS = ["T1", "T2", "T3", "T4", "T5", "T6"]
 
 
 class TimedEngine:
-    """LocalEvaluator with every call timed, per task."""
+    """LocalEvaluator with every call timed, per task (with the cut the pipeline asks for).
+    compare_cut: every batch with a cut also evaluated without it, its time and the computed
+    steps of both kept per task (full_seconds, computed, computed_cut)."""
 
-    def __init__(self, inner: LocalEvaluator) -> None:
+    accepts_cut = True
+
+    def __init__(self, inner: LocalEvaluator, compare_cut: bool = False) -> None:
         self.inner = inner
+        self.compare_cut = compare_cut
         self.seconds: dict[str, float] = {}
+        self.full_seconds: dict[str, float] = {}
+        self.computed: dict[str, int] = {}
+        self.computed_cut: dict[str, int] = {}
         self.genomes = 0
 
-    def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
+    def evaluate(self, task: str, genomes: np.ndarray, cut: str | None = None) -> EpisodeResults:
+        if self.compare_cut and cut is not None:
+            return self.evaluate_both(task, genomes, cut)
         started = time.perf_counter()
-        results = self.inner.evaluate(task, genomes)
+        results = self.inner.evaluate(task, genomes, cut=cut)
         self.seconds[task] = self.seconds.get(task, 0.0) + time.perf_counter() - started
         self.genomes += len(genomes)
         return results
+
+    def evaluate_both(self, task: str, genomes: np.ndarray, cut: str) -> EpisodeResults:
+        arena = self.inner.arena
+        timed = {}
+        for which in (cut, None):
+            started = time.perf_counter()
+            results, counts = engine._evaluate_counts(
+                arena, task, genomes, False, None, False, which
+            )
+            timed[which] = (time.perf_counter() - started, results, int(counts[:, 0].sum()))
+        (seconds, results, computed_cut), (full_seconds, full, computed) = timed[cut], timed[None]
+        assert np.array_equal(results.target_time, full.target_time)
+        self.seconds[task] = self.seconds.get(task, 0.0) + seconds
+        self.full_seconds[task] = self.full_seconds.get(task, 0.0) + full_seconds
+        self.computed[task] = self.computed.get(task, 0) + computed
+        self.computed_cut[task] = self.computed_cut.get(task, 0) + computed_cut
+        self.genomes += len(genomes)
+        return results
+
+
+def cut_shares(args: argparse.Namespace, root: Path) -> None:
+    """The in-process protocol, every target batch also evaluated without the cut."""
+    tasks = f"target.tasks=[{', '.join(args.tasks)}]"
+    config = load_experiment(
+        "paper", assignments=[tasks, "record.best_paths=false"], seed=args.seed
+    )
+    write_config(config, root / "in-process", {})
+    warm_up()
+    timed = TimedEngine(LocalEvaluator(load_config_arena(config)), compare_cut=True)
+    started = time.perf_counter()
+    Pipeline(config, root / "in-process", timed).run()
+    print(f"in-process: {time.perf_counter() - started:.1f} s wall", flush=True)
+    for task in args.tasks:
+        print(
+            f"cut {task}: skipped {1 - timed.computed_cut[task] / timed.computed[task]:.1%} of "
+            f"{timed.computed[task]} computed rover-steps; engine {timed.seconds[task]:.1f} s "
+            f"with the cut, {timed.full_seconds[task]:.1f} s without "
+            f"({timed.seconds[task] / timed.full_seconds[task]:.2f})"
+        )
+    computed, cut = sum(timed.computed.values()), sum(timed.computed_cut.values())
+    with_cut = sum(timed.seconds[task] for task in args.tasks)
+    print(
+        f"cut: skipped {1 - cut / computed:.1%} of the target stage's computed rover-steps, "
+        f"engine time {with_cut / sum(timed.full_seconds.values()):.2f}"
+    )
 
 
 def stage_seconds(run_dir: Path) -> tuple[float, float]:
@@ -85,8 +147,16 @@ def main() -> None:
         help="run evolve with --scheduler SPEC (e.g. local: a private Dask "
         "cluster, one worker per core) instead of the simulator nodes",
     )
+    parser.add_argument(
+        "--cut-shares",
+        action="store_true",
+        help="in-process only: the finish cut's skipped steps and time per target task",
+    )
     args = parser.parse_args()
     root = Path(tempfile.mkdtemp(prefix="fb-protocol-"))
+    if args.cut_shares:
+        cut_shares(args, root)
+        return
     tasks = f"target.tasks=[{', '.join(args.tasks)}]"
     scale = len(ALL_TASKS) / len(args.tasks)
 

@@ -25,12 +25,13 @@ def sim(tmp_path_factory):
     assert process.stop() == 0, process.output()
 
 
-def evaluate(ros, task, genomes, length=55, trajectories=False):
+def evaluate(ros, task, genomes, length=55, trajectories=False, cut=""):
     request = EvaluateBatch.Request(
         task=task,
         genome_length=length,
         genomes=np.asarray(genomes, dtype=float).reshape(-1),
         return_trajectories=trajectories,
+        cut=cut,
     )
     return ros.call(EvaluateBatch, "evaluate_batch", request)
 
@@ -54,6 +55,14 @@ def test_evaluate_batch_over_dds_equals_the_engine(sim):
                 np.reshape(response.trajectories, expected.trajectories.shape),
                 expected.trajectories,
             )
+        # the request's cut (fb_sim.finish_cut): the engine's cut episodes, the same target times
+        cut = evaluate(ros, "T1", genomes, cut="finish")
+        assert cut.success, cut.message
+        expected = evaluate_genomes(arena, "T1", genomes, cut="finish")
+        np.testing.assert_array_equal(cut.target_time, expected.target_time)
+        np.testing.assert_array_equal(cut.steps_survived, expected.steps_survived)
+        np.testing.assert_array_equal(cut.target_time, response.target_time)
+        assert (np.asarray(cut.steps_survived) < np.asarray(response.steps_survived)).any()
 
 
 BAD_BATCHES = [
@@ -64,6 +73,7 @@ BAD_BATCHES = [
     ("infinite gene", dict(genes=np.r_[np.inf, np.zeros(54)]), "not finite"),
     ("empty batch", dict(genes=np.zeros(0)), "empty batch"),
     ("too big a batch", dict(genes=np.zeros(55 * 1001)), "exceeds max_batch"),
+    ("unknown cut", dict(cut="fast"), "cut must be None or one of finish, next-light"),
 ]
 
 
@@ -72,7 +82,11 @@ def test_bad_requests_are_refused_and_the_node_goes_on(sim):
     with RosTestClient() as ros:
         for what, bad, reason in BAD_BATCHES:
             response = evaluate(
-                ros, bad.get("task", "T1"), bad.get("genes", good), length=bad.get("length", 55)
+                ros,
+                bad.get("task", "T1"),
+                bad.get("genes", good),
+                length=bad.get("length", 55),
+                cut=bad.get("cut", ""),
             )
             assert response.success is False, what
             assert reason in response.message, (what, response.message)

@@ -42,6 +42,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from fb_evolution.evaluation import stage_cut
 from fb_evolution.experiment import CMA_ANCESTRY
 from fb_evolution.library import AncestorSet
 from fb_evolution.nsga2 import NSGA2Config, NSGA2State
@@ -121,18 +122,21 @@ def evolve_segment(
     evaluator = LocalEvaluator(arena)
     reports: list[GenerationReport] = []
     started = time.perf_counter()
+    cut = stage_cut([group.stage])  # the target stage's batches: target time alone is read
     while not evolution.finished:
-        results = evaluator.evaluate(group.task, cohort_batch([evolution]))
+        results = evaluator.evaluate(group.task, cohort_batch([evolution]), cut=cut)
         reports += evolve_step([evolution], results)
         if time.perf_counter() - started >= seconds:
             break
     return evolution.states(), evolution.history(), reports
 
 
-def evaluate_task(arena: Arena, task: str, genomes: np.ndarray) -> EpisodeResults:
-    """Worker side: one batch with the fast engine (DaskEvaluator's)."""
+def evaluate_task(
+    arena: Arena, task: str, genomes: np.ndarray, cut: str | None = None
+) -> EpisodeResults:
+    """Worker side: one batch with the fast engine (DaskEvaluator's); cut: the engine's."""
     _engine_threads()
-    return LocalEvaluator(arena).evaluate(task, genomes)
+    return LocalEvaluator(arena).evaluate(task, genomes, cut=cut)
 
 
 def choose_task(
@@ -192,13 +196,15 @@ class DaskEvaluator:
     the pipelines a ClusterRunner runs, for whatever a pipeline evaluates on the client (the
     runner itself sends every evaluation as a task: segments, and `auto` choices)."""
 
+    accepts_cut = True
+
     def __init__(self, client: Any, arena: Arena) -> None:
         self.client = client
         self.arena = arena
 
-    def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
+    def evaluate(self, task: str, genomes: np.ndarray, cut: str | None = None) -> EpisodeResults:
         future = self.client.submit(
-            evaluate_task, self.arena, task, np.asarray(genomes), pure=False, retries=2
+            evaluate_task, self.arena, task, np.asarray(genomes), cut, pure=False, retries=2
         )
         results: EpisodeResults = future.result()
         return results

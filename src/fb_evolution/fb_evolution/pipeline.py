@@ -37,7 +37,7 @@ from fb_common.files import atomic_write_bytes, atomic_write_text
 from fb_controller.genome import GENE_LOWER, GENE_UPPER
 from fb_evolution.ancestors import emo_ancestors, eso_ancestors, union_fronts
 from fb_evolution.batch import RunStack, ask_stack, tell_stack
-from fb_evolution.evaluation import Evaluator, Pending, submit
+from fb_evolution.evaluation import Evaluator, Pending, stage_cut, submit
 from fb_evolution.experiment import CMA_ANCESTRY, SOURCE_SEEDED, ExperimentConfig
 from fb_evolution.library import (
     AncestorLibrary,
@@ -78,13 +78,15 @@ class StopRequested(Exception):
 
 class LocalEvaluator:
     """In-process evaluation with fb_sim's fast engine (tests, benchmarks), the same numbers as
-    the simulator node's evaluate_batch."""
+    the simulator node's evaluate_batch; `cut`: the engine's (fb_evolution.evaluation)."""
+
+    accepts_cut = True
 
     def __init__(self, arena: Arena) -> None:
         self.arena = arena
 
-    def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
-        return evaluate_genomes(self.arena, task, genomes)
+    def evaluate(self, task: str, genomes: np.ndarray, cut: str | None = None) -> EpisodeResults:
+        return evaluate_genomes(self.arena, task, genomes, cut=cut)
 
 
 @dataclass(frozen=True)
@@ -807,12 +809,7 @@ class Pipeline:
                     cohort = [e for e in cohort if not e.finished]
                     open_groups += cohort
                     if cohort:
-                        running.append(
-                            (
-                                cohort,
-                                submit(self.evaluator, cohort[0].group.task, cohort_batch(cohort)),
-                            )
-                        )
+                        running.append((cohort, self.submit_cohort(cohort)))
                 cohort, pending = running.pop(0)
                 for report in evolve_step(cohort, pending.result()):
                     self.on_generation(report)
@@ -830,14 +827,18 @@ class Pipeline:
                     )
                     raise StopRequested(f"stopped in {where or 'a finished group'}")
                 if cohort:
-                    running.append(
-                        (cohort, submit(self.evaluator, cohort[0].group.task, cohort_batch(cohort)))
-                    )
+                    running.append((cohort, self.submit_cohort(cohort)))
         except StopRequested:
             raise
         except BaseException:
             self.checkpoint(open_groups)
             raise
+
+    def submit_cohort(self, cohort: Sequence[Evolution]) -> Pending:
+        """Start evaluating a cohort's next genomes; a batch of target groups with the engine's
+        cut (fb_evolution.evaluation.stage_cut: NSGA-II reads only their target time)."""
+        cut = stage_cut(evolution.group.stage for evolution in cohort)
+        return submit(self.evaluator, cohort[0].group.task, cohort_batch(cohort), cut=cut)
 
     def finish_group(
         self,

@@ -30,8 +30,11 @@ class ServiceEvaluator:
 
     A batch is cut into K contiguous shares, one per live worker, sent at once; a share whose
     worker fails (gone, timed out) goes to another worker. Each genome's episode does not depend
-    on the batch it is in, so results do not depend on K or on failures.
+    on the batch it is in, so results do not depend on K or on failures. `cut`: the engine's
+    (fb_evolution.evaluation), sent in the request.
     """
+
+    accepts_cut = True
 
     def __init__(
         self,
@@ -63,16 +66,20 @@ class ServiceEvaluator:
     def live(self) -> list[str]:
         return [ns for ns in self.clients if ns not in self.dead]
 
-    def evaluate(self, task: str, genomes: np.ndarray) -> EpisodeResults:
-        return self.submit(task, genomes).result()
+    def evaluate(self, task: str, genomes: np.ndarray, cut: str | None = None) -> EpisodeResults:
+        return self.submit(task, genomes, cut).result()
 
-    def submit(self, task: str, genomes: np.ndarray) -> ServiceBatch:
+    def submit(self, task: str, genomes: np.ndarray, cut: str | None = None) -> ServiceBatch:
         """Send a batch's shares now; `result()` waits for them (the pipeline evolves another
         batch meanwhile)."""
-        return ServiceBatch(self, task, genomes)
+        return ServiceBatch(self, task, genomes, cut)
 
     def send(
-        self, task: str, genomes: np.ndarray, shares: list[tuple[int, int]]
+        self,
+        task: str,
+        genomes: np.ndarray,
+        shares: list[tuple[int, int]],
+        cut: str | None = None,
     ) -> dict[tuple[int, int], tuple[str, Any]]:
         """Each share to a live worker, round robin: share -> (namespace, future)."""
         workers = self.live()
@@ -82,7 +89,10 @@ class ServiceEvaluator:
         for i, (start, stop) in enumerate(shares):
             ns = workers[i % len(workers)]
             request = EvaluateBatch.Request(
-                task=task, genome_length=GENOME_LENGTH, genomes=genomes[start:stop].reshape(-1)
+                task=task,
+                genome_length=GENOME_LENGTH,
+                genomes=genomes[start:stop].reshape(-1),
+                cut=cut or "",
             )
             calls[(start, stop)] = (ns, self.clients[ns].call_async(request))
         return calls
@@ -98,12 +108,15 @@ class ServiceEvaluator:
 class ServiceBatch:
     """One batch under way on the simulator workers (ServiceEvaluator.submit)."""
 
-    def __init__(self, evaluator: ServiceEvaluator, task: str, genomes: np.ndarray) -> None:
+    def __init__(
+        self, evaluator: ServiceEvaluator, task: str, genomes: np.ndarray, cut: str | None = None
+    ) -> None:
         self.evaluator = evaluator
         self.task = task
+        self.cut = cut
         self.genomes = np.ascontiguousarray(genomes, dtype=np.float64)
         shares = evaluator.shares(len(self.genomes), len(evaluator.live()))
-        self.calls = evaluator.send(task, self.genomes, shares)
+        self.calls = evaluator.send(task, self.genomes, shares, cut)
         self.deadline = time.monotonic() + evaluator.timeout
 
     def result(self) -> EpisodeResults:
@@ -136,7 +149,7 @@ class ServiceBatch:
                         f"{share[1] - share[0]} genomes goes elsewhere"
                     )
                     pending.append(share)
-            calls = ev.send(self.task, self.genomes, pending) if pending else {}
+            calls = ev.send(self.task, self.genomes, pending, self.cut) if pending else {}
             self.deadline = time.monotonic() + ev.timeout
         ordered = [parts[start] for start in sorted(parts)]
         return EpisodeResults(

@@ -426,7 +426,11 @@ class SimNode(Node):
             genomes = self.batch_genomes(request)
             task = self.arena.task(request.task)
             results = evaluate_genomes(
-                self.arena, task, genomes, record_trajectories=request.return_trajectories
+                self.arena,
+                task,
+                genomes,
+                record_trajectories=request.return_trajectories,
+                cut=request.cut or None,
             )
         except (GenomeError, UnknownTaskError, ValueError) as error:
             response.success, response.message = False, str(error)
