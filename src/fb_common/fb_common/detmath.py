@@ -153,13 +153,10 @@ def _sin_kernel(r: float) -> float:  # pragma: no cover - compiled
     if r == 0.0:
         return r
     z = r * r
-    p = S15 + z * S17
-    p = S13 + z * p
-    p = S11 + z * p
-    p = S9 + z * p
-    p = S7 + z * p
-    p = S5 + z * p
-    p = S3 + z * p
+    z2 = z * z
+    z4 = z2 * z2
+    # Estrin's scheme: independent pairs, a shorter chain than Horner's for the CPU to wait on
+    p = (S3 + z * S5) + z2 * (S7 + z * S9) + z4 * ((S11 + z * S13) + z2 * (S15 + z * S17))
     return r + r * (z * p)
 
 
@@ -167,13 +164,9 @@ def _sin_kernel(r: float) -> float:  # pragma: no cover - compiled
 def _cos_kernel(r: float) -> float:  # pragma: no cover - compiled
     """cos(r) for |r| <= pi/4 + tiny: 1 - r^2/2 kept exact in two parts, then the rest."""
     z = r * r
-    p = C16 + z * C18
-    p = C14 + z * p
-    p = C12 + z * p
-    p = C10 + z * p
-    p = C8 + z * p
-    p = C6 + z * p
-    p = C4 + z * p
+    z2 = z * z
+    z4 = z2 * z2
+    p = (C4 + z * C6) + z2 * (C8 + z * C10) + z4 * ((C12 + z * C14) + z2 * (C16 + z * C18))
     hz = 0.5 * z
     w = 1.0 - hz
     return w + (((1.0 - w) - hz) + (z * z) * p)
@@ -241,20 +234,16 @@ def cos(x: float) -> float:  # pragma: no cover - compiled
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _expm1_kernel(r: float) -> float:  # pragma: no cover - compiled
-    """e^r - 1 for |r| <= ln2/2 + tiny: r + r^2 (1/2! + r/3! + ... + r^12/14!)."""
-    p = E13 + r * E14
-    p = E12 + r * p
-    p = E11 + r * p
-    p = E10 + r * p
-    p = E9 + r * p
-    p = E8 + r * p
-    p = E7 + r * p
-    p = E6 + r * p
-    p = E5 + r * p
-    p = E4 + r * p
-    p = E3 + r * p
-    p = E2 + r * p
-    return r + (r * r) * p
+    """e^r - 1 for |r| <= ln2/2 + tiny: r + r^2 (1/2! + r/3! + ... + r^12/14!) (Estrin)."""
+    r2 = r * r
+    r4 = r2 * r2
+    r8 = r4 * r4
+    p = (
+        ((E2 + r * E3) + r2 * (E4 + r * E5))
+        + r4 * ((E6 + r * E7) + r2 * (E8 + r * E9))
+        + r8 * (((E10 + r * E11) + r2 * (E12 + r * E13)) + r4 * E14)
+    )
+    return r + r2 * p
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
