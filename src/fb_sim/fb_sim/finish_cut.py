@@ -17,8 +17,8 @@ duration, s = v T; p_0 the start, p_k the pose after step k.
 
 1. A step moves the centre at most s: rules.kinematics.arc_move moves it by a chord of length
    |linear T sin(h) / h| with |linear| = |left + right| / 2 <= v (both wheels clamped) and
-   |sin h| <= |h|, along one direction (cos, sin). Rounding adds less than 1e-15 m; the tables
-   use S = s (1 + 1e-9) + 1e-9 m.
+   |sin h| <= |h|, along one direction (cos, sin). Rounding (an ulp or two of the sine and the
+   sums) adds less than 1e-14 m; the tables use S = s (1 + 1e-9) + 1e-9 m.
 2. Every pose p_k (k >= 1) of a running episode is farther than r_c = r - 1e-9 m from every
    point of every wall: rules.collision.touches_wall ends the episode when the computed
    centre-to-segment distance is <= r (its rounding error is below 1e-12 m), and it tests every
@@ -63,6 +63,13 @@ m_j >= k + need_j(c) alone: light j cannot be reached either, so no later light 
 Where nothing is known the table says 0 (never cuts): outside the grid, and in a cell whose
 centre lies inside an obstacle (by 7 no pose can be in it). Where G is infinite (no path) no
 episode can finish: the table cuts at once.
+
+Against the construction issue 23 proposed (obstacles inside capsules of radius r - s/2 - h,
+obstacles near a light dropped) this one is sound for the same reasons and tighter: 3 keeps
+sqrt(r^2 - s^2/4) = 2.45 cm instead of r - s/2 = 1.5 cm, which shortens every corner the
+shortest path cuts; 7 needs the segment from the cell's centre to be free only near an actual
+pose, so the cells do not shrink the obstacles (with CUT_CELL = 4 mm, h < r_c - rho); and an
+obstacle beside a light is made thinner rather than dropped.
 
 The tables are built with +, -, *, /, sqrt and comparisons only (no libm transcendental), in a
 fixed order, so every machine builds the same table (about 0.1-0.5 s per (arena, task, rover),
