@@ -108,12 +108,12 @@ if [ ${#changed[@]} -gt 0 ]; then
     tail -n 60 "$ROOT/log/fb-last-build.txt" >&2
     die "colcon build failed (full output: log/fb-last-build.txt)."
   fi
-  if [[ " ${changed[*]} " =~ " "(fb_common|fb_controller|fb_sim|fb_evolution)" " ]]; then
+  if [[ " ${changed[*]} " =~ " "(fb_common|fb_controller|fb_sim)" " ]]; then
     # Compile the fast engine into numba's cache now, so that no node or test pays for it.
     # Every package's cache is emptied first: numba checks a cached kernel against its own file
     # only, and the kernels inline functions of other modules and packages (an edit of
-    # fb_sim/rules/ir.py or of fb_common/detmath.py would otherwise leave fast.py's kernel, or
-    # the operators' powers, running the old code).
+    # fb_sim/rules/ir.py or of fb_common/detmath.py would otherwise leave fast.py's kernel
+    # running the old code). fb_evolution compiles nothing of its own.
     find "$ROOT/src" "$ROOT/build" -path '*/__pycache__/*' \
       \( -name '*.nbi' -o -name '*.nbc' \) -delete 2>/dev/null || true
     say "compiling the fast engine (numba cache)"
