@@ -154,7 +154,8 @@ def parse_arena(data: object, source: str, rover: RoverSpec) -> Arena:
     for i, item in enumerate(wall_items):
         path = field_path("walls", i)
         walls[i] = check.numbers(item, path, length=4)
-        if math.hypot(walls[i, 2] - walls[i, 0], walls[i, 3] - walls[i, 1]) < MIN_WALL_LENGTH:
+        dx, dy = walls[i, 2] - walls[i, 0], walls[i, 3] - walls[i, 1]
+        if math.sqrt(dx * dx + dy * dy) < MIN_WALL_LENGTH:  # IEEE only (no libm hypot)
             raise check.error(path, f"a wall must have non-zero length (>= {MIN_WALL_LENGTH:g} m)")
     walls.flags.writeable = False
     xmin, xmax = walls[:, [0, 2]].min(), walls[:, [0, 2]].max()

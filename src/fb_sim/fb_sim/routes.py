@@ -94,7 +94,7 @@ class FreeSpace:
             k2 = k + dj * self.nx + di
             k, k2 = k[self.free[k2]], k2[self.free[k2]]
             ok = segment_clearances(self.points[k], self.points[k2], walls) > radius
-            self.moves.append((di, dj, step * math.hypot(di, dj), k[ok]))
+            self.moves.append((di, dj, step * math.sqrt(di * di + dj * dj), k[ok]))
         self._neighbours = self._adjacency()
         self._cache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
