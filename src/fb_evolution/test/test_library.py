@@ -11,6 +11,7 @@ import sys
 import numpy as np
 import pytest
 import yaml
+from tiny_runs import TINY
 
 from fb_common.config import ConfigError
 from fb_controller.genome import GENE_LOWER, GENE_UPPER
@@ -30,17 +31,6 @@ from fb_evolution.library_cli import main
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, plan, write_config
 from fb_sim.arena import default_arena_path, load_arena, parse_arena
 from fb_sim.engine import evaluate_genomes
-
-TINY = [
-    "source.runs=2",
-    "source.population=8",
-    "source.generations=3",
-    "source.ancestors=6",
-    "target.runs=2",
-    "target.population=8",
-    "target.generations=3",
-    "target.tasks=[T1, T5]",
-]
 
 
 @pytest.fixture(scope="module")

@@ -5,22 +5,12 @@ import json
 
 import numpy as np
 import pytest
+from tiny_runs import TINY
 
 from fb_common.config import ConfigError
 from fb_evolution.experiment import load_experiment, parse_assignment, parse_experiment
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, plan, write_config
 from fb_sim.arena import default_arena_path, load_arena
-
-TINY = [
-    "source.runs=2",
-    "source.population=8",
-    "source.generations=3",
-    "source.ancestors=6",
-    "target.runs=2",
-    "target.population=8",
-    "target.generations=3",
-    "target.tasks=[T1, T5]",
-]
 
 
 @pytest.fixture(scope="module")

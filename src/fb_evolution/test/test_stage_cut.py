@@ -4,23 +4,13 @@ same bit for bit either way."""
 
 import numpy as np
 import pytest
+from tiny_runs import TINY
 
 from fb_evolution.evaluation import TARGET_CUT, stage_cut, submit
 from fb_evolution.experiment import load_experiment
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, write_config
 from fb_sim import engine
 from fb_sim.arena import load_arena
-
-TINY = [
-    "source.runs=2",
-    "source.population=8",
-    "source.generations=3",
-    "source.ancestors=6",
-    "target.runs=2",
-    "target.population=8",
-    "target.generations=3",
-    "target.tasks=[T1, T5]",
-]
 
 
 @pytest.fixture(scope="module")

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from tiny_runs import TINY
 
 from fb_evolution import verify
 from fb_evolution.experiment import load_experiment
@@ -19,16 +20,6 @@ from fb_evolution.fingerprints import run_fingerprints
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, load_config_arena, write_config
 from fb_evolution.verify import compare_populations, main
 
-TINY = [
-    "source.runs=2",
-    "source.population=8",
-    "source.generations=3",
-    "source.ancestors=6",
-    "target.runs=2",
-    "target.population=8",
-    "target.generations=3",
-    "target.tasks=[T1, T5]",
-]
 TARGETS = [f"target-{t}-{a}" for t in ("T1", "T5") for a in ("EMO", "ESO", "random")]
 
 
