@@ -20,7 +20,6 @@ from pathlib import Path
 import numpy as np
 import rclpy
 from geometry_msgs.msg import TwistStamped
-from rclpy.executors import ExternalShutdownException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -31,6 +30,7 @@ from fb_common.conversions import scan_activations, time_nanoseconds, wheels_com
 from fb_common.drive import clamp_wheel_speeds, network_output_to_wheel_speed
 from fb_common.nodes import parameters
 from fb_common.nodes.parameters import InputFileError, NodeParameters, ParameterSpec
+from fb_common.nodes.shutdown import ended_by_shutdown
 from fb_controller.genome import GenomeError
 from fb_controller.genome_file import load_genome_file
 from fb_controller.network import Network
@@ -210,8 +210,9 @@ def main(args: list[str] | None = None) -> None:
         try:
             node = ControllerNode()
             rclpy.spin(node)
-        except (KeyboardInterrupt, ExternalShutdownException):
-            pass
+        except BaseException as error:
+            if not ended_by_shutdown(error):
+                raise
         finally:
             if node is not None:
                 node.scans.destroy()

@@ -26,7 +26,7 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.publisher import Publisher
@@ -34,6 +34,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from fb_common.nodes import parameters
 from fb_common.nodes.parameters import ParameterSpec
+from fb_common.nodes.shutdown import ended_by_shutdown
 from fb_evolution.live import (
     DEFAULT_HOST,
     DEFAULT_PORT,
@@ -155,8 +156,9 @@ def main(args: Sequence[str] | None = None) -> None:
             executor = SingleThreadedExecutor()
             executor.add_node(node)
             executor.spin()
-        except (KeyboardInterrupt, ExternalShutdownException):
-            pass
+        except BaseException as error:
+            if not ended_by_shutdown(error):
+                raise
         finally:
             if node is not None:
                 node.destroy_node()

@@ -26,7 +26,7 @@ import rclpy
 import rclpy.utilities
 from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
@@ -40,6 +40,7 @@ from fb_common.conversions import (
     time_nanoseconds,
 )
 from fb_common.nodes import parameters
+from fb_common.nodes.shutdown import ended_by_shutdown
 from fb_controller.rover import load_rover
 from fb_msgs.msg import EpisodeState
 from fb_sim.monitor_view import (
@@ -355,8 +356,9 @@ def main(args: list[str] | None = None) -> None:
         try:
             node = MonitorNode(rover.wheelbase, options.window)
             run(node, options, screen)
-        except (KeyboardInterrupt, ExternalShutdownException):
-            pass
+        except BaseException as error:
+            if not ended_by_shutdown(error):
+                raise
         finally:
             screen.close()
             if node is not None:

@@ -30,7 +30,7 @@ import numpy as np
 import rclpy
 from geometry_msgs.msg import Point, TwistStamped
 from nav_msgs.msg import Odometry
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -50,6 +50,7 @@ from fb_common.conversions import (
 from fb_common.drive import wheels_to_twist
 from fb_common.nodes import parameters
 from fb_common.nodes.parameters import InputFileError, NodeParameters, ParameterSpec
+from fb_common.nodes.shutdown import ended_by_shutdown
 from fb_controller.genome import GENOME_LENGTH, GenomeError, validate_genomes
 from fb_controller.rover import load_rover
 from fb_msgs.msg import EpisodeResult, EpisodeState
@@ -475,8 +476,9 @@ def main(args: list[str] | None = None) -> None:
             executor = SingleThreadedExecutor()
             executor.add_node(node)
             executor.spin()
-        except (KeyboardInterrupt, ExternalShutdownException):
-            pass
+        except BaseException as error:
+            if not ended_by_shutdown(error):
+                raise
         finally:
             if node is not None:
                 node.commands.destroy()
