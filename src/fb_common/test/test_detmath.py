@@ -139,9 +139,10 @@ def test_constants_are_what_the_reduction_needs():
     mantissa = Fraction(detmath.LN2_HI) / Fraction(2) ** (math.frexp(detmath.LN2_HI)[1] - 53)
     assert int(mantissa) % 2**11 == 0
     assert detmath.ATAN_HI[8] == math.pi / 4
-    assert list(detmath.ATAN_HI[1:8]) == [math.atan(j / 8) for j in range(1, 8)] or all(
-        abs(a - math.atan(j / 8)) <= math.ulp(a) for j, a in enumerate(detmath.ATAN_HI[1:8], 1)
-    )
+    for j in range(1, 8):  # a head within an ulp of libm's atan, a tail below half its ulp
+        head, tail = detmath.ATAN_HI[j], detmath.ATAN_LO[j]
+        assert abs(head - math.atan(j / 8)) <= math.ulp(head)
+        assert abs(tail) <= math.ulp(head) / 2
     assert np.array_equal(detmath.POW2, np.ldexp(1.0, np.arange(-80, 81)))
 
 
