@@ -85,7 +85,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from fb_sim.rules.world import World, cell_of
+from fb_sim.rules.world import World, cell_of, point_segment_distance
 
 CUTS = ("finish", "next-light")
 """The cuts evaluate_genomes and fast.run_batch accept (None: no cut)."""
@@ -183,19 +183,6 @@ def validate_cut(cut: str | None) -> str | None:
 
 
 @njit(cache=True)
-def _point_segment(
-    px: float, py: float, ax: float, ay: float, ex: float, ey: float
-) -> float:  # pragma: no cover - compiled
-    """Distance from (px, py) to the segment from (ax, ay) along (ex, ey), m."""
-    e2 = ex * ex + ey * ey
-    t = ((px - ax) * ex + (py - ay) * ey) / e2
-    t = min(max(t, 0.0), 1.0)
-    qx = px - (ax + t * ex)
-    qy = py - (ay + t * ey)
-    return math.sqrt(qx * qx + qy * qy)
-
-
-@njit(cache=True)
 def _obstacles(
     walls: np.ndarray, lights: np.ndarray, rho: float, reach: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
@@ -222,7 +209,7 @@ def _obstacles(
             continue
         rw = rho
         for j in range(lights.shape[0]):
-            d = _point_segment(lights[j, 0], lights[j, 1], ax, ay, ex, ey)
+            d = point_segment_distance(lights[j, 0], lights[j, 1], ax, ay, ax + ex, ay + ey)
             rw = min(rw, d - reach - LENGTH_EPS)
         if rw < MIN_OBSTACLE:
             continue

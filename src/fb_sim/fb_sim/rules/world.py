@@ -155,9 +155,10 @@ def _segments_meet(
 
 
 @njit(cache=True)
-def _point_segment(
+def point_segment_distance(
     px: float, py: float, ax: float, ay: float, bx: float, by: float
 ) -> float:  # pragma: no cover - compiled
+    """Distance from (px, py) to the segment from (ax, ay) to (bx, by), m."""
     ex = bx - ax
     ey = by - ay
     s = ((px - ax) * ex + (py - ay) * ey) / (ex * ex + ey * ey)
@@ -188,7 +189,7 @@ def _segment_rect_distance(
         best = min(best, math.sqrt(qx * qx + qy * qy))
     for k in range(4):
         cx, cy = corners[k]
-        best = min(best, _point_segment(cx, cy, ax, ay, bx, by))
+        best = min(best, point_segment_distance(cx, cy, ax, ay, bx, by))
     return best
 
 
