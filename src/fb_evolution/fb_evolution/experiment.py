@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -70,13 +70,17 @@ class SourceStage:
 @dataclass(frozen=True)
 class TargetStage:
     """Stage 2: `runs` runs per task and ancestry, the population seeded with the ancestors.
-    `population` None: the size of the run's EMO ancestor set (known after the source stage)."""
+    `population` None: the size of the run's EMO ancestor set (known after the source stage).
+    `ties` None: survival's tie rule of nsga2.ties; a rule instead changes the target stage's
+    alone, so that two runs of one seed share their source stage (and ancestor sets) bit for bit
+    and differ only in the target stage's rule."""
 
     tasks: tuple[str, ...]
     ancestries: tuple[str, ...]
     runs: int
     population: int | None
     generations: int
+    ties: str | None = None
 
 
 @dataclass(frozen=True)
@@ -253,6 +257,7 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
         top["target"],
         "target",
         required=("tasks", "ancestries", "runs", "population", "generations"),
+        optional=("ties",),
     )
     ops = check.mapping(
         top["nsga2"],
@@ -308,6 +313,9 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
         if tgt["population"] is None
         else check.integer(tgt["population"], "target.population", 4, 100_000),
         generations=check.integer(tgt["generations"], "target.generations", 1, 1_000_000),
+        ties=None
+        if tgt.get("ties") is None
+        else check.string(tgt["ties"], "target.ties", TIE_RULES),
     )
     if len(set(tasks)) != len(tasks):
         raise check.error("target.tasks", "must not name a task twice")
@@ -328,9 +336,7 @@ def parse_experiment(data: Any, source: str) -> ExperimentConfig:
             "source stage: set it, e.g. --set target.population=86",
         )
     if target_stage.population is None and k is not None:
-        target_stage = TargetStage(
-            tasks, ancestries, target_stage.runs, k, target_stage.generations
-        )
+        target_stage = replace(target_stage, population=k)
     if (
         seeded
         and k is not None

@@ -174,15 +174,26 @@ class GenerationReport:
     best: np.ndarray  # (runs, m) best per objective per run, paper's sign
     mean: np.ndarray  # (runs, m)
     solved_fraction: np.ndarray  # (runs,) target stage: share with target_time < 1
+    evaluated_solved: np.ndarray  # (runs,) target stage: that share of the genomes evaluated
+    # in this generation (the offspring; at generation 0 the initial population)
+
+
+HISTORY = ("best", "mean", "solved", "evaluated_solved")
+"""A group's per-generation history, by name: best and mean (generations, runs, m) of the
+population after survival, in the paper's sign; solved, the share of that population with
+target time < 1, and evaluated_solved, the share of the genomes evaluated in the generation
+(the offspring; at generation 0 the initial population), both (generations, runs) and 0 in the
+source stage. The two shares are the two readings of the paper's P (docs/DESIGN.md)."""
 
 
 def empty_history(group: Group) -> dict[str, np.ndarray]:
-    """A group's history before its first generation: best, mean (0, runs, m), solved (0, runs)."""
+    """A group's history before its first generation: every name of HISTORY, 0 generations."""
     m = len(group.objectives)
     return {
         "best": np.zeros((0, group.runs, m)),
         "mean": np.zeros((0, group.runs, m)),
         "solved": np.zeros((0, group.runs)),
+        "evaluated_solved": np.zeros((0, group.runs)),
     }
 
 
@@ -280,10 +291,11 @@ class GroupEvolution(_Evolution):
         group, n = self.group, self.config.pop_size
         if self.asked is None:
             raise RuntimeError(f"group {group.name}: tell without ask")
-        self.stack = tell_stack(self.stack, self.config, self.asked, F.reshape(group.runs, n, -1))
+        evaluated = F.reshape(group.runs, n, -1)
+        self.stack = tell_stack(self.stack, self.config, self.asked, evaluated)
         self.asked = None
         self.boundary = [rng.bit_generator.state for rng in self.stack.rngs]
-        return _record_generation(self, _told(self.stack.F))
+        return _record_generation(self, _told(self.stack.F), evaluated)
 
     def checkpoint_arrays(self) -> dict[str, np.ndarray]:
         """The arrays of the group's checkpoint file (states at the last boundary, history)."""
@@ -312,23 +324,39 @@ def _told(array: np.ndarray | None) -> np.ndarray:
     return array
 
 
-def _record_generation(evolution: _Evolution, minimised: np.ndarray) -> GenerationReport:
+def solved_share(group: Group, minimised: np.ndarray) -> np.ndarray:
+    """The share of each run's genomes that solve the target task (target time < 1), from their
+    minimised objectives (runs, n, m) -> (runs,); zeros in the source stage."""
+    if group.stage != "target":
+        return np.zeros(group.runs)
+    share: np.ndarray = (reported_objectives(minimised, group.objectives)[..., 0] < 1.0).mean(
+        axis=1
+    )
+    return share
+
+
+def _record_generation(
+    evolution: _Evolution, minimised: np.ndarray, evaluated: np.ndarray
+) -> GenerationReport:
     """The report of the generation just told (the populations' minimised objectives (runs, n,
-    m)), appended to the evolution's history."""
+    m), and those of the genomes evaluated in it (runs, n', m)), appended to the history."""
     group = evolution.group
     population_F = reported_objectives(minimised, group.objectives)  # (runs, n, m)
     best = np.where(
         [MAXIMISED[o] for o in group.objectives], population_F.max(axis=1), population_F.min(axis=1)
     )
-    solved = (
-        (population_F[..., 0] < 1.0).mean(axis=1)
-        if group.stage == "target"
-        else np.zeros(group.runs)
+    report = GenerationReport(
+        group,
+        evolution.generation,
+        best,
+        population_F.mean(axis=1),
+        solved_share(group, minimised),
+        solved_share(group, evaluated),
     )
-    report = GenerationReport(group, evolution.generation, best, population_F.mean(axis=1), solved)
     evolution.history_new["best"].append(best)
     evolution.history_new["mean"].append(report.mean)
-    evolution.history_new["solved"].append(solved)
+    evolution.history_new["solved"].append(report.solved_fraction)
+    evolution.history_new["evaluated_solved"].append(report.evaluated_solved)
     return report
 
 
@@ -390,7 +418,7 @@ class CMAGroupEvolution(_Evolution):
             for state, X, f in zip(self.pending, self.asked, F, strict=True)
         ]
         self.asked = self.pending = None
-        return _record_generation(self, np.stack([_told(s.F) for s in self.boundary]))
+        return _record_generation(self, np.stack([_told(s.F) for s in self.boundary]), F)
 
     def states(self) -> list[MOCMAState]:
         return list(self.boundary)
@@ -540,12 +568,17 @@ def _states_from_npz(data: Any) -> tuple[list[NSGA2State], dict[str, np.ndarray]
 
 
 def _history_from_npz(data: Any) -> dict[str, np.ndarray]:
-    """A checkpoint's per-generation history (its `history_<name>` arrays), by name."""
-    return {
+    """A checkpoint's per-generation history (its `history_<name>` arrays), by name. A
+    checkpoint written before evaluated_solved existed gets NaN for its generations (unknown,
+    not zero)."""
+    history = {
         k.removeprefix("history_"): np.array(data[k])
         for k in data.files
         if k.startswith("history_")
     }
+    if "evaluated_solved" not in history and "solved" in history:
+        history["evaluated_solved"] = np.full(history["solved"].shape, np.nan)
+    return history
 
 
 def _bytes_array(data: bytes) -> np.ndarray:
@@ -700,7 +733,7 @@ class Pipeline:
             eta_m=ops.eta_m,
             p_crossover=ops.p_crossover,
             p_mutation=ops.p_mutation,
-            ties=ops.ties,
+            ties=(self.config.target.ties or ops.ties) if group.stage == "target" else ops.ties,
             tournament=ops.tournament,
         )
 
@@ -874,6 +907,8 @@ class Pipeline:
                 int(np.argmax(h > 0)) + 1 if (h > 0).any() else None for h in history["solved"].T
             ]
             summary["first_solver_generation_per_run"] = solved_at
+            # P's second reading: the share of the last generation's evaluated offspring
+            summary["evaluated_solved_fraction_per_run"] = history["evaluated_solved"][-1].tolist()
         atomic_write_text(self.files.results(group.name), json.dumps(summary, indent=1))
         # Written last: its presence marks the group done.
         atomic_write_npz(

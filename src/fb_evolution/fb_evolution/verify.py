@@ -41,6 +41,7 @@ from fb_evolution.evaluation import Evaluator
 from fb_evolution.experiment import ExperimentConfig, load_run_config
 from fb_evolution.fingerprints import ANCESTOR_FILES, ancestor_files, file_fingerprint
 from fb_evolution.pipeline import (
+    HISTORY,
     GenerationReport,
     Group,
     LocalEvaluator,
@@ -55,9 +56,6 @@ from fb_evolution.provenance import code_state, numerics
 from fb_evolution.stop_signals import StopSignals
 
 PROG = "verify"
-HISTORY = ("best", "mean", "solved")
-"""The per-generation history a population file holds (history_<name>: (generations, runs,
-...))."""
 
 
 class BadInput(ValueError):

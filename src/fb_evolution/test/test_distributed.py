@@ -11,7 +11,7 @@ import pytest
 
 from fb_evolution.distributed import evolve_segment
 from fb_evolution.experiment import load_experiment
-from fb_evolution.pipeline import GroupEvolution, LocalEvaluator, Pipeline, write_config
+from fb_evolution.pipeline import HISTORY, GroupEvolution, LocalEvaluator, Pipeline, write_config
 from fb_sim.arena import load_arena
 
 TINY = [
@@ -50,7 +50,7 @@ def test_a_chain_of_segments_is_the_local_pipelines_group(tmp_path, ties):
         assert [r.generation for r in reports] == list(range(1, group.generations + 1))
         with np.load(pipeline.files.population(group.name)) as data:
             np.testing.assert_array_equal(data["X"], np.stack([s.X for s in states]))
-            for key in ("best", "mean", "solved"):
+            for key in HISTORY:
                 np.testing.assert_array_equal(data[f"history_{key}"], history[key])
         # a long segment evolves the group to its end in one task
         states, history, got = evolve_segment(

@@ -211,3 +211,79 @@ def test_bootstrap_check_random_start_runs_and_resume(tmp_path):
     other = str(default_arena_path().with_name("fb-family-1.yaml"))
     with pytest.raises(ValueError, match="another arena"):
         random_start_runs(tmp_path, other, tasks=["T1"], runs=2, population=8, generations=3)
+
+
+def test_the_two_shares_of_solvers_survivors_and_evaluated(tmp_path):
+    """P's two readings per generation: `solved` is the share of the population after survival
+    with target time < 1, `evaluated_solved` the share of the genomes evaluated in that
+    generation. With solvers only among the offspring of generation 1, the survivors keep every
+    one of them (each beats a non-solver), so the two shares differ in a known way."""
+    from fb_evolution.pipeline import Group, GroupEvolution
+
+    config = load_experiment("smoke", assignments=TINY, seed=5)
+    pipeline = Pipeline(config, tmp_path, LocalEvaluator(load_arena()))
+    group = Group("target-T1-random", "target", "T1", "random", 2, 8, 3)
+    evolution = GroupEvolution.new(group, pipeline.nsga2_config(group), config.seed, None)
+    evolution.ask()
+    first = evolution.tell(np.ones((16, 1)))  # generation 0: nobody solves
+    np.testing.assert_array_equal(first.evaluated_solved, [0.0, 0.0])
+    evolution.ask()
+    times = np.ones((2, 8, 1))
+    times[0, :3] = 0.5  # run 0: 3 of its 8 offspring solve; run 1: all 8 do
+    times[1, :] = 0.7
+    report = evolution.tell(times.reshape(16, 1))
+    np.testing.assert_array_equal(report.evaluated_solved, [3 / 8, 1.0])
+    np.testing.assert_array_equal(report.solved_fraction, [3 / 8, 1.0])
+    evolution.ask()
+    times = np.ones((16, 1))  # generation 2: no offspring solves; the survivors keep theirs
+    report = evolution.tell(times)
+    np.testing.assert_array_equal(report.evaluated_solved, [0.0, 0.0])
+    np.testing.assert_array_equal(report.solved_fraction, [3 / 8, 1.0])
+    history = evolution.history()
+    assert history["evaluated_solved"].shape == history["solved"].shape == (3, 2)
+    np.testing.assert_array_equal(history["evaluated_solved"][:, 0], [0.0, 3 / 8, 0.0])
+
+
+def test_results_hold_the_last_generations_evaluated_share(tmp_path):
+    """A finished target group's results file holds both shares per run: the survivors'
+    (solved_fraction_per_run) and the last generation's evaluated genomes'
+    (evaluated_solved_fraction_per_run), the latter equal to the population file's history."""
+    config = load_experiment("smoke", assignments=TINY, seed=3)
+    write_config(config, tmp_path, {})
+    pipeline = Pipeline(config, tmp_path, LocalEvaluator(load_arena()))
+    pipeline.run()
+    targets = [g for g in pipeline.groups if g.stage == "target"]
+    assert targets
+    for group in targets:
+        result = json.loads(pipeline.files.results(group.name).read_text())
+        with np.load(pipeline.files.population(group.name)) as data:
+            evaluated = np.array(data["history_evaluated_solved"])
+            survivors = np.array(data["history_solved"])
+        assert evaluated.shape == survivors.shape == (group.generations, group.runs)
+        assert result["evaluated_solved_fraction_per_run"] == evaluated[-1].tolist()
+        assert result["solved_fraction_per_run"] == survivors[-1].tolist()
+
+
+def test_target_ties_change_the_target_stage_alone(tmp_path, arena, uninterrupted):
+    """target.ties=parents beside nsga2.ties=random (TINY's smoke preset): the source stage and
+    the ancestor sets are the uninterrupted run's bit for bit, the target groups are evolved
+    under the other rule (their populations differ), and the target groups' NSGA-II settings
+    name it."""
+    config = load_experiment("smoke", assignments=[*TINY, "target.ties=parents"], seed=5)
+    assert config.nsga2.ties == "random" and config.target.ties == "parents"
+    run_dir = tmp_path / "target-parents"
+    run(config, run_dir, LocalEvaluator(arena))
+    got = read_all(run_dir)
+    assert got.keys() == uninterrupted.keys()
+    source = [k for k in got if k.split("/")[0] in ("source-EMO", "source-ESO", "EMO", "ESO")]
+    assert len(source) >= 4
+    for key in source:
+        np.testing.assert_array_equal(got[key], uninterrupted[key], err_msg=key)
+    assert any(not np.array_equal(got[k], uninterrupted[k]) for k in got if k.startswith("target-"))
+    pipeline = Pipeline(config, run_dir, LocalEvaluator(arena))
+    rules = {g.stage: pipeline.nsga2_config(g).ties for g in pipeline.groups}
+    assert rules == {"source": "random", "target": "parents"}
+    # null (the preset's) is nsga2.ties; a rule that does not exist is named in the error
+    assert load_experiment("paper").target.ties is None
+    with pytest.raises(ConfigError, match=r"target\.ties"):
+        load_experiment("paper", assignments=["target.ties=index"])

@@ -22,6 +22,9 @@ target:                    # stage 2: the family of target tasks, seeded with th
   runs: 10
   population: null         # null: the size of the EMO ancestor set (the paper's 86 was that)
   generations: 500
+  ties: null               # null: nsga2.ties; a rule (random, parents) changes the target
+                           # stage's tie rule alone, the source stage (and so the ancestor
+                           # sets) staying bit for bit those of nsga2.ties
 nsga2:
   eta_c: 15.0              # SBX distribution index (ours to choose: DESIGN.md)
   eta_m: 20.0              # polynomial mutation distribution index
