@@ -7,6 +7,8 @@ before testing (e.g. its share of runs with a solver), never pooled as if indepe
 
     paired_exact(a, b)            exact paired test over sign flips (Wilcoxon's statistic or the
                                   mean difference), ties and zeros handled by enumeration
+    paired_permutation(a, b, rng) the same test, exact up to MAX_EXACT_PAIRS non-zero pairs,
+                                  else from random sign flips (many units, e.g. 30 trails)
     sign_test(a, b)               exact two-sided sign test
     fisher_exact(k_a, n_a, k_b, n_b)   counts: two-sided Fisher's exact test, the difference of
                                   the proportions and the odds ratio
@@ -43,11 +45,13 @@ __all__ = [
     "holm",
     "minimum_p",
     "paired_exact",
+    "paired_permutation",
     "sign_test",
 ]
 
 MAX_EXACT_PAIRS = 20
-"""paired_exact enumerates 2^n sign patterns: up to n = 20 (about a million)."""
+"""paired_exact enumerates 2^n sign patterns of the n non-zero differences: up to n = 20 (about
+a million)."""
 
 
 @dataclass(frozen=True)
@@ -113,7 +117,8 @@ def minimum_p(n: int) -> float:
 
 
 def paired_exact(a: ArrayLike, b: ArrayLike, statistic: str = "wilcoxon") -> PairedTest:
-    """Exact two-sided paired test of a against b, (n,) each, n <= MAX_EXACT_PAIRS.
+    """Exact two-sided paired test of a against b, (n,) each, with at most MAX_EXACT_PAIRS
+    non-zero differences.
 
     Under the null hypothesis each pair's difference is as likely positive as negative, so every
     one of the 2^n sign patterns of the differences is equally likely; the p-value is the share
@@ -122,32 +127,84 @@ def paired_exact(a: ArrayLike, b: ArrayLike, statistic: str = "wilcoxon") -> Pai
     statistic: "wilcoxon" (the signed-rank sum W+ - W-) or "mean" (the mean difference).
     """
     x, y = _paired(a, b)
+    d, magnitude, observed = _signed(x, y, statistic)
+    nonzero = int(np.count_nonzero(d))
+    if nonzero > MAX_EXACT_PAIRS:
+        raise ValueError(
+            f"paired_exact enumerates 2^n patterns of the n non-zero differences: "
+            f"n <= {MAX_EXACT_PAIRS}, got {nonzero} (paired_permutation draws them instead)"
+        )
+    if nonzero == 0:
+        return PairedTest(statistic, 0.0, 1.0, 0.0, x.size, 0)
+    # every sign pattern of the non-zero differences (exact; 2^nonzero of them)
+    m = magnitude[d != 0.0]
+    signs = np.array(list(itertools.product((-1.0, 1.0), repeat=nonzero)))
+    p = float(np.mean(_at_least_as_far(signs @ m, observed, m)))
+    return PairedTest(statistic, observed, p, _effect(d, m, observed, statistic), x.size, nonzero)
+
+
+def _signed(
+    x: NDArray[np.float64], y: NDArray[np.float64], statistic: str
+) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+    """The differences d = x - y (n,), the magnitudes the statistic sums with d's signs (n,:
+    the ranks of |d| among the non-zero ones, 0 for zeros; or |d| / n) and the observed
+    statistic."""
     if statistic not in ("wilcoxon", "mean"):
         raise ValueError(f"statistic must be 'wilcoxon' or 'mean', got {statistic!r}")
-    n = x.size
-    if n > MAX_EXACT_PAIRS:
-        raise ValueError(f"paired_exact enumerates 2^n patterns: n <= {MAX_EXACT_PAIRS}, got {n}")
     d = x - y
-    nonzero = int(np.count_nonzero(d))
     if statistic == "wilcoxon":
         magnitude = np.zeros_like(d)
         magnitude[d != 0.0] = scipy_stats.rankdata(np.abs(d[d != 0.0]))
     else:
-        magnitude = np.abs(d) / n
-    observed = float(np.sum(np.sign(d) * magnitude))
-    if nonzero == 0:
-        return PairedTest(statistic, 0.0, 1.0, 0.0, n, 0)
-    # every sign pattern of the non-zero differences (exact; 2^nonzero of them)
+        magnitude = np.abs(d) / d.size
+    return d, magnitude, float(np.sum(np.sign(d) * magnitude))
+
+
+def _at_least_as_far(
+    null: NDArray[np.float64], observed: float, magnitude: NDArray[np.float64]
+) -> NDArray[np.bool_]:
+    """Which null statistics are at least as far from 0 as the observed one (up to rounding)."""
+    tolerance = 1e-12 * max(1.0, float(np.sum(magnitude)))
+    far: NDArray[np.bool_] = np.abs(null) >= abs(observed) - tolerance
+    return far
+
+
+def _effect(
+    d: NDArray[np.float64], m: NDArray[np.float64], observed: float, statistic: str
+) -> float:
+    """The rank-biserial correlation (wilcoxon) or the mean difference (mean)."""
+    return observed / float(np.sum(m)) if statistic == "wilcoxon" else float(np.mean(d))
+
+
+def paired_permutation(
+    a: ArrayLike,
+    b: ArrayLike,
+    rng: np.random.Generator,
+    statistic: str = "wilcoxon",
+    draws: int = 100_000,
+) -> PairedTest:
+    """paired_exact's test for any number of pairs: exact (by enumeration) when at most
+    MAX_EXACT_PAIRS differences are non-zero, else from `draws` random sign patterns of the
+    non-zero differences drawn from rng, the p-value (1 + hits) / (1 + draws) (never 0: the
+    observed pattern counts as one of the null's). The record's `test` is the statistic's
+    name, with "~" appended when the p-value was drawn."""
+    x, y = _paired(a, b)
+    d, magnitude, observed = _signed(x, y, statistic)
+    nonzero = int(np.count_nonzero(d))
+    if nonzero <= MAX_EXACT_PAIRS:
+        return paired_exact(x, y, statistic)
+    if draws < 1:
+        raise ValueError(f"draws must be >= 1, got {draws}")
     m = magnitude[d != 0.0]
-    signs = np.array(list(itertools.product((-1.0, 1.0), repeat=nonzero)))
-    null = signs @ m
-    tolerance = 1e-12 * max(1.0, float(np.sum(m)))
-    p = float(np.mean(np.abs(null) >= abs(observed) - tolerance))
-    if statistic == "wilcoxon":
-        effect = observed / float(np.sum(m))
-    else:
-        effect = float(np.mean(d))
-    return PairedTest(statistic, observed, p, effect, n, nonzero)
+    hits = 0
+    for start in range(0, draws, 10_000):  # in chunks: (10,000, n) signs at a time
+        size = min(10_000, draws - start)
+        signs = rng.integers(0, 2, size=(size, nonzero)) * 2.0 - 1.0
+        hits += int(np.count_nonzero(_at_least_as_far(signs @ m, observed, m)))
+    p = (1.0 + hits) / (1.0 + draws)
+    return PairedTest(
+        f"{statistic}~", observed, p, _effect(d, m, observed, statistic), x.size, nonzero
+    )
 
 
 def sign_test(a: ArrayLike, b: ArrayLike) -> PairedTest:

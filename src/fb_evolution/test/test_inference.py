@@ -13,6 +13,7 @@ from fb_evolution.inference import (
     holm,
     minimum_p,
     paired_exact,
+    paired_permutation,
     sign_test,
 )
 
@@ -59,7 +60,7 @@ def test_no_difference_is_p_one_and_bad_input_is_refused():
     with pytest.raises(ValueError, match="equal"):
         paired_exact([1, 2], [1])
     with pytest.raises(ValueError, match="n <= 20"):
-        paired_exact(np.arange(21), np.zeros(21))
+        paired_exact(np.arange(1, 22), np.zeros(21))
     with pytest.raises(ValueError, match="statistic"):
         paired_exact([1], [0], "median")
 
@@ -101,3 +102,38 @@ def test_holm_by_hand_and_in_the_inputs_order():
     assert holm([]).size == 0
     with pytest.raises(ValueError, match=r"\[0, 1\]"):
         holm([0.2, 1.5])
+
+
+def test_zero_differences_do_not_count_towards_the_enumeration():
+    """Zero differences flip to themselves: 25 pairs of which 10 differ give the p-value of
+    those 10 alone (and are enumerated, though 25 > MAX_EXACT_PAIRS)."""
+    rng = np.random.default_rng(4)
+    a, b = rng.normal(size=10), rng.normal(size=10)
+    padded = paired_exact(np.r_[a, np.ones(15)], np.r_[b, np.ones(15)])
+    alone = paired_exact(a, b)
+    assert padded.p_value == alone.p_value and padded.n == 25 and padded.n_nonzero == 10
+
+
+def test_paired_permutation_is_exact_when_it_can_be_and_drawn_otherwise():
+    rng = np.random.default_rng(11)
+    # up to 20 non-zero differences: the exact test itself, whatever the number of pairs
+    a, b = rng.normal(size=30), rng.normal(size=30)
+    b[:12] = a[:12]
+    exact = paired_permutation(a, b, np.random.default_rng(0))
+    assert exact == paired_exact(a, b) and exact.test == "wilcoxon"
+    # 30 non-zero differences: drawn, reproducible from the generator, within Monte Carlo error
+    # of the exact distribution's p (scipy's exact Wilcoxon, no ties here)
+    a, b = rng.normal(size=30) + 0.35, rng.normal(size=30)
+    drawn = paired_permutation(a, b, np.random.default_rng(1), draws=40_000)
+    again = paired_permutation(a, b, np.random.default_rng(1), draws=40_000)
+    assert drawn == again and drawn.test == "wilcoxon~" and drawn.n_nonzero == 30
+    truth = scipy_stats.wilcoxon(a, b, method="exact").pvalue
+    error = math.sqrt(truth * (1 - truth) / 40_000)
+    assert abs(drawn.p_value - truth) < 4 * error + 1 / 40_001
+    # the observed pattern is one of the null's: p is never 0
+    far = paired_permutation(
+        np.arange(1, 31) + 100.0, np.zeros(30), np.random.default_rng(2), draws=99
+    )
+    assert far.p_value == pytest.approx(1 / 100)
+    with pytest.raises(ValueError, match="draws"):
+        paired_permutation(a, b, np.random.default_rng(1), draws=0)
