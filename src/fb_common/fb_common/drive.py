@@ -13,7 +13,7 @@ import numpy as np
 from fb_common.units import CM
 
 NETWORK_OUTPUT_UNIT = CM
-"""Network outputs in (-0.5, 0.5) are wheel speeds in cm/s (DESIGN): output * CM is m/s."""
+"""Network outputs in (-0.5, 0.5) are wheel speeds in cm/s (docs/DESIGN.md): output * CM is m/s."""
 
 
 def wheels_to_twist(left: Any, right: Any, wheelbase: float) -> tuple[Any, Any]:

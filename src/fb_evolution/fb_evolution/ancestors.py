@@ -1,6 +1,6 @@
 """Family ancestors: the genomes that seed every target task, chosen from the source-stage runs.
 
-DESIGN.md's definitions (paper section IV-C), over the final populations of the source runs:
+docs/DESIGN.md's definitions (paper section IV-C), over the final populations of the source runs:
 
 * EMO ancestors, the paper's rule (``k=None``, config ``source.ancestors: nondominated``): the
   union of the runs' final fronts (rank 0 of each run's final population), non-dominated sorting

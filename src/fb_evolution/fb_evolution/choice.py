@@ -65,7 +65,7 @@ class Probe:
     def score(self) -> tuple[float, ...]:
         """The relatedness key, larger = more related: the share finishing (>= 4 lights), then
         >= 3, >= 2, >= 1, then the best time (lower is better): a seeded run succeeds when some
-        ancestors already get far along the trail (DESIGN.md), so depth outranks breadth."""
+        ancestors already get far along the trail (docs/DESIGN.md), so depth outranks breadth."""
         a = self.at_least
         return (a[3], a[2], a[1], a[0], -self.best_time)
 

@@ -13,7 +13,7 @@ per call whatever the masks turn out to be (so a run's random stream depends onl
 The powers are fb_common.detmath's (IEEE arithmetic only), not numpy's CPU-dispatched ``power``:
 a seed gives the same children on every CPU.
 
-Defaults (ours to choose, DESIGN.md): ``ETA_C = 15`` and ``ETA_M = 20``, the distribution
+Defaults (ours to choose, docs/DESIGN.md): ``ETA_C = 15`` and ``ETA_M = 20``, the distribution
 indices of Deb's NSGA-II examples and of pymoo's NSGA2; per pair crossover rate 1 and per gene
 mutation rate ``1 / n_var`` as in the paper's Table 1; per variable crossover probability 0.5 and
 child exchange probability 0.5 as in Deb's code and pymoo.

@@ -920,7 +920,7 @@ class Pipeline:
         )
 
     def ensure_ancestors(self) -> None:
-        """Family ancestors from the finished source groups (DESIGN.md's definitions): the
+        """Family ancestors from the finished source groups (docs/DESIGN.md's definitions): the
         NSGA-II ones (`ensure_nsga2_ancestors`), then the MO-CMA-ES ones if the run has them."""
         self.ensure_nsga2_ancestors()
         if self.config.source.mocma:

@@ -1,8 +1,8 @@
 """How related a target trail is to the source task and to a set of family ancestors.
 
-Two kinds of measure per trail (DESIGN.md: a seeded run succeeds when some ancestors already reach
-3 of the 4 lights at generation 0, so "related" should mean "the ancestors' behaviour already
-covers the trail"):
+Two kinds of measure per trail (docs/DESIGN.md, sections 3.5 and 7: a seeded run appears to
+succeed when some ancestors already get far along the trail at generation 0, so "related" should
+mean "the ancestors' behaviour already covers the trail"):
 
 structural (the maze and the lights only, no genomes):
   light_to_source_m   mean over the trail's 4 lights of the free-space distance to the nearest

@@ -1,4 +1,4 @@
-"""Family ancestors (DESIGN.md): EMO by union of fronts, rank, crowding; ESO by F2."""
+"""Family ancestors (docs/DESIGN.md): EMO by union of fronts, rank, crowding; ESO by F2."""
 
 import numpy as np
 import pytest

@@ -31,7 +31,7 @@ def test_the_paper_preset_has_table_1s_numbers():
     )
     assert (config.target.runs, config.target.generations) == (10, 500)
     # the paper's ancestor rule (the whole non-dominated set), whose size sizes the population;
-    # survival's ties broken at random (pymoo, Deb's code): chosen before any run (DESIGN.md)
+    # survival's ties broken at random (pymoo, Deb's code): chosen before any run (docs/DESIGN.md)
     assert config.source.ancestors == "nondominated" and config.target.population is None
     assert config.nsga2.ties == "random" and config.nsga2.p_crossover == 1.0
     # the mating tournament compares ranks (the NSGA-II paper's crowded comparison)

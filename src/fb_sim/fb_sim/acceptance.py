@@ -1,5 +1,5 @@
-"""Acceptance test of a task family (DESIGN.md): three verdicts per target trail and one per
-source task, in seconds.
+"""Acceptance test of a task family (docs/DESIGN.md, section 4): three verdicts per target trail
+and one per source task, in seconds.
 
 (1) bootstrap: of N random genomes (seeded) the fraction reaching at least 3 of the trail's 4
     lights is at most a threshold (default 0: none);

@@ -39,8 +39,8 @@ from fb_sim.routes import DEFAULT_GRID_STEP
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
         prog="acceptance",
-        description="Acceptance test of a task family (DESIGN.md): three verdicts per target trail "
-        "and one per source task, in seconds.",
+        description="Acceptance test of a task family (docs/DESIGN.md): three verdicts per target "
+        "trail and one per source task, in seconds.",
         epilog="Exit status: 0 every trail passes every check, 1 some check fails, 2 bad usage "
         "or a bad arena file.",
     )

@@ -26,7 +26,7 @@ target:                    # stage 2: the family of target tasks, seeded with th
                            # stage's tie rule alone, the source stage (and so the ancestor
                            # sets) staying bit for bit those of nsga2.ties
 nsga2:
-  eta_c: 15.0              # SBX distribution index (ours to choose: DESIGN.md)
+  eta_c: 15.0              # SBX distribution index (ours to choose: docs/DESIGN.md)
   eta_m: 20.0              # polynomial mutation distribution index
   p_crossover: 1.0         # Table 1: crossover rate 1
   p_mutation: null         # null: 1 / genome length per gene (Table 1: 1/55)
