@@ -81,6 +81,15 @@ def test_table2_has_the_papers_rows_and_columns(smoke_run):
             for t in TASKS
         ]
         assert all(0.0 <= v <= 100.0 for v in p)
+        # P's second reading after the paper's rows: the results' evaluated shares, pooled
+        assert got[3] == "P_evaluated", got
+        (evaluated,) = [r for r in rows if r["ancestry"] == ancestry and r["row"] == "P_evaluated"]
+        for task in TASKS:
+            result = json.loads(
+                (smoke_run / "results" / f"target-{task}-{ancestry}.json").read_text()
+            )
+            shares = result["evaluated_solved_fraction_per_run"]
+            assert float(evaluated[task]) == pytest.approx(100.0 * np.mean(shares))
 
 
 def test_bags_are_read_by_rosbags_and_mcap_ros2_and_match_the_engine(smoke_run):

@@ -342,6 +342,43 @@ def ancestor_set_sizes(pipeline: Pipeline) -> dict[str, Any]:
     return out
 
 
+def evaluated_P(pipeline: Pipeline) -> dict[str, dict[str, float | None]]:
+    """ancestry -> task -> P's second reading, the % of the last generation's evaluated genomes
+    that solve, pooled over the runs (results/<group>.json's evaluated_solved_fraction_per_run;
+    None for a group whose results predate it). The first reading, the final population's
+    share, is Table 2's P row (docs/DESIGN.md: the two readings of P)."""
+    out: dict[str, dict[str, float | None]] = {}
+    for group in pipeline.groups:
+        if group.stage != "target" or not pipeline.done(group):
+            continue
+        result = json.loads(pipeline.files.results(group.name).read_text())
+        shares = result.get("evaluated_solved_fraction_per_run")
+        out.setdefault(group.ancestry, {})[group.task] = (
+            None if shares is None else 100.0 * float(np.mean(shares))
+        )
+    return out
+
+
+def with_evaluated_P(
+    rows: list[dict[str, Any]], evaluated: dict[str, dict[str, float | None]]
+) -> list[dict[str, Any]]:
+    """Table 2's rows with a row P_evaluated (`evaluated_P`) after each ancestry's paper rows
+    (P, M, B), before the spread rows."""
+    out: list[dict[str, Any]] = []
+    for row in rows:
+        out.append(row)
+        if row["row"] == "B":
+            shares = evaluated.get(str(row["ancestry"]), {})
+            out.append(
+                {
+                    "ancestry": row["ancestry"],
+                    "row": "P_evaluated",
+                    **{t: shares.get(t) for t in row if t not in ("ancestry", "row")},
+                }
+            )
+    return out
+
+
 def write_report(run_dir: Path) -> dict[str, Any]:
     """Write table2.csv, table2.md, rank_tests.md, summary.json and figures/ in `run_dir`."""
     run_dir = Path(run_dir)
@@ -355,7 +392,8 @@ def write_report(run_dir: Path) -> dict[str, Any]:
         summary["provenance"] = json.loads(provenance.read_text())
     if times:
         tasks = [t for t in config.target.tasks if any(t in v for v in times.values())]
-        rows = table2_rows(times, tasks)
+        evaluated = evaluated_P(pipeline)
+        rows = with_evaluated_P(table2_rows(times, tasks), evaluated)
         write_table2_csv(rows, run_dir / "table2.csv")
         table = format_table2_markdown(rows)
         choices = auto_choices(pipeline)
@@ -363,6 +401,8 @@ def write_report(run_dir: Path) -> dict[str, Any]:
             run_dir / "table2.md",
             f"# Table 2 of run {run_dir.name}\n\n"
             "P: % of the final population solving the task (pooled over runs); "
+            "P_evaluated: % of the last generation's evaluated genomes (its offspring) solving, "
+            "pooled over runs (the paper's P read the other way; docs/DESIGN.md); "
             "M: median normalised time to the last light (failures count 1); "
             "B: best time. Spread rows: per-run P.\n\n"
             + table
@@ -394,6 +434,7 @@ def write_report(run_dir: Path) -> dict[str, Any]:
                     k: getattr(summarise_task(runs), k)
                     for k in ("P", "M", "B", "P_min", "P_max", "runs_solving")
                 }
+                | {"P_evaluated": evaluated.get(a, {}).get(t)}
                 for t, runs in per_task.items()
             }
             for a, per_task in times.items()
