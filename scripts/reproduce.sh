@@ -1,21 +1,26 @@
 #!/usr/bin/env bash
-# Regenerate docs/results/ from scratch on the shipped family (fb-family-2, frozen: its SHA-256
+# Regenerate the single-seed reproduction (docs/results/superseded/old-math/reproduction/) from scratch on the shipped family (fb-family-2, frozen: its SHA-256
 # is docs/results/family.sha256, committed before any comparison ran on it):
 #   1. the acceptance check (fb_sim) and the random-start runs of the bootstrap check;
 #   2. the paper preset (ties: random, ancestors: nondominated, chosen before the runs) with
 #      three evolution seeds, and each other combination of ties x ancestors with the first;
 #   3. the published summary (scripts/publish_results.py).
 # Usage: scripts/reproduce.sh [RUNS_DIR]   (default runs/; finished runs are reused, stopped
-# ones resumed). About 45 minutes on a 2-core machine (docs/results/README.md: cost).
+# ones resumed). About 45 minutes on a 2-core machine (its README: cost).
 # The previous family's results: scripts/reproduce_fb_family_1.sh.
+# SUPERSEDED: its results are kept under docs/results/superseded/old-math/reproduction (made with the old math and one
+# source seed each; docs/results/superseded/old-math/README.md says why). Run today, it writes
+# there again and its numbers differ from the published ones. The current results:
+# scripts/replicate_reproduction.sh and scripts/replicate_study.sh.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 RUNS="${1:-runs}"
-DOCS=docs/results
+DOCS=docs/results/superseded/old-math/reproduction
+FROZEN_SHA=docs/results/family.sha256
 FAMILY=src/fb_sim/fb_sim/config/arena.yaml
 SEEDS=(2015 2016 2017)
-sha256sum --check --quiet "$DOCS/family.sha256" || {
-  echo "reproduce: $FAMILY is not the frozen family of $DOCS/family.sha256" >&2; exit 1; }
+sha256sum --check --quiet "$FROZEN_SHA" || {
+  echo "reproduce: $FAMILY is not the frozen family of $FROZEN_SHA" >&2; exit 1; }
 mkdir -p "$DOCS" "$RUNS"
 
 start=$(date +%s)

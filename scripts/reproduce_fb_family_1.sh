@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
-# Regenerate docs/results/fb-family-1-parents/: the first published reproduction, on the first
+# Regenerate docs/results/superseded/old-math/fb-family-1-parents/: the first published reproduction, on the first
 # shipped family (fb-family-1), made before nsga2.ties and the paper's ancestor rule existed:
 # survival's ties by index (ties: parents) and 86 EMO ancestors by rank, then crowding (padded
 # with dominated genomes). Those choices are pinned here so it reproduces number for number.
 # Usage: scripts/reproduce_fb_family_1.sh [RUN_DIR]   (default runs/paper-seed2015)
+# SUPERSEDED: its results are kept under docs/results/superseded/old-math/fb-family-1-parents (made with the old math and one
+# source seed each; docs/results/superseded/old-math/README.md says why). Run today, it writes
+# there again and its numbers differ from the published ones. The current results:
+# scripts/replicate_reproduction.sh and scripts/replicate_study.sh.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 RUN="${1:-runs/paper-seed2015}"
-DOCS=docs/results/fb-family-1-parents
+DOCS=docs/results/superseded/old-math/fb-family-1-parents
 FAMILY=src/fb_sim/fb_sim/config/fb-family-1.yaml
 mkdir -p "$DOCS"
 ./run install/fb_sim/lib/fb_sim/acceptance --arena "$FAMILY" --json "$DOCS/acceptance.json" \

@@ -7,6 +7,10 @@
 #                      its source stages taken from A (scripts/share_source_stage.py)
 # then publishes each and compares A with B. Each study resumes if its directory exists.
 # Usage: scripts/reproduce_second_study.sh   (about 2 h on a 2-core machine; --scheduler local)
+# SUPERSEDED: its results are kept under docs/results/superseded/old-math/families (made with the old math and one
+# source seed each; docs/results/superseded/old-math/README.md says why). Run today, it writes
+# there again and its numbers differ from the published ones. The current results:
+# scripts/replicate_reproduction.sh and scripts/replicate_study.sh.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 FROZEN=docs/results/families/frozen
@@ -32,7 +36,7 @@ if [ ! -f runs/study2-heldout/study.yaml ]; then
   ./run python scripts/share_source_stage.py runs/study2-random runs/study2-heldout
 fi
 run runs/study2-heldout
-D=docs/results/families
+D=docs/results/superseded/old-math/families
 ./run python scripts/publish_study.py runs/study2-random "$D/second-study" \
   --reproduce scripts/reproduce_second_study.sh
 ./run python scripts/publish_study.py runs/study2-parents "$D/second-study-parents" \

@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# Regenerate docs/results/families/first-study/ from scratch: the study preset (N = 30 generated trails,
+# Regenerate docs/results/superseded/old-math/families/first-study/ from scratch: the study preset (N = 30 generated trails,
 # generator seed 1, evolution seed 2015, the paper's numbers), then the published summary.
 # Usage: scripts/reproduce_study.sh [STUDY_DIR]   (default runs/study-n30; resumed if it exists)
 # About an hour on a 2-core machine.
+# SUPERSEDED: its results are kept under docs/results/superseded/old-math/families/first-study (made with the old math and one
+# source seed each; docs/results/superseded/old-math/README.md says why). Run today, it writes
+# there again and its numbers differ from the published ones. The current results:
+# scripts/replicate_reproduction.sh and scripts/replicate_study.sh.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 STUDY="${1:-runs/study-n30}"
@@ -19,4 +23,4 @@ else
     --set experiment.overrides.target.population=86 \
     --set 'experiment.overrides.source.algorithms=[nsga2]' --output "$STUDY"
 fi
-./run python scripts/publish_study.py "$STUDY" docs/results/families/first-study
+./run python scripts/publish_study.py "$STUDY" docs/results/superseded/old-math/families/first-study
