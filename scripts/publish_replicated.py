@@ -2,7 +2,7 @@
 
     ./run python scripts/publish_replicated.py reproduction OUT RUN_DIR...
     ./run python scripts/publish_replicated.py study OUT --s1 STUDY... [--sh STUDY...]
-                                                         [--s2 STUDY...]
+                                                         [--s2 STUDY...] [--s3 STUDY...]
 
 reproduction: RUN_DIRs are evolve runs of the paper preset, one per source seed. Writes
   OUT/reproduction/: table2.md (P both ways, M, B beside the paper's), tests.md (R1 per task,
@@ -10,10 +10,11 @@ reproduction: RUN_DIRs are evolve runs of the paper preset, one per source seed.
   seed's success rate per start and task), and one folder per run (config, provenance, summary
   with fingerprints, results, ancestor sets: what `verify` needs to re-run a group).
 study: STUDY dirs are `study` runs, one per seed, of part S1 (the frozen trails), SH (the
-  held-out trails) and S2 (S1's trails and ancestor sets, the target stage's tie rule changed).
-  Writes OUT/study/: tests.md, tests.json, success.csv and the per-study folders. Checks that
-  every seed's S1, SH and S2 have the same ancestor sets (their fingerprints) and refuses if
-  not.
+  held-out trails), S2 (S1's trails and ancestor sets, the target stage's tie rule changed) and
+  S3 (S1's trails, 33 ancestors of S1's sets in a population of S1's size). Writes OUT/study/:
+  tests.md, tests.json, success.csv and the per-study folders. Checks that every seed's S1, SH
+  and S2 have the same ancestor sets (their fingerprints) and that S3's are subsets of S1's,
+  and refuses if not.
 
 Every run must be made by one commit with no uncommitted files (provenance.json), or the
 script refuses; the commit is printed in each file. Test randomness (bootstrap intervals and,
@@ -298,15 +299,53 @@ def reproduction(out: Path, run_dirs: Sequence[Path]) -> None:
 # ------------------------------------------------------------------------------------ study
 
 
-def study_table(study_dirs: Sequence[Path]) -> tuple[SeedTable, dict[int, dict[str, str]]]:
+def study_table(
+    study_dirs: Sequence[Path], starts: Sequence[str] = STARTS
+) -> tuple[SeedTable, dict[int, dict[str, str]], dict[int, Path]]:
+    """A part's success rates, each seed's ancestor fingerprints and experiment directory."""
     groups: list[GroupRuns] = []
-    prints = {}
+    prints, experiments = {}, {}
     for root in study_dirs:
         experiment = root / "experiment"
         seed = load_run_config(experiment / "config.yaml").seed
         groups += read_target_groups(experiment, seed)
         prints[seed] = ancestor_prints(experiment)
-    return SeedTable.of(groups, starts=STARTS), prints
+        experiments[seed] = experiment
+    return SeedTable.of(groups, starts=starts), prints, experiments
+
+
+def check_subsets(part: Path, whole: Path) -> None:
+    """Every ancestor of `part`'s EMO and ESO sets is a genome of `whole`'s (bit for bit)."""
+    for name in ("EMO", "ESO"):
+        with (
+            np.load(part / "ancestors" / f"{name}.npz") as a,
+            np.load(whole / "ancestors" / f"{name}.npz") as b,
+        ):
+            rows = {row.tobytes() for row in np.array(b["X"])}
+            if not all(row.tobytes() in rows for row in np.array(a["X"])):
+                raise Refused(f"{part}: its {name} set is not a subset of {whole}'s")
+
+
+def paired_parts(
+    a: SeedTable,
+    b: SeedTable,
+    starts: Sequence[str],
+    names: tuple[str, str],
+    rng: np.random.Generator,
+) -> list[Comparison]:
+    """Per start, part a against part b over their common seeds (trail means), Holm over the
+    starts (and, given both EMO and ESO, the change of EMO's lead over ESO)."""
+    common = [s for s in a.seeds if s in b.seeds]
+    ia, ib = [a.seeds.index(s) for s in common], [b.seeds.index(s) for s in common]
+    rows: list[tuple[str, str, str, Any, Any]] = [
+        (start, names[0], names[1], a.mean_over_tasks(start)[ia], b.mean_over_tasks(start)[ib])
+        for start in starts
+    ]
+    if "EMO" in starts and "ESO" in starts:
+        gap_a = a.mean_over_tasks("EMO")[ia] - a.mean_over_tasks("ESO")[ia]
+        gap_b = b.mean_over_tasks("EMO")[ib] - b.mean_over_tasks("ESO")[ib]
+        rows.append(("EMO − ESO", names[0], names[1], gap_a, gap_b))
+    return compare_all(rows, rng)
 
 
 def across_seeds(label: str, table: SeedTable, rng: np.random.Generator) -> list[Comparison]:
@@ -330,6 +369,15 @@ def within_seeds(table: SeedTable, rng: np.random.Generator) -> list[Comparison]
     )
 
 
+PART_STARTS = {"s1": STARTS, "sh": STARTS, "s2": STARTS, "s3": ("EMO", "ESO")}
+TITLES = {
+    "s1": "S1: the 30 frozen trails",
+    "sh": "SH: the 24 held-out trails",
+    "s2": "S2: the 30 frozen trails, the target stage's tie rule `parents`",
+    "s3": "S3: the 30 frozen trails, 33 ancestors in a population of S1's size",
+}
+
+
 def study(out: Path, parts: dict[str, Sequence[Path]]) -> None:
     dirs = [d for ds in parts.values() for d in ds]
     commit = one_commit(
@@ -338,19 +386,19 @@ def study(out: Path, parts: dict[str, Sequence[Path]]) -> None:
     rng = np.random.default_rng(TEST_SEED)
     tables: dict[str, SeedTable] = {}
     prints: dict[str, dict[int, dict[str, str]]] = {}
+    experiments: dict[str, dict[int, Path]] = {}
     for name, ds in parts.items():
-        tables[name], prints[name] = study_table(ds)
+        tables[name], prints[name], experiments[name] = study_table(ds, PART_STARTS[name])
     for name, by_seed in prints.items():  # one seed, one pair of ancestor sets
         for seed, p in by_seed.items():
-            if p != prints["s1"].get(seed, p):
+            if seed not in prints["s1"]:
+                raise Refused(f"seed {seed}: {name} has no S1 study to be read against")
+            if name == "s3":
+                check_subsets(experiments[name][seed], experiments["s1"][seed])
+            elif p != prints["s1"][seed]:
                 raise Refused(f"seed {seed}: {name}'s ancestor sets are not s1's")
     folder = out / "study"
     folder.mkdir(parents=True, exist_ok=True)
-    titles = {
-        "s1": "S1: the 30 frozen trails",
-        "sh": "SH: the 24 held-out trails",
-        "s2": "S2: the 30 frozen trails, target stage's tie rule `parents`",
-    }
     text = [
         "# The study over ancestor-set pairs\n",
         f"Made by `scripts/publish_replicated.py` at commit `{commit}`; protocol: "
@@ -360,11 +408,13 @@ def study(out: Path, parts: dict[str, Sequence[Path]]) -> None:
     ]
     record: dict[str, Any] = {"commit": commit, "test_seed": TEST_SEED, "parts": {}}
     for name, table in tables.items():
+        if name == "s3":
+            continue  # read against S1 below
         n = len(table.seeds)
         over = across_seeds("trail mean", table, rng)
         within = within_seeds(table, rng)
         text += [
-            f"## {titles[name]}\n",
+            f"## {TITLES[name]}\n",
             f"Seeds {', '.join(map(str, table.seeds))}; {len(table.tasks)} trails.\n",
             "**Over seeds** (the claim): per seed, a start's success rate averaged over the "
             f"trails; exact paired Wilcoxon over the {n} seeds (smallest possible two-sided p "
@@ -382,35 +432,33 @@ def study(out: Path, parts: dict[str, Sequence[Path]]) -> None:
             "within_seeds": [comparison_record(c) for c in within],
             "ancestor_sets": {str(s): p for s, p in prints[name].items()},
         }
-    if "s1" in tables and "s2" in tables:
-        s1, s2 = tables["s1"], tables["s2"]
-        common = [s for s in s1.seeds if s in s2.seeds]
-        i1 = [s1.seeds.index(s) for s in common]
-        i2 = [s2.seeds.index(s) for s in common]
-        rows: list[tuple[str, str, str, Any, Any]] = [
-            (
-                start,
-                "parents",
-                "random",
-                s2.mean_over_tasks(start)[i2],
-                s1.mean_over_tasks(start)[i1],
-            )
-            for start in STARTS
-        ]
-        gap1 = s1.mean_over_tasks("EMO")[i1] - s1.mean_over_tasks("ESO")[i1]
-        gap2 = s2.mean_over_tasks("EMO")[i2] - s2.mean_over_tasks("ESO")[i2]
-        rows.append(("EMO − ESO", "parents", "random", gap2, gap1))
-        ties = compare_all(rows, rng)
+    if "s2" in tables:
+        ties = paired_parts(tables["s2"], tables["s1"], STARTS, ("parents", "random"), rng)
         text += [
             "## The tie rule alone: S2 (`parents`) against S1 (`random`)\n",
             "Same seeds, same ancestor sets (fingerprints checked), same target population; "
             "only the target stage's tie rule differs. Per seed, the start's success rate "
             "averaged over the 30 trails under each rule; the last row tests whether the rule "
             "changes EMO's lead over ESO (its difference under `parents` against under "
-            "`random`). Exact paired Wilcoxon over the seeds; Holm over the 4 tests.\n",
+            f"`random`). Exact paired Wilcoxon over the seeds; Holm over the {len(ties)} "
+            "tests.\n",
             comparisons_markdown(ties, "seed") + "\n",
         ]
         record["ties"] = [comparison_record(c) for c in ties]
+    if "s3" in tables:
+        size = paired_parts(
+            tables["s3"], tables["s1"], ("EMO", "ESO"), ("33 ancestors", "whole set"), rng
+        )
+        text += [
+            "## The set size alone: S3 (33 ancestors) against S1 (the whole set)\n",
+            "Same seeds, same source stage, same population; S3 seeds 33 of S1's ancestors "
+            "(checked to be subsets of S1's sets) and fills the rest with random genomes. Per "
+            "seed, the start's success rate averaged over the 30 trails; the last row tests "
+            "whether the size changes EMO's lead over ESO. Exact paired Wilcoxon over the "
+            f"seeds; Holm over the {len(size)} tests.\n",
+            comparisons_markdown(size, "seed") + "\n",
+        ]
+        record["size"] = [comparison_record(c) for c in size]
     atomic_write_text(folder / "tests.md", "\n".join(text))
     atomic_write_text(folder / "tests.json", json.dumps(record, indent=1) + "\n")
     atomic_write_text(
@@ -436,14 +484,14 @@ def main(argv: list[str] | None = None) -> int:
     rep.add_argument("runs", type=Path, nargs="+")
     stu = sub.add_parser("study", help="the replicated study (part S)")
     stu.add_argument("out", type=Path)
-    for part in ("s1", "sh", "s2"):
+    for part in ("s1", "sh", "s2", "s3"):
         stu.add_argument(f"--{part}", type=Path, nargs="+", default=[])
     args = parser.parse_args(argv)
     try:
         if args.what == "reproduction":
             reproduction(args.out, args.runs)
         else:
-            parts = {p: getattr(args, p) for p in ("s1", "sh", "s2") if getattr(args, p)}
+            parts = {p: getattr(args, p) for p in ("s1", "sh", "s2", "s3") if getattr(args, p)}
             if "s1" not in parts:
                 raise Refused("--s1 is needed (S2 and SH are read against it)")
             study(args.out, parts)

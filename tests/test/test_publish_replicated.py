@@ -119,24 +119,35 @@ def as_study(run_dir, root):
     return root
 
 
-def test_the_studys_parts_and_the_tie_rule_alone(tmp_path, runs):
+def test_the_studys_parts_and_the_tie_rule_alone(tmp_path, runs, capsys):
     publish = script()
-    arena, s1, s2 = load_arena(), [], []
+    arena, s1, s2, s3 = load_arena(), [], [], []
+    variants = {
+        "s2": ["target.ties=parents"],
+        "s3": ["source.ancestors=3", "target.ancestries=[EMO, ESO]"],
+    }
     for seed, run_dir in zip((1, 2), runs, strict=True):
         s1.append(as_study(run_dir, tmp_path / f"s1-seed{seed}"))
-        parents = tmp_path / f"parents-{seed}"
-        config = load_experiment("smoke", assignments=[*TINY6, "target.ties=parents"], seed=seed)
-        write_config(config, parents, {"commit": "c0ffee", "uncommitted": []})
-        Pipeline(config, parents, LocalEvaluator(arena)).run()
-        s2.append(as_study(parents, tmp_path / f"s2-seed{seed}"))
+        for part, into in (("s2", s2), ("s3", s3)):
+            variant = tmp_path / f"{part}-run-{seed}"
+            config = load_experiment("smoke", assignments=[*TINY6, *variants[part]], seed=seed)
+            write_config(config, variant, {"commit": "c0ffee", "uncommitted": []})
+            Pipeline(config, variant, LocalEvaluator(arena)).run()
+            into.append(as_study(variant, tmp_path / f"{part}-seed{seed}"))
     out = tmp_path / "out"
     args = ["study", str(out), "--s1", *map(str, s1), "--s2", *map(str, s2)]
-    assert publish.main(args) == 0
+    assert publish.main([*args, "--s3", *map(str, s3)]) == 0
     record = json.loads((out / "study" / "tests.json").read_text())
     assert sorted(record["parts"]) == ["s1", "s2"]
     assert len(record["parts"]["s1"]["within_seeds"]) == 2 * 3
     assert [r["a"] for r in record["ties"]] == ["parents"] * 4
     assert [r["label"] for r in record["ties"]][-1] == "EMO − ESO"
+    # the set size alone: S3's 3 ancestors are S1's best 3, read against S1 per start
+    assert [(r["label"], r["a"]) for r in record["size"]] == [
+        ("EMO", "33 ancestors"),
+        ("ESO", "33 ancestors"),
+        ("EMO − ESO", "33 ancestors"),
+    ]
     # the ancestor sets of S1 and S2 are one seed's, and are checked to be
     assert record["parts"]["s1"]["ancestor_sets"] == record["parts"]["s2"]["ancestor_sets"]
     emo = s2[0] / "experiment" / "ancestors" / "EMO.npz"
