@@ -15,14 +15,24 @@ re-run ones with --source) by the run's own rule, and their fingerprints
 (fb_evolution.fingerprints) compared with the saved sets'; every saved file is also compared
 with the fingerprint summary.json recorded, when it has one.
 
+A *published* run folder (docs/results/...: config.yaml, provenance.json, summary.json with its
+`fingerprints`, results/*.json, ancestors/*.npz, and no populations/ directory) is verified by
+fingerprint: a group is finished when summary.json records its population's fingerprint, and
+its re-run's fingerprint is compared with that one (with, when they differ, the runs whose
+results/<group>.json values differ). Without --source the saved ancestor sets, which cannot be
+re-derived there, are compared with summary.json's fingerprints; with --source they are
+re-derived from the re-run source stage and compared with the saved sets and summary.json's.
+
 Exit 0: everything reproduced; 1: something differs (or a failure at run time); 2: bad input
-(not a run directory, an unknown or unfinished group, a source group without --source), one
-line on stderr. Ctrl-C stops cleanly (the temporary directory is removed). No ROS needed.
+(not a run directory, an unknown or unfinished group, a group of a published folder whose
+fingerprint summary.json does not record, a source group without --source), one line on
+stderr. Ctrl-C stops cleanly (the temporary directory is removed). No ROS needed.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import shutil
 import signal
@@ -34,6 +44,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 
 from fb_common.cli import RUNTIME_ERROR, USAGE_ERROR, OneLineParser, report_error
 from fb_common.config import ConfigError
@@ -159,17 +170,65 @@ def compare_populations(saved: Path, rerun: Path) -> tuple[bool, str]:
     return not problems, "; ".join(problems)
 
 
+def _fingerprint_entry(fingerprints: Any, name: str) -> dict[str, Any] | None:
+    """The run's entry of a summary's `fingerprints`: the section itself for a run's summary
+    ({"rule", "ancestors", "populations"}), or for a study's (one such section per experiment
+    directory, by name) the one named `name`, or its only one; None if there is none."""
+    if not isinstance(fingerprints, dict):
+        return None
+    if "ancestors" in fingerprints or "populations" in fingerprints:
+        return fingerprints
+    entries = {k: v for k, v in fingerprints.items() if isinstance(v, dict)}
+    if name in entries:
+        return entries[name]
+    return next(iter(entries.values())) if len(entries) == 1 else None
+
+
 def _recorded_fingerprints(run_dir: Path) -> dict[str, dict[str, str]]:
     """The fingerprints (ancestors, populations) recorded for the run: its summary.json's, or
     for an experiment of a study (which writes no summary of its own) the study summary's
-    entry for it; empty ones for a run whose summary predates them (or has none yet)."""
-    recorded: dict[str, Any] = {}
-    own, study = run_dir / "summary.json", run_dir.parent / "summary.json"
+    entry for it, by the directory's name (also when the study's summary.json was published
+    beside the experiment's files); empty ones for a run whose summary predates them (or has
+    none yet)."""
+    recorded: dict[str, Any] | None = None
+    own, parent = run_dir / "summary.json", run_dir.parent / "summary.json"
     if own.exists():
-        recorded = json.loads(own.read_text()).get("fingerprints", {})
-    elif (run_dir.parent / "study.yaml").exists() and study.exists():
-        recorded = json.loads(study.read_text()).get("fingerprints", {}).get(run_dir.name, {})
+        recorded = _fingerprint_entry(
+            json.loads(own.read_text()).get("fingerprints"), run_dir.resolve().name
+        )
+    elif parent.exists():
+        fingerprints = json.loads(parent.read_text()).get("fingerprints")
+        if isinstance(fingerprints, dict) and isinstance(fingerprints.get(run_dir.name), dict):
+            recorded = fingerprints[run_dir.name]
+    recorded = recorded or {}
     return {k: dict(recorded.get(k, {})) for k in ("ancestors", "populations")}
+
+
+def compare_results(saved: Path, rerun: Path) -> str:
+    """The runs whose per-run values (every `*_per_run` list) differ between two results files
+    (results/<group>.json; JSON keeps a float's every bit), e.g. "runs 0, 3 differ in
+    best_per_run, solved_fraction_per_run"; "" when none do or either file is missing."""
+    if not (saved.is_file() and rerun.is_file()):
+        return ""
+    mine, theirs = json.loads(saved.read_text()), json.loads(rerun.read_text())
+    runs: set[int] = set()
+    keys: list[str] = []
+    for key in sorted(k for k in mine if k.endswith("_per_run") and k in theirs):
+        x, y = list(mine[key]), list(theirs[key])
+        differ = {
+            r
+            for r in range(max(len(x), len(y)))
+            if r >= min(len(x), len(y)) or json.dumps(x[r]) != json.dumps(y[r])
+        }
+        if differ:
+            runs |= differ
+            keys.append(key)
+    if not runs:
+        return ""
+    which = ", ".join(map(str, sorted(runs)))
+    return f"run{'s' if len(runs) > 1 else ''} {which} differ{'' if len(runs) > 1 else 's'} in " + (
+        ", ".join(keys)
+    )
 
 
 def _against_summary(kind: str, name: str, saved: Path, recorded: dict[str, str]) -> list[str]:
@@ -182,6 +241,30 @@ def _against_summary(kind: str, name: str, saved: Path, recorded: dict[str, str]
     return [f"the saved file's sha256 {now[:12]}… is not summary.json's {recorded[name][:12]}…"]
 
 
+def _arena_here(run_dir: Path, config: ExperimentConfig) -> Path | None:
+    """Where the run's arena file is on this machine when the path its config.yaml names is
+    not (a published study's experiment names the study's family.yaml by its absolute path on
+    the machine that ran it): the first of RUN_DIR/family.yaml, the study's family.yaml one
+    level up and the family file its study.yaml names whose sha256 is the one provenance.json
+    recorded for the run's arena; None if the named file exists or no candidate matches."""
+    if config.arena_file is None or Path(config.arena_file).is_file():
+        return None
+    provenance = run_dir / "provenance.json"
+    if not provenance.is_file():
+        return None
+    recorded = json.loads(provenance.read_text()).get("arena_sha256")
+    candidates = [run_dir / "family.yaml", run_dir.parent / "family.yaml"]
+    study = run_dir.parent / "study.yaml"
+    if study.is_file():
+        family = (yaml.safe_load(study.read_text()) or {}).get("family") or {}
+        if isinstance(family, dict) and isinstance(family.get("file"), str):
+            candidates.append(Path(family["file"]))
+    for candidate in candidates:
+        if recorded and candidate.is_file() and file_sha256(candidate) == recorded:
+            return candidate
+    return None
+
+
 class Verification:
     """One `verify` of a run directory: the plan (`select`), the ancestor check and the re-run
     (`run`), with progress on stderr and one line per checked item on stdout."""
@@ -192,12 +275,47 @@ class Verification:
         self.quiet = quiet
         self.stop = stop
         if not (self.run_dir / "config.yaml").is_file():
+            inside = sorted(p.parent for p in self.run_dir.glob("*/config.yaml"))
+            if (self.run_dir / "study.yaml").is_file() and inside:
+                raise BadInput(
+                    f"{self.run_dir} is a study: verify its experiment directories, "
+                    + ", ".join(map(str, inside))
+                )
             raise BadInput(f"{self.run_dir} has no config.yaml: not a run directory")
         self.config = load_run_config(self.run_dir / "config.yaml")
+        arena = _arena_here(self.run_dir, self.config)
+        if arena is not None:
+            self.say(
+                f"the run's arena file {self.config.arena_file} is not here; using {arena} "
+                f"(the sha256 provenance.json records)"
+            )
+            self.config = dataclasses.replace(self.config, arena_file=str(arena))
         load_config_arena(self.config)  # a missing or broken arena file is bad input
         self.saved = RecordedPipeline(self.config, self.run_dir, self.run_dir, _NoEvaluation())
         self.recorded = _recorded_fingerprints(self.run_dir)
+        self.published = not (self.run_dir / "populations").is_dir()
+        """A published folder: no populations/, its groups are compared by fingerprint."""
         self.outcomes: list[Outcome] = []
+
+    def finished(self, group: Group) -> bool:
+        """The group has something to compare a re-run with: its saved population, or in a
+        published folder the fingerprint summary.json records for it."""
+        if self.published:
+            return group.name in self.recorded["populations"]
+        return self.saved.done(group)
+
+    def unfinished(self, names: Sequence[str]) -> BadInput:
+        """The error for groups that are not `finished`."""
+        which = ", ".join(names)
+        if self.published:
+            return BadInput(
+                f"{self.run_dir} is a published folder (no populations/) and its summary.json "
+                f"records no fingerprint for {which}: nothing to compare the re-run with"
+            )
+        return BadInput(
+            f"group {which} of {self.run_dir} is not finished (no populations/{names[0]}.npz): "
+            f"resume the run first (evolve --resume)"
+        )
 
     def say(self, text: str) -> None:
         if not self.quiet:
@@ -215,11 +333,8 @@ class Verification:
                 raise BadInput(
                     f"{name!r} is not a group of {self.run_dir}; its groups: " + ", ".join(by_name)
                 )
-            if not self.saved.done(by_name[name]):
-                raise BadInput(
-                    f"group {name} of {self.run_dir} is not finished (no "
-                    f"populations/{name}.npz): resume the run first (evolve --resume)"
-                )
+            if not self.finished(by_name[name]):
+                raise self.unfinished([name])
             if by_name[name].stage == "source" and not self.source:
                 raise BadInput(
                     f"{name} is a source group: re-running the source stage needs --source"
@@ -227,7 +342,17 @@ class Verification:
         if names:
             chosen = [g for g in planned if g.name in set(names)]
         else:
-            chosen = [g for g in planned if g.stage == "target" and self.saved.done(g)]
+            chosen = [g for g in planned if g.stage == "target" and self.finished(g)]
+            if self.published:  # a group with results but no fingerprint is not left out
+                missing = [
+                    g.name
+                    for g in planned
+                    if g.stage == "target"
+                    and not self.finished(g)
+                    and self.saved.files.results(g.name).exists()
+                ]
+                if missing:
+                    raise self.unfinished(missing)
         if self.source:
             source = [g for g in planned if g.stage == "source"]
             if not source:
@@ -235,13 +360,23 @@ class Verification:
                     f"--source: {self.run_dir} has no source stage (its ancestors come from "
                     f"the library)"
                 )
-            unfinished = [g.name for g in source if not self.saved.done(g)]
+            unfinished = [g.name for g in source if not self.finished(g)]
+            if unfinished and self.published:
+                raise self.unfinished(unfinished)
             if unfinished:
                 raise BadInput(
                     f"--source: the source stage of {self.run_dir} is not finished "
                     f"({', '.join(unfinished)})"
                 )
             chosen = source + [g for g in chosen if g.stage == "target"]
+        else:
+            for group in chosen:
+                seeds = self.saved.files.seeds(group)
+                if group.ancestry in ANCESTOR_FILES and seeds and not seeds.exists():
+                    raise BadInput(
+                        f"{self.run_dir} has no ancestors/{seeds.name}, which {group.name} "
+                        f"starts from"
+                    )
         if not chosen:
             raise BadInput(f"{self.run_dir} has no finished group to verify")
         return chosen
@@ -296,42 +431,62 @@ class Verification:
             checkpoint_seconds=float("inf"),
         )
 
-    def check_ancestors(self, derived: RunDirectory, how: str) -> None:
-        """The run's own ancestor sets against those `derived` holds, by fingerprint; the
-        `auto` sets (the library's choice, not re-made) against summary.json only."""
+    def check_ancestors(self, derived: RunDirectory | None, how: str) -> None:
+        """The run's own ancestor sets against those `derived` holds, by fingerprint; a set not
+        re-made (the `auto` sets, the library's choice; every set of a published folder without
+        --source, which has no source populations) against summary.json only."""
         for name, saved in ancestor_files(self.run_dir).items():
             notes = _against_summary("ancestors", name, saved, self.recorded["ancestors"])
             mine = file_fingerprint(saved, "ancestors")
-            if name in ANCESTOR_FILES:
-                again = derived.ancestors(name)
-                if not again.exists():
-                    continue
+            again = derived.ancestors(name) if derived and name in ANCESTOR_FILES else None
+            if again is not None and again.exists():
                 theirs = file_fingerprint(again, "ancestors")
                 same = theirs == mine and not notes
                 detail = f"{how}; sha256 {theirs[:12]}…" + (
                     "" if theirs == mine else f", saved {mine[:12]}…"
                 )
-            else:  # the library's probe is not run again (the library may be gone)
-                recorded = name in self.recorded["ancestors"]
-                self.report(
-                    Outcome(
-                        f"ancestors/{name}.npz",
-                        not notes,
-                        f"the library's choice, not re-made; sha256 {mine[:12]}…",
-                        notes,
-                        "as summary.json records" if recorded else "not checked",
-                    )
-                )
+                self.report(Outcome(f"ancestors/{name}.npz", same, detail, notes))
                 continue
-            self.report(Outcome(f"ancestors/{name}.npz", same, detail, notes))
+            if name in ANCESTOR_FILES and not self.published:
+                continue  # a run without a source stage: its sets come from the library
+            why = (
+                "the library's choice, not re-made"
+                if name not in ANCESTOR_FILES
+                else "not re-derived: no source populations (--source re-runs them)"
+            )
+            recorded = name in self.recorded["ancestors"]
+            self.report(
+                Outcome(
+                    f"ancestors/{name}.npz",
+                    not notes,
+                    f"{why}; sha256 {mine[:12]}…",
+                    notes,
+                    "as summary.json records" if recorded else "not checked",
+                )
+            )
 
     def check_group(self, group: Group, rerun: RunDirectory) -> None:
+        if self.published:
+            self.check_fingerprint(group, rerun)
+            return
         saved = self.saved.files.population(group.name)
         same, detail = compare_populations(saved, rerun.population(group.name))
         notes = _against_summary("population", group.name, saved, self.recorded["populations"])
         if same:
             detail = f"sha256 {file_fingerprint(saved, 'population')[:12]}…"
         self.report(Outcome(group.name, same and not notes, detail, notes))
+
+    def check_fingerprint(self, group: Group, rerun: RunDirectory) -> None:
+        """A group of a published folder: its re-run's fingerprint against summary.json's."""
+        recorded = self.recorded["populations"][group.name]
+        theirs = file_fingerprint(rerun.population(group.name), "population")
+        if theirs == recorded:
+            detail = f"sha256 {theirs[:12]}…, as summary.json records"
+            self.report(Outcome(group.name, True, detail))
+            return
+        detail = f"re-run sha256 {theirs[:12]}…, summary.json records {recorded[:12]}…"
+        where = compare_results(self.saved.files.results(group.name), rerun.results(group.name))
+        self.report(Outcome(group.name, False, detail, [where] if where else []))
 
     def report(self, outcome: Outcome) -> None:
         self.outcomes.append(outcome)
@@ -363,7 +518,9 @@ class Verification:
                     target.parent.mkdir(parents=True, exist_ok=True)
                     shutil.copy2(self.saved.files.population(group.name), target)
                 derived.ensure_ancestors()
-            self.check_ancestors(derived.files, "from the saved source populations")
+            self.check_ancestors(
+                None if self.published else derived.files, "from the saved source populations"
+            )
             if (self.run_dir / "ancestors").is_dir():
                 shutil.copytree(self.run_dir / "ancestors", rerun_dir / "ancestors")
         targets = [g for g in rerun.groups if g.stage == "target" and g.name in names]
@@ -386,10 +543,18 @@ def main(argv: list[str] | None = None) -> int:
         epilog="Examples:\n"
         "  verify runs/smoke-seed7-20261221-120000      every finished target group\n"
         "  verify RUN_DIR target-T1-EMO target-T1-random  those two\n"
-        "  verify --source RUN_DIR                       the source stage too",
+        "  verify --source RUN_DIR                       the source stage too\n"
+        "  verify docs/results/replicated/reproduction/runs/rep-seed2015 target-T4-ESO\n"
+        "                                                a published folder, by fingerprint",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="the run directory")
+    parser.add_argument(
+        "run_dir",
+        type=Path,
+        metavar="RUN_DIR",
+        help="the run directory, or a published run folder (no populations/: its groups are "
+        "compared with the fingerprints its summary.json records)",
+    )
     parser.add_argument(
         "groups",
         nargs="*",
@@ -449,4 +614,11 @@ if __name__ == "__main__":
     sys.exit(main())
 
 
-__all__ = ["Outcome", "RecordedPipeline", "Verification", "compare_populations", "main"]
+__all__ = [
+    "Outcome",
+    "RecordedPipeline",
+    "Verification",
+    "compare_populations",
+    "compare_results",
+    "main",
+]

@@ -1,6 +1,9 @@
 """verify in-process on a tiny run: a run re-run from its own files reproduces bit for bit and
 its directory is only read; a changed value is found with its group, run and generation; a
-changed ancestor set too; bad input exits 2 with one line; a stop exits cleanly."""
+changed ancestor set too; bad input exits 2 with one line; a stop exits cleanly. A published
+folder made from the run (its small files, no populations/) is verified by fingerprint: it
+reproduces with and without --source, a changed ancestor set or recorded fingerprint is named,
+a group without a fingerprint exits 2; a study's experiment folder reads the study summary."""
 
 from __future__ import annotations
 
@@ -8,10 +11,13 @@ import hashlib
 import json
 import shutil
 import signal
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
+import yaml
 from tiny_runs import TINY
 
 from fb_evolution import verify
@@ -19,6 +25,7 @@ from fb_evolution.experiment import load_experiment
 from fb_evolution.fingerprints import run_fingerprints
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, load_config_arena, write_config
 from fb_evolution.verify import compare_populations, main
+from fb_sim.arena import default_arena_path
 
 TARGETS = [f"target-{t}-{a}" for t in ("T1", "T5") for a in ("EMO", "ESO", "random")]
 
@@ -217,3 +224,191 @@ def test_a_stop_exits_cleanly_and_removes_its_scratch_directory(
     err = capsys.readouterr().err
     assert f"verify: SIGINT received; stopped (2 checked, {run_dir} untouched)" in err
     assert made and not made[0].exists()
+
+
+PUBLISHED = (
+    "config.yaml",
+    "provenance.json",
+    "summary.json",
+    "ancestors/EMO.npz",
+    "ancestors/ESO.npz",
+)
+"""What a published run folder holds (docs/results/replicated/...), with results/*.json."""
+
+
+def publish(run_dir: Path, into: Path) -> Path:
+    """A published-style folder of the run: only the files PUBLISHED and results/*.json."""
+    for name in [*PUBLISHED, *(str(p.relative_to(run_dir)) for p in run_dir.glob("results/*"))]:
+        (into / name).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(run_dir / name, into / name)
+    return into
+
+
+@pytest.fixture(scope="module")
+def published(run_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return publish(run_dir, tmp_path_factory.mktemp("published") / "rep-seed5")
+
+
+def edit_summary(folder: Path, edit: Callable[[dict[str, Any]], object]) -> None:
+    """Apply `edit` to the folder's summary.json's fingerprints."""
+    path = folder / "summary.json"
+    summary = json.loads(path.read_text())
+    edit(summary["fingerprints"])
+    path.write_text(json.dumps(summary))
+
+
+def test_a_published_folder_reproduces_by_fingerprint_and_is_only_read(
+    published: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert not (published / "populations").exists() and (published / "results").is_dir()
+    before = digests(published)
+    assert main([str(published), "--quiet"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    for name in ("EMO", "ESO"):
+        assert f"ancestors/{name}.npz: as summary.json records (not re-derived: no source " in (
+            "\n".join(lines)
+        )
+    for group in TARGETS:
+        assert any(
+            line.startswith(f"{group}: reproduced bit for bit (sha256 ")
+            and line.endswith("…, as summary.json records)")
+            for line in lines
+        ), lines
+    assert lines[-1] == "verify: nothing differs (8 checked)"
+    assert digests(published) == before
+
+
+def test_a_published_folder_with_source_re_derives_its_ancestor_sets(
+    published: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["--source", "--quiet", str(published), "target-T5-ESO"]) == 0
+    out = capsys.readouterr().out
+    for group in ("source-ESO", "source-EMO", "target-T5-ESO"):
+        assert f"{group}: reproduced bit for bit (sha256 " in out, out
+    for name in ("EMO", "ESO"):
+        assert f"ancestors/{name}.npz: reproduced bit for bit (from the re-run source stage" in out
+    assert out.splitlines()[-1] == "verify: nothing differs (5 checked)"
+
+
+def test_a_tampered_ancestor_set_of_a_published_folder_is_named(
+    published: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    folder = copy_of(published, tmp_path)
+    path = folder / "ancestors" / "ESO.npz"
+    with np.load(path) as data:
+        X = np.array(data["X"])
+    rewrite(path, X=flip_bit(X, (1, 3)))
+    assert main([str(folder), "--quiet", "target-T1-ESO", "target-T1-EMO"]) == 1
+    out = capsys.readouterr().out
+    assert "ancestors/ESO.npz: differs (not re-derived" in out
+    assert "is not summary.json's" in out
+    assert "ancestors/EMO.npz: as summary.json records" in out
+    assert "target-T1-EMO: reproduced bit for bit" in out
+    assert "target-T1-ESO: differs (re-run sha256 " in out  # seeded from the tampered set
+    assert out.splitlines()[-1] == "verify: 2 of 4 differ: ancestors/ESO.npz, target-T1-ESO"
+    # with --source the set is re-derived: it differs from the saved one, the groups reproduce
+    assert main([str(folder), "--quiet", "--source", "target-T1-ESO"]) == 1
+    out = capsys.readouterr().out
+    assert "ancestors/ESO.npz: differs (from the re-run source stage; sha256 " in out
+    assert ", saved " in out and "target-T1-ESO: reproduced bit for bit" in out
+    assert out.splitlines()[-1] == "verify: 1 of 5 differ: ancestors/ESO.npz"
+
+
+def test_a_changed_fingerprint_in_a_published_summary_is_named(
+    published: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    folder = copy_of(published, tmp_path)
+    edit_summary(folder, lambda f: f["populations"].update({"target-T5-EMO": "0" * 64}))
+    results = folder / "results" / "target-T5-EMO.json"
+    saved = json.loads(results.read_text())
+    saved["best_per_run"][1] += 0.5
+    results.write_text(json.dumps(saved))
+    assert main([str(folder), "--quiet", "target-T5-EMO", "target-T1-random"]) == 1
+    out = capsys.readouterr().out
+    assert "target-T5-EMO: differs (re-run sha256 " in out
+    assert "summary.json records 000000000000…); run 1 differs in best_per_run" in out
+    assert "target-T1-random: reproduced bit for bit" in out
+    assert out.splitlines()[-1] == "verify: 1 of 4 differ: target-T5-EMO"
+    edit_summary(folder, lambda f: f["ancestors"].update({"EMO": "f" * 64}))
+    assert main([str(folder), "--quiet", "target-T1-random"]) == 1
+    out = capsys.readouterr().out
+    assert "ancestors/EMO.npz: differs (not re-derived" in out
+    assert out.splitlines()[-1] == "verify: 1 of 3 differ: ancestors/EMO.npz"
+
+
+def test_a_published_group_without_a_fingerprint_exits_2_naming_it(
+    published: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    folder = copy_of(published, tmp_path)
+    edit_summary(folder, lambda f: f["populations"].pop("target-T1-EMO"))
+    for argv in ([str(folder), "target-T1-EMO"], [str(folder)]):  # named, or by default
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert err.startswith("verify: error: ") and err.count("\n") == 1, err
+        assert "records no fingerprint for target-T1-EMO: nothing to compare" in err, err
+    assert main([str(folder), "--quiet", "target-T1-ESO"]) == 0  # the others still verify
+    capsys.readouterr()
+    edit_summary(folder, lambda f: f["populations"].pop("source-EMO"))
+    assert main([str(folder), "--source", "target-T1-ESO"]) == 2
+    err = capsys.readouterr().err
+    assert "records no fingerprint for source-EMO: nothing to compare" in err
+    (folder / "summary.json").unlink()
+    assert main([str(folder), "target-T1-ESO"]) == 2
+    assert "records no fingerprint for target-T1-ESO" in capsys.readouterr().err
+
+
+def test_a_published_study_experiment_reads_the_study_summary(
+    run_dir: Path, published: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    study = tmp_path / "s1-seed5"
+    experiment = publish(run_dir, study / "experiment")
+    (experiment / "summary.json").unlink()  # a study's experiment writes no summary
+    (study / "study.yaml").write_text("seed: 5\n")
+    recorded = {"experiment": run_fingerprints(run_dir)}
+    (study / "summary.json").write_text(json.dumps({"fingerprints": recorded}))
+    assert main([str(experiment), "--quiet", "target-T5-random"]) == 0
+    assert "target-T5-random: reproduced bit for bit" in capsys.readouterr().out
+    assert main([str(study)]) == 2
+    err = capsys.readouterr().err
+    assert f"{study} is a study: verify its experiment directories, {experiment}" in err
+    # the study's summary published beside the experiment's files: its entry is found too
+    shutil.copy2(study / "summary.json", experiment / "summary.json")
+    recorded["experiment"]["populations"]["target-T5-random"] = "1" * 64
+    (study / "summary.json").write_text(json.dumps({"fingerprints": recorded}))
+    assert main([str(experiment), "--quiet", "target-T5-random"]) == 0
+    capsys.readouterr()
+    shutil.copy2(study / "summary.json", experiment / "summary.json")
+    assert main([str(experiment), "--quiet", "target-T5-random"]) == 1
+    assert "target-T5-random: differs (re-run sha256" in capsys.readouterr().out
+
+
+def test_a_published_study_experiment_finds_its_family_by_its_recorded_sha256(
+    run_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A study's experiment names the study's family.yaml by its absolute path on the machine
+    that ran it; published, the family is the file study.yaml names (or family.yaml beside)."""
+    study = tmp_path / "s1-seed5"
+    experiment = publish(run_dir, study / "experiment")
+    (experiment / "summary.json").unlink()
+    recorded = {"experiment": run_fingerprints(run_dir)}
+    (study / "summary.json").write_text(json.dumps({"fingerprints": recorded}))
+    config = experiment / "config.yaml"
+    text = config.read_text()
+    assert "arena_file: null" in text
+    config.write_text(text.replace("arena_file: null", "arena_file: /elsewhere/family.yaml"))
+    family = tmp_path / "frozen" / "study-seed1.yaml"
+    family.parent.mkdir()
+    family.write_text(default_arena_path().read_text() + "\n")  # not the run's arena
+    (study / "study.yaml").write_text(yaml.safe_dump({"seed": 5, "family": {"file": str(family)}}))
+    assert main([str(experiment), "target-T1-random"]) == 2  # no file with the recorded sha256
+    err = capsys.readouterr().err
+    assert err.startswith("verify: error: ") and "/elsewhere/family.yaml" in err, err
+    shutil.copy2(default_arena_path(), family)  # the run's arena, byte for byte
+    assert main([str(experiment), "target-T1-random"]) == 0
+    out, err = capsys.readouterr()
+    assert "target-T1-random: reproduced bit for bit" in out
+    assert f"the run's arena file /elsewhere/family.yaml is not here; using {family}" in err
+    family.unlink()
+    shutil.copy2(default_arena_path(), study / "family.yaml")  # the study's own copy
+    assert main([str(experiment), "--quiet", "target-T1-random"]) == 0
+    capsys.readouterr()
