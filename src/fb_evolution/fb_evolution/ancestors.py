@@ -13,7 +13,8 @@ docs/DESIGN.md's definitions (paper section IV-C), over the final populations of
   with the best of the other genomes of the final populations (again by rank then crowding,
   sorted among themselves). The paper's union held exactly 86, so it never needed a rule.
 * ESO ancestors: the k best by the one objective (F2) of the union of the final populations,
-  k the EMO set's size (under the paper's rule, the size of the non-dominated set); equal objective values keep the order of the runs and of the populations.
+  k the EMO set's size (under the paper's rule, the size of the non-dominated set); equal
+  objective values keep the order of the runs and of the populations.
 
 Decision on duplicates: "union" is read as a set. Exact duplicate genomes (rows of X equal bit
 for bit) occur often in converged runs (a child that SBX leaves unchanged, as for twin parents,
