@@ -80,3 +80,20 @@ def test_atomic_write_replaces_whole_or_not_at_all(tmp_path, monkeypatch):
         files.atomic_write_bytes(target, b"third")
     assert target.read_text() == "second"
     assert [p.name for p in target.parent.iterdir()] == ["f.txt"]  # no temporary left
+
+
+@pytest.mark.parametrize("umask, mode", [(0o022, 0o644), (0o002, 0o664), (0o077, 0o600)])
+def test_atomic_write_gives_the_umasks_permissions_like_an_ordinary_file(tmp_path, umask, mode):
+    import os
+    import stat
+
+    import fb_common.files as files
+
+    before = os.umask(umask)
+    try:
+        files.atomic_write_text(tmp_path / "atomic.txt", "x")
+        (tmp_path / "ordinary.txt").write_text("x")
+    finally:
+        os.umask(before)
+    got = stat.S_IMODE((tmp_path / "atomic.txt").stat().st_mode)
+    assert got == stat.S_IMODE((tmp_path / "ordinary.txt").stat().st_mode) == mode, oct(got)
