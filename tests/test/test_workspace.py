@@ -116,3 +116,23 @@ def test_fb_msgs_builds_from_a_clean_build_directory(tmp_path):
     assert probe.returncode == 0, probe.stderr
     module_file, length = probe.stdout.split()
     assert module_file.startswith(str(tmp_path)) and length == "55"
+
+
+def run_script(*args: str) -> subprocess.CompletedProcess:
+    """./run as the user types it, from the repository's root."""
+    return subprocess.run(
+        ["./run", *args], cwd=REPO_ROOT, capture_output=True, text=True, timeout=600
+    )
+
+
+def test_run_names_an_unknown_command_and_lists_its_commands():
+    done = run_script("evlove")
+    assert done.returncode == 2, done
+    first, *rest = done.stderr.splitlines()
+    assert first.startswith("fb: unknown command 'evlove'"), done.stderr
+    listed = "\n".join(rest)
+    for command in ("./run evolve", "./run study", "./run test", "./run shell", "./run CMD"):
+        assert command in listed, listed
+    # a program of the environment still runs, its status kept; ./run is how the user typed it
+    done = run_script("python", "-c", "import os, sys; print(os.environ['FB_RUN']); sys.exit(3)")
+    assert done.returncode == 3 and done.stdout == "./run\n", done
