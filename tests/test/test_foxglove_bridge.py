@@ -377,7 +377,8 @@ def test_the_bridge_refuses_a_taken_or_bad_port_in_one_line(graph):
     assert taken.returncode == 1, taken
     assert taken.stderr.strip().splitlines() == [
         f"bridge: error: cannot serve the live view on 127.0.0.1:{port}: Failed to bind port: "
-        "Address already in use (os error 98)"
+        "Address already in use (os error 98); the port is taken (another bridge or program "
+        "serves on it): choose another with --port PORT, or --port 0 for any free one"
     ]
     bad = run_bridge("--ros-args", "-p", "port:=70000")
     assert bad.returncode == 2, bad

@@ -48,6 +48,19 @@ class LiveViewError(OSError):
     the system's trouble, not the user's input), or it was given topics it cannot serve."""
 
 
+class PortTaken(LiveViewError):
+    """The live view's port is in use (another bridge or program serves on it)."""
+
+
+def port_hint(option: str) -> str:
+    """What to do about a taken port, in the words of the program's option (`--port` of the
+    bridge, `--live-port` of evolve and replay)."""
+    return (
+        f"the port is taken (another bridge or program serves on it): choose another "
+        f"with {option} PORT, or {option} 0 for any free one"
+    )
+
+
 @dataclass(frozen=True)
 class LiveTopic:
     """A topic of the live view: fully qualified name, ROS 2 type name, and whether it is
@@ -256,9 +269,10 @@ class LiveView:
                 context=self.context,
             )
         except RuntimeError as error:
-            raise LiveViewError(
-                f"cannot serve the live view on {host}:{port}: "
-                f"{str(error).removeprefix('FoxgloveError: ')}"
+            problem = str(error).removeprefix("FoxgloveError: ")
+            taken = "in use" in problem  # EADDRINUSE, "Address already in use (os error 98)"
+            raise (PortTaken if taken else LiveViewError)(
+                f"cannot serve the live view on {host}:{port}: {problem}"
             ) from error
         self.host = host
 

@@ -12,8 +12,16 @@ from rclpy.serialization import deserialize_message, serialize_message
 from test_recording import STEP_NS, synthetic_episode
 from visualization_msgs.msg import MarkerArray
 
-from fb_evolution.live import LiveFeed, LiveTopic, LiveView, LiveViewError, layout_path
-from fb_evolution.nodes.bridge import bridge_topics
+from fb_evolution.live import (
+    LiveFeed,
+    LiveTopic,
+    LiveView,
+    LiveViewError,
+    PortTaken,
+    layout_path,
+    port_hint,
+)
+from fb_evolution.nodes.bridge import BridgeProcess, bridge_topics
 from fb_evolution.nodes.lockstep import RECORDED_TOPICS
 from fb_evolution.recording import (
     RecordedMessage,
@@ -166,13 +174,34 @@ def test_the_server_takes_a_free_port_and_refuses_a_taken_one():
         assert view.port > 0 and view.url == f"ws://127.0.0.1:{view.port}"
         assert set(view.channels) == {"/odom", "/tf", "/path"}
         with pytest.raises(
-            LiveViewError, match=f"cannot serve the live view on 127.0.0.1:{view.port}: .*in use"
+            PortTaken, match=f"cannot serve the live view on 127.0.0.1:{view.port}: .*in use"
         ):
             LiveView(LiveFeed([LiveTopic("/odom", ODOM)]), port=view.port)
         view.publish("/odom", odometry(STEP_NS, 0.5))
         assert path_xs(feed) == [0.5]
     finally:
         view.close()
+
+
+def test_a_taken_port_names_the_option_of_the_program_that_started_the_bridge(tmp_path):
+    """The bridge's own error names its --port; evolve's and replay's (a bridge in a child
+    process) name their --live-port instead."""
+
+    class Exited:
+        log_path = tmp_path / "bridge.log"
+
+        def output(self):
+            return (
+                "bridge: error: cannot serve the live view on 127.0.0.1:8765: Failed to bind "
+                f"port: Address already in use (os error 98); {port_hint('--port')}\n"
+            )
+
+    bridge = object.__new__(BridgeProcess)  # no process started: its output is the above
+    bridge.process, bridge.port_option = Exited(), "--live-port"
+    error = bridge._failure("exited with status 1")
+    assert isinstance(error, PortTaken)
+    assert str(error).endswith("--live-port PORT, or --live-port 0 for any free one"), error
+    assert "--port" not in str(error).replace("--live-port", "")
 
 
 def layout():

@@ -42,7 +42,9 @@ from fb_evolution.live import (
     LiveTopic,
     LiveView,
     LiveViewError,
+    PortTaken,
     layout_path,
+    port_hint,
 )
 from fb_evolution.nodes.lockstep import RECORDED_TOPICS
 from fb_evolution.processes import ChildProcess, python_module
@@ -146,7 +148,10 @@ def main(args: Sequence[str] | None = None) -> None:
         parameters.init(argv)
         node = None
         try:
-            node = BridgeNode(overrides)
+            try:
+                node = BridgeNode(overrides)
+            except PortTaken as error:
+                raise LiveViewError(f"{error}; {port_hint('--port')}") from error
             print(f"{SERVING}{node.view.url}", flush=True)
             print(
                 f"bridge: in Foxglove, Open connection -> Foxglove WebSocket -> "
@@ -177,7 +182,11 @@ class BridgeProcess:
         ros_args: Sequence[str] = (),
         env: dict[str, str] | None = None,
         pass_fds: Sequence[int] = (),
+        port_option: str = "--live-port",
     ) -> None:
+        """`port_option`: the option of the program that starts it (evolve's and replay's
+        --live-port) that its error for a taken port names."""
+        self.port_option = port_option
         argv = ["--host", host, "--port", str(port)]
         if ros_args:
             argv += ["--ros-args", *ros_args]
@@ -189,6 +198,13 @@ class BridgeProcess:
     def _failure(self, what: str) -> LiveViewError:
         lines = [line for line in self.process.output().splitlines() if line.strip()]
         last = lines[-1] if lines else "no output"
+        hint = port_hint("--port")
+        if hint in last:  # the bridge's own words name its option, not this program's
+            last = last.replace(f"; {hint}", "")
+            return PortTaken(
+                f"the bridge {what} ({last}; log: {self.process.log_path}); "
+                f"{port_hint(self.port_option)}"
+            )
         return LiveViewError(f"the bridge {what} ({last}; log: {self.process.log_path})")
 
     def wait_until_serving(self, timeout: float = 60.0) -> str:
