@@ -9,6 +9,7 @@ import sys
 
 import pytest
 
+from fb_common.cli import user_command
 from fb_evolution.distributed import LocalDaskCluster
 from fb_system_tests.processes import wait_for
 from fb_system_tests.runs import assert_same_populations, populations
@@ -165,7 +166,8 @@ def test_the_scheduler_gone_one_line_and_the_resume_command(local, tmp_path):
     assert code == 1, err
     lines = err.strip().splitlines()
     assert lines[-2].startswith(f"study: error: lost the Dask scheduler at {cluster.address}")
-    assert lines[-1] == f"study: resume with: study --resume {out} --scheduler {cluster.address}"
+    resume = user_command("study", "--resume", str(out), "--scheduler", cluster.address)
+    assert lines[-1] == f"study: resume with: {resume}"
     assert "Traceback" not in err and all(line.startswith("study: ") for line in lines), err
     assert not (out / "summary.json").exists()
     # a new cluster, and the resume: the uninterrupted study
@@ -202,7 +204,8 @@ def test_no_scheduler_there(local, tmp_path):
     assert code == 1, err
     lines = err.strip().splitlines()
     assert lines[-2].startswith(f"study: error: no Dask scheduler answers at {address}")
-    assert lines[-1] == f"study: resume with: study --resume {out} --scheduler {address}"
+    resume = user_command("study", "--resume", str(out), "--scheduler", address)
+    assert lines[-1] == f"study: resume with: {resume}"
 
 
 def evolve(*args):

@@ -7,10 +7,12 @@ recorded poses equal to the batched engine's trajectory; its fingerprints and nu
 import csv
 import hashlib
 import json
+import os
 import shutil
 import signal
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -210,6 +212,62 @@ def test_bad_command_lines_fail_with_a_message(tmp_path):
     assert not (tmp_path / "y").exists()
 
 
+def one_error_line(done, *words):
+    """The process failed with bad input (exit 2) in one line on stderr holding `words`."""
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert done.stderr.count("\n") == 1 and done.stderr.startswith("evolve: error: "), done.stderr
+    for word in words:
+        assert word in done.stderr, done.stderr
+
+
+def test_bad_input_is_refused_in_one_line_before_any_work(tmp_path):
+    # an unknown task: at once (not after the source stage), naming it and the known ones
+    out = tmp_path / "t9"
+    done = evolve("--preset", "smoke", "--set", "target.tasks=[T1, T9]", "--output", str(out))
+    one_error_line(done, "target.tasks[1]", "unknown task 'T9'", "T1, T2, T3, T4, T5, T6")
+    assert not out.exists()
+    done = evolve("--preset", "smoke", "--set", "source.task=T0", "--output", str(out))
+    one_error_line(done, "source.task", "unknown task 'T0'", "source")
+    # an output that cannot be made or written: one line, no traceback
+    (tmp_path / "file").write_text("")
+    for output, reason in (
+        (tmp_path / "file" / "run", "Not a directory"),
+        (tmp_path / "file", "is a file"),
+        (Path("/proc/fb-run"), "cannot be created or written"),
+    ):
+        done = evolve("--preset", "smoke", "--quiet", "--output", str(output))
+        one_error_line(done, str(output), "--output", reason)
+    done = evolve("--preset", "smoke", "--workers", "0", "--output", str(out))
+    one_error_line(done, "--workers: expected a positive integer, got '0'")
+    # --resume takes the run's recorded config: a preset too is refused, not ignored
+    done = evolve("--resume", str(out), "--preset", "smoke")
+    one_error_line(done, "--resume", "--preset")
+    assert not out.exists()
+
+
+def test_a_too_large_ancestor_set_is_one_line_without_a_resume_hint(tmp_path):
+    """Found after the source stage (the non-dominated set of 2 x 12 genomes exceeds 4): the
+    shared one-line rule of evolve and study, no traceback, and no resume (it would fail
+    again): the message says which population to start a new run with."""
+    done = evolve(
+        "--preset",
+        "smoke",
+        "--quiet",
+        "--no-record",
+        "--set",
+        "source.ancestors=nondominated",
+        "--set",
+        "target.population=4",
+        "--output",
+        str(tmp_path / "run"),
+    )
+    assert done.returncode == 1, done.stderr
+    [error] = [line for line in done.stderr.splitlines() if "error" in line]
+    assert error.startswith("evolve: error: the EMO ancestor set has "), done.stderr
+    assert "--set target.population=" in error
+    assert "Traceback" not in done.stderr and "resume with" not in done.stderr
+
+
 def test_sigint_mid_run_then_resume_gives_the_uninterrupted_result(smoke_run, tmp_path):
     run_dir = tmp_path / "interrupted"
     args = ["--preset", "smoke", "--quiet", "--no-record"]
@@ -218,6 +276,7 @@ def test_sigint_mid_run_then_resume_gives_the_uninterrupted_result(smoke_run, tm
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        env={**os.environ, "FB_RUN": "./run"},  # as ./run starts it
     )
     wait_for(
         lambda: len(list((run_dir / "populations").glob("target-*.npz"))) >= 2,
@@ -227,7 +286,8 @@ def test_sigint_mid_run_then_resume_gives_the_uninterrupted_result(smoke_run, tm
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=60)
     assert process.returncode == 130, err
-    assert f"evolve --resume {run_dir}" in err
+    # the command as the user types it on the pip set-up (`evolve` alone is no command there)
+    assert err.splitlines()[-1] == f"evolve: resume with: ./run evolve --resume {run_dir}", err
     assert not (run_dir / "table2.csv").exists()
     done = evolve("--resume", str(run_dir), "--quiet", "--no-record")
     assert done.returncode == 0, done.stderr

@@ -4,9 +4,11 @@ results, an ancestor library with provenance, and SIGINT + --resume giving the u
 result."""
 
 import json
+import os
 import signal
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -260,3 +262,60 @@ def test_bad_input_is_refused_with_a_clear_message(tmp_path):
     assert done.stderr == (
         "study: error: --trails: expected a positive integer, got 'x' (see `study --help`)\n"
     )
+
+
+def run_study(*args, env=None):
+    return subprocess.run(
+        [sys.executable, "-m", "fb_evolution.nodes.study", *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=env,
+    )
+
+
+def one_error_line(done, *words):
+    """The process failed with bad input (exit 2) in one line on stderr holding `words`."""
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert done.stderr.count("\n") == 1 and done.stderr.startswith("study: error: "), done.stderr
+    for word in words:
+        assert word in done.stderr, done.stderr
+
+
+def test_bad_input_is_refused_in_one_line_before_the_family_is_made(tmp_path):
+    out = tmp_path / "study"
+    quick = ["--preset", "study-quick", "--quiet"]
+    done = run_study(*quick, "--set", "experiment.overrides.source.task=T9", "--output", str(out))
+    one_error_line(done, "unknown source task 'T9'", "source, source-sparse")
+    done = run_study(*quick, "--set", "experiment.overrides.target.runs=0", "--output", str(out))
+    one_error_line(done, "target.runs")
+    (tmp_path / "file").write_text("")
+    for output in (tmp_path / "file" / "study", Path("/proc/fb-study")):
+        one_error_line(run_study(*quick, "--output", str(output)), str(output), "--output")
+    one_error_line(run_study(*quick, "--workers", "0", "--output", str(out)), "--workers")
+    one_error_line(run_study("--resume", str(out), "--preset", "study"), "--resume", "--preset")
+    assert not out.exists()
+
+
+def test_a_stopped_study_prints_the_resume_command_as_the_user_types_it(tmp_path):
+    out = tmp_path / "study"
+    process = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "fb_evolution.nodes.study",
+            "--preset",
+            "study-quick",
+            "--output",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "FB_RUN": "./run"},  # as ./run starts it
+    )
+    wait_for(lambda: (out / "study.yaml").exists(), 60, "the study's directory")
+    process.send_signal(signal.SIGINT)  # while the family is generated: it stops after that
+    code, err = finish(process, timeout=300)
+    assert code == 130, err
+    assert err.splitlines()[-1] == f"study: resume with: ./run study --resume {out}", err

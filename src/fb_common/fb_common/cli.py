@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import sys
 from typing import NoReturn
 
@@ -17,6 +18,9 @@ USAGE_ERROR = 2
 RUNTIME_ERROR = 1
 """Exit status for a failure at run time."""
 DEBUG_VARIABLE = "FB_DEBUG"
+LAUNCHER_VARIABLE = "FB_RUN"
+"""Set by the workspace's ./run to the way it was invoked (e.g. `./run`): the commands fb prints
+for the user to type (`user_command`) start with it, so that they work as printed."""
 
 
 def debugging() -> bool:
@@ -28,6 +32,15 @@ def fail(prog: str, message: str, status: int) -> NoReturn:
     """Print `prog: error: message` as one line on stderr and exit with `status`."""
     print(f"{prog}: error: {one_line(message)}", file=sys.stderr, flush=True)
     raise SystemExit(status)
+
+
+def user_command(program: str, *args: str, package: str = "fb_evolution") -> str:
+    """The command line that runs `program` with `args` here, as the user types it (quoted for a
+    POSIX shell): `./run evolve --resume runs/x` on the pip set-up (./run sets FB_RUN),
+    `ros2 run fb_evolution evolve --resume runs/x` on a ROS 2 install."""
+    launcher = os.environ.get(LAUNCHER_VARIABLE, "")
+    head = [launcher, program] if launcher else ["ros2", "run", package, program]
+    return shlex.join([*head, *args])
 
 
 def one_line(text: str) -> str:
@@ -69,6 +82,14 @@ def positive_int(text: str) -> int:
     if value < 1:
         raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
     return int(value)
+
+
+def positive_seconds(text: str) -> float:
+    """argparse type: a positive number of seconds."""
+    value = _number(text, float, "a positive number of seconds")
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+    return float(value)
 
 
 def seed_value(text: str) -> int:

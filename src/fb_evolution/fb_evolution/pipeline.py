@@ -33,6 +33,7 @@ from typing import TYPE_CHECKING, Any, TypeAlias
 import numpy as np
 import yaml
 
+from fb_common.config import ConfigError
 from fb_common.files import atomic_write_bytes, atomic_write_text
 from fb_controller.genome import GENE_LOWER, GENE_UPPER
 from fb_evolution.ancestors import emo_ancestors, eso_ancestors, union_fronts
@@ -1157,5 +1158,23 @@ def write_config(config: ExperimentConfig, run_dir: Path, provenance: dict[str, 
 
 
 def load_config_arena(config: ExperimentConfig) -> Arena:
-    """The arena the config names (the shipped one if none)."""
-    return load_arena(config.arena_file) if config.arena_file else load_arena()
+    """The arena the config names (the shipped one if none), with the config's task names
+    checked against it (`check_tasks`)."""
+    arena = load_arena(config.arena_file) if config.arena_file else load_arena()
+    check_tasks(config, arena)
+    return arena
+
+
+def check_tasks(config: ExperimentConfig, arena: Arena, source: str = "the run's config") -> None:
+    """Every task the config names is one of the arena's: target.tasks, and source.task when
+    the run has a source stage. ConfigError naming the task and the arena's tasks otherwise,
+    before any evolution (an unknown trail would fail only when its target stage begins)."""
+    known = (
+        f"the arena {arena.name!r} has the target tasks {', '.join(arena.target_task_names)} "
+        f"and the source task(s) {', '.join(arena.source_task_names)}"
+    )
+    if config.needs_source_stage and config.source.task not in arena.task_names:
+        raise ConfigError(source, "source.task", f"unknown task {config.source.task!r}: {known}")
+    for i, task in enumerate(config.target.tasks):
+        if task not in arena.task_names:
+            raise ConfigError(source, f"target.tasks[{i}]", f"unknown task {task!r}: {known}")

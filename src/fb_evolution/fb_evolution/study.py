@@ -322,6 +322,37 @@ def check_rule_budgets(study: StudyConfig) -> None:
             )
 
 
+def family_source_tasks(study: StudyConfig) -> tuple[str, ...]:
+    """The source tasks the study's family will have, known before it is made: a given family
+    file's own (the file is read and validated), or a generated family's one source task
+    (fb_sim.families.SOURCE_TASK); then the study's extra_sources."""
+    from fb_sim.arena import load_arena
+    from fb_sim.families import SOURCE_TASK
+
+    if study.family.file is not None:
+        names: tuple[str, ...] = load_arena(study.family.file).source_task_names
+    else:
+        names = (SOURCE_TASK,)
+    return (*names, *(x.name for x in study.extra_sources if x.name not in names))
+
+
+def check_experiment(study: StudyConfig) -> None:
+    """Before anything is made (the family is generated first, which takes a while): the
+    experiment's settings (its preset and study.experiment's overrides, as experiment_config
+    reads them) and its source task among the family's source tasks. ConfigError otherwise."""
+    from fb_sim.families import trail_names
+
+    config = experiment_config(study, Path("family.yaml"), trail_names(study.family.trails))
+    sources = family_source_tasks(study)
+    if config.source.task not in sources:
+        raise ConfigError(
+            f"study experiment (preset {study.preset} + overrides)",
+            "source.task",
+            f"unknown source task {config.source.task!r}: the study's family has the source "
+            f"task(s) {', '.join(sources)}",
+        )
+
+
 def auto_experiment_configs(
     study: StudyConfig, files: StudyDirectory, provenance: Mapping[str, Any]
 ) -> dict[Path, ExperimentConfig]:

@@ -28,7 +28,6 @@ import json
 import shutil
 import signal
 import sys
-import traceback
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -40,8 +39,6 @@ from fb_controller.genome_file import write_genome_file
 from fb_evolution.distributed import (
     ClusterRunner,
     DaskEvaluator,
-    SchedulerLost,
-    TaskFailed,
     connect,
     local_workers,
     open_scheduler,
@@ -49,11 +46,21 @@ from fb_evolution.distributed import (
 from fb_evolution.experiment import PRESETS, ConfigError, load_run_config
 from fb_evolution.library import LibraryError
 from fb_evolution.library_runs import check_library, library_config, store_source_sets
-from fb_evolution.live import DEFAULT_PORT, LiveViewError
-from fb_evolution.nodes.lockstep import LockstepDriver, LockstepError
+from fb_evolution.live import DEFAULT_PORT
+from fb_evolution.nodes.lockstep import LockstepDriver
 from fb_evolution.nodes.replay import port_number
-from fb_evolution.nodes.session import Progress, Session, add_worker_arguments, close_evaluation
-from fb_evolution.nodes.workers import WorkerError
+from fb_evolution.nodes.session import (
+    RUN_ERRORS,
+    Progress,
+    Session,
+    add_worker_arguments,
+    check_new_output,
+    close_evaluation,
+    make_output,
+    resume_command,
+    run_failed,
+    stopped,
+)
 from fb_evolution.pipeline import (
     Pipeline,
     StopRequested,
@@ -96,7 +103,6 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--preset",
         choices=PRESETS,
-        default="paper",
         help="the experiment's numbers (default: paper, Table 1 of the paper)",
     )
     parser.add_argument(
@@ -223,9 +229,12 @@ def main(argv: list[str] | None = None) -> int:
     raw = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(rclpy.utilities.remove_ros_args(raw))
     try:
+        if args.scheduler:
+            local_workers(args.scheduler)  # a bad local:N is bad usage
         if args.resume:
             if (
-                args.config
+                args.preset
+                or args.config
                 or args.assignments
                 or args.seed is not None
                 or args.output
@@ -235,49 +244,42 @@ def main(argv: list[str] | None = None) -> int:
                 raise ConfigError(
                     "command line",
                     "--resume",
-                    "takes the run's recorded config: do not combine it with "
+                    "takes the run's recorded config: do not combine it with --preset, "
                     "--config, --set, --seed, --output, --library or --ancestors",
                 )
             run_dir = args.resume
             if not (run_dir / "config.yaml").exists():
                 raise ConfigError(str(run_dir), "config.yaml", "no run to resume here")
             config = load_run_config(run_dir / "config.yaml")
+            load_config_arena(config)  # a bad arena file or task name, before any work
             check_library(config, run_dir)
             record_resume(run_dir / "provenance.json", session_record(["evolve", *raw]))
         else:
+            args.preset = args.preset or "paper"
             config = library_config(args)
+            load_config_arena(config)  # a bad arena file or task name, before any work
             stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
             run_dir = args.output or Path("runs") / f"{args.preset}-seed{config.seed}-{stamp}"
-            if run_dir.exists() and any(run_dir.iterdir()):
-                raise ConfigError(
-                    str(run_dir),
-                    "--output",
-                    "exists and is not empty: choose another or --resume it",
-                )
+            check_new_output(run_dir)
             check_library(config, run_dir)
-            run_dir.mkdir(parents=True, exist_ok=True)
+            make_output(run_dir)
             write_config(
                 config,
                 run_dir,
                 session_record(["evolve", *raw], preset=args.preset),
             )
-        load_config_arena(config)  # fail early on a bad arena file
-        if args.scheduler:
-            local_workers(args.scheduler)  # a bad local:N is bad usage
-    except (ConfigError, ValueError, LibraryError) as error:
+    except (ConfigError, ValueError, LibraryError, OSError) as error:
         if cli.debugging():
             raise
         print(f"evolve: error: {cli.one_line(str(error))}", file=sys.stderr)
-        return 2
+        return cli.USAGE_ERROR
 
     stop = StopSignals()
     stop.install()
     session = None
     progress = None
     client = cluster = None
-    resume = f"evolve --resume {run_dir}" + (
-        f" --scheduler {args.scheduler}" if args.scheduler else ""
-    )
+    resume = resume_command("evolve", run_dir, args.scheduler)
     try:
         if args.scheduler:
             # the groups on a Dask cluster; simulator nodes only to record the best paths
@@ -337,30 +339,11 @@ def main(argv: list[str] | None = None) -> int:
     except (StopRequested, KeyboardInterrupt):
         if progress is not None:
             progress.close()
-        signum = stop.signum or signal.SIGINT
-        print(
-            f"\nevolve: {signal.Signals(signum).name} received; every group's last checkpoint "
-            f"is saved.\nevolve: resume with: {resume}",
-            file=sys.stderr,
-        )
-        return 128 + signum
-    except (
-        WorkerError,
-        LockstepError,
-        LibraryError,
-        SchedulerLost,
-        TaskFailed,
-        LiveViewError,
-    ) as error:
+        return stopped("evolve", stop.signum or signal.SIGINT, resume)
+    except RUN_ERRORS as error:
         if progress is not None:
             progress.close()
-        if cli.debugging():
-            traceback.print_exc()
-        print(
-            f"evolve: error: {cli.one_line(str(error))}\nevolve: resume with: {resume}",
-            file=sys.stderr,
-        )
-        return 1
+        return run_failed("evolve", error, resume)
     finally:
         close_evaluation(session, client, cluster)
 

@@ -1,12 +1,16 @@
 """The evaluation session of evolve and study (ROS 2): their shared command-line options, the
-progress bars and the generation_stats topic, and the `Session` of simulator workers, controller
-and the run's node."""
+progress bars and the generation_stats topic, the `Session` of simulator workers, controller
+and the run's node, and what both say when a run cannot start, stops or fails (the output
+directory's checks, the resume command, the one-line error rule)."""
 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
+import tempfile
 import time
+import traceback
 from pathlib import Path
 from typing import Any
 
@@ -16,12 +20,16 @@ from builtin_interfaces.msg import Time
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
+from fb_common import cli
+from fb_common.cli import positive_int, positive_seconds
+from fb_common.config import ConfigError
 from fb_evolution.distributed import SEGMENT_SECONDS, close_client
+from fb_evolution.library import LibraryError
 from fb_evolution.live import layout_path
 from fb_evolution.node_processes import NodeProcesses
 from fb_evolution.nodes.bridge import BridgeProcess
 from fb_evolution.nodes.workers import ServiceEvaluator
-from fb_evolution.pipeline import MAXIMISED, GenerationReport, Group
+from fb_evolution.pipeline import MAXIMISED, AncestorSetTooLarge, GenerationReport, Group
 from fb_evolution.stop_signals import StopSignals
 from fb_msgs.msg import GenerationStats
 
@@ -31,7 +39,7 @@ def add_worker_arguments(parser: argparse.ArgumentParser) -> None:
     --worker-timeout; and --scheduler (a Dask cluster instead)."""
     parser.add_argument(
         "--workers",
-        type=int,
+        type=positive_int,
         default=1,
         metavar="K",
         help="simulator worker processes to start (default 1)",
@@ -45,7 +53,7 @@ def add_worker_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--worker-timeout",
-        type=float,
+        type=positive_seconds,
         default=120.0,
         metavar="S",
         help="seconds a worker may take for one batch before its share is "
@@ -63,12 +71,84 @@ def add_worker_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--segment-seconds",
-        type=float,
+        type=positive_seconds,
         default=SEGMENT_SECONDS,
         metavar="S",
         help="with --scheduler: seconds of evolution per Dask task, so also how "
         "often each group is checkpointed (default %(default)g)",
     )
+
+
+def check_new_output(path: Path, option: str = "--output") -> None:
+    """A new run's directory must not hold anything yet (an empty directory will do); ConfigError
+    naming `option` otherwise (before anything is made)."""
+    try:
+        if path.exists() and not path.is_dir():
+            raise ConfigError(str(path), option, "is a file, not a directory: choose another")
+        if path.is_dir() and any(path.iterdir()):
+            raise ConfigError(
+                str(path), option, "exists and is not empty: choose another or --resume it"
+            )
+    except OSError as error:  # e.g. a directory that cannot be read
+        raise unwritable(path, option, error) from error
+
+
+def make_output(path: Path, option: str = "--output") -> None:
+    """Create the run directory `path` (and its parents) and make sure files can be written in
+    it; ConfigError naming `option` and the reason otherwise (a path under a file, a read-only
+    directory or mount, /proc)."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as error:
+        raise unwritable(path, option, error) from error
+
+
+def unwritable(path: Path, option: str, error: OSError) -> ConfigError:
+    reason = error.strerror or str(error)
+    return ConfigError(str(path), option, f"cannot be created or written here ({reason})")
+
+
+def resume_command(program: str, run_dir: Path, scheduler: str | None) -> str:
+    """The command that resumes `run_dir`, as the user types it here (fb_common.cli.user_command:
+    `./run evolve --resume ...` on the pip set-up, `ros2 run fb_evolution evolve ...` else)."""
+    extra = ["--scheduler", scheduler] if scheduler else []
+    return cli.user_command(program, "--resume", str(run_dir), *extra)
+
+
+RUN_ERRORS: tuple[type[BaseException], ...] = (ValueError, RuntimeError, OSError, LibraryError)
+"""What ends a run of evolve or study with one line (`run_failed`) instead of a traceback:
+configuration found wrong at run time (ConfigError, AncestorSetTooLarge: ValueErrors), a simulator
+worker, the lockstep driver or the Dask cluster failing (RuntimeErrors), the live view or a file
+that cannot be written (OSErrors), the ancestor library (LibraryError). FB_DEBUG=1 prints the
+traceback too."""
+NOT_RESUMABLE: tuple[type[BaseException], ...] = (ConfigError, AncestorSetTooLarge)
+"""Errors that a resume would meet again (the run's recorded config is the problem): no resume
+hint, their message says what to do instead."""
+
+
+def run_failed(program: str, error: BaseException, resume: str) -> int:
+    """The one-line error rule of evolve and study for RUN_ERRORS: `program: error: message`,
+    then the command that resumes the run unless the error is NOT_RESUMABLE; -> exit status 1."""
+    if cli.debugging():
+        traceback.print_exception(error)
+    lines = [f"{program}: error: {cli.one_line(str(error))}"]
+    if not isinstance(error, NOT_RESUMABLE):
+        lines.append(f"{program}: resume with: {resume}")
+    print("\n".join(lines), file=sys.stderr, flush=True)
+    return cli.RUNTIME_ERROR
+
+
+def stopped(program: str, signum: int, resume: str) -> int:
+    """What evolve and study say when a signal stops them; -> exit status 128 + signum."""
+    print(
+        f"\n{program}: {signal.Signals(signum).name} received; every group's last checkpoint is "
+        f"saved.\n{program}: resume with: {resume}",
+        file=sys.stderr,
+        flush=True,
+    )
+    return 128 + signum
 
 
 class Progress:

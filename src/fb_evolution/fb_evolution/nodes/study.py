@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
-import traceback
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -29,8 +28,18 @@ from fb_evolution.distributed import (
     open_scheduler,
 )
 from fb_evolution.experiment import ConfigError, ExperimentConfig, load_run_config
-from fb_evolution.nodes.session import Progress, Session, add_worker_arguments, close_evaluation
-from fb_evolution.nodes.workers import WorkerError
+from fb_evolution.nodes.session import (
+    RUN_ERRORS,
+    Progress,
+    Session,
+    add_worker_arguments,
+    check_new_output,
+    close_evaluation,
+    make_output,
+    resume_command,
+    run_failed,
+    stopped,
+)
 from fb_evolution.pipeline import Pipeline, StopRequested, load_config_arena, write_config
 from fb_evolution.provenance import session as session_record
 from fb_evolution.stop_signals import StopSignals
@@ -39,6 +48,7 @@ from fb_evolution.study import (
     SessionTiming,
     StudyDirectory,
     auto_experiment_configs,
+    check_experiment,
     check_rule_budgets,
     experiment_configs,
     load_study,
@@ -69,7 +79,6 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--preset",
         choices=STUDY_PRESETS,
-        default="study",
         help="the study's numbers (default: study, N = 30 on the paper preset)",
     )
     parser.add_argument(
@@ -127,7 +136,8 @@ def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
     """Validate the command line and create (or reopen) the study directory."""
     if args.resume:
         if (
-            args.config
+            args.preset
+            or args.config
             or args.assignments
             or args.seed is not None
             or args.output
@@ -138,10 +148,12 @@ def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
             raise ConfigError(
                 "command line",
                 "--resume",
-                "takes the study's recorded config: do not combine it with other settings",
+                "takes the study's recorded config: do not combine it with --preset, "
+                "--config, --set, --seed, --output, --trails, --family-seed or --family",
             )
         load_study_dir(args.resume)
         return args.resume
+    args.preset = args.preset or "study"
     assignments = list(args.assignments)
     if args.trails is not None:
         assignments.append(f"family.trails={args.trails}")
@@ -155,13 +167,11 @@ def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
     check_rule_budgets(study)
     if study.arena_file is not None:
         load_arena(study.arena_file)
+    check_experiment(study)  # the experiments' settings and source task, before the family
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
     root = args.output or Path("runs") / f"{args.preset}-seed{study.seed}-{stamp}"
-    if root.exists() and any(root.iterdir()):
-        raise ConfigError(
-            str(root), "--output", "exists and is not empty: choose another or --resume it"
-        )
-    root.mkdir(parents=True, exist_ok=True)
+    check_new_output(root)
+    make_output(root)
     write_study_config(
         study,
         StudyDirectory(root),
@@ -180,7 +190,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             load_study_dir(args.analyse)
             summary = analyse_study(args.analyse)
-        except (ConfigError, ValueError) as error:
+        except (ConfigError, ValueError, OSError) as error:
             if cli.debugging():
                 raise
             print(f"study: error: {cli.one_line(str(error))}", file=sys.stderr)
@@ -192,17 +202,17 @@ def main(argv: list[str] | None = None) -> int:
             local_workers(args.scheduler)  # a bad local:N is bad usage
         root = _setup(args, raw)
         study = load_study_dir(root)
-    except (ConfigError, ValueError) as error:
+    except (ConfigError, ValueError, OSError) as error:
         if cli.debugging():
             raise
         print(f"study: error: {cli.one_line(str(error))}", file=sys.stderr)
-        return 2
+        return cli.USAGE_ERROR
     files = StudyDirectory(root)
     stop = StopSignals()
     stop.install()
     session = progress = client = cluster = None
     timing = SessionTiming(args.scheduler or f"simulator nodes ({args.workers} worker(s))")
-    resume = f"study --resume {root}" + (f" --scheduler {args.scheduler}" if args.scheduler else "")
+    resume = resume_command("study", root, args.scheduler)
     try:
         if not files.family.exists():
             _say(
@@ -336,21 +346,12 @@ def main(argv: list[str] | None = None) -> int:
     except (StopRequested, KeyboardInterrupt):
         if progress is not None:
             progress.close()
-        signum = stop.signum or signal.SIGINT
-        _say(f"{signal.Signals(signum).name} received; every group's last checkpoint is saved.")
-        _say(f"resume with: {resume}")
-        return 128 + signum
-    except (ConfigError, ValueError, RuntimeError, WorkerError) as error:
+        return stopped("study", stop.signum or signal.SIGINT, resume)
+    except RUN_ERRORS as error:
         timing.outcome = "failed"
         if progress is not None:
             progress.close()
-        if cli.debugging():
-            traceback.print_exc()
-        print(
-            f"study: error: {cli.one_line(str(error))}\nstudy: resume with: {resume}",
-            file=sys.stderr,
-        )
-        return 1
+        return run_failed("study", error, resume)
     finally:
         timing.lap("" if timing.outcome == "done" else "the part cut short")
         StopSignals.shielded(lambda: timing.append_to(files.timing))
