@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import sys
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +21,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import numpy.typing as npt
 
-from fb_common.cli import RUNTIME_ERROR, USAGE_ERROR, OneLineParser, report_error
+from fb_common.cli import RUNTIME_ERROR, USAGE_ERROR, OneLineParser, report_error, user_command
 from fb_common.config import ConfigError
 from fb_common.files import atomic_write_text
 from fb_evolution.ancestors import union_fronts
@@ -379,10 +380,52 @@ def with_evaluated_P(
     return out
 
 
-def write_report(run_dir: Path) -> dict[str, Any]:
-    """Write table2.csv, table2.md, rank_tests.md, summary.json and figures/ in `run_dir`."""
+class RunFileError(ValueError):
+    """A file of a run directory that cannot be read (corrupt or truncated); names the file."""
+
+
+RUN_FILES = ("populations/*.npz", "ancestors/*.npz", "results/*.json")
+"""The files of a run directory that the reports read (pipeline.RunDirectory's layout)."""
+
+
+def check_run_files(run_dir: Path) -> None:
+    """Every file of RUN_FILES in `run_dir` reads whole (each array of an .npz, each JSON
+    document); RunFileError naming the first that does not (numpy's own message for a damaged
+    .npz speaks of pickled data, and names no file)."""
+    for pattern in RUN_FILES:
+        for path in sorted(Path(run_dir).glob(pattern)):
+            try:
+                if path.suffix == ".npz":
+                    with np.load(path) as data:
+                        for key in data.files:
+                            data[key]
+                else:
+                    json.loads(path.read_text())
+            except (ValueError, zipfile.BadZipFile, EOFError, KeyError) as error:
+                if path.suffix == ".json":
+                    problem = f"not valid JSON ({error})"
+                elif "pickle" in str(error):  # numpy's reading of bytes that are no archive
+                    problem = "not an .npz archive"
+                else:
+                    problem = f"a damaged .npz archive ({error})"
+                raise RunFileError(
+                    f"{path}: cannot be read: {problem}; the file is corrupt or truncated "
+                    f"(restore it from a copy, or start the run again)"
+                ) from error
+
+
+REPORT_FILES = ("table2.md", "table2.csv", "comparison.md", "rank_tests.md")
+"""What write_report makes once a target group has finished (summary.json always)."""
+
+
+def write_report(run_dir: Path, written: list[str] | None = None) -> dict[str, Any]:
+    """Write table2.csv, table2.md, comparison.md, rank_tests.md (once a target group has
+    finished), summary.json and figures/ in `run_dir`; `written`, if given, gets the names of
+    the files written (relative to `run_dir`). RunFileError for a damaged run file."""
     run_dir = Path(run_dir)
     config = load_run_config(run_dir / "config.yaml")
+    check_run_files(run_dir)
+    made_files: list[str] = [] if written is None else written
     pipeline = Pipeline(config, run_dir, _NoEvaluation())
     arena = load_config_arena(config)
     times = pipeline.final_target_times()
@@ -440,6 +483,7 @@ def write_report(run_dir: Path) -> dict[str, Any]:
             for a, per_task in times.items()
         }
         summary["rank_tests"] = tests
+        made_files += REPORT_FILES
     summary["ancestor_light_shares"] = ancestor_light_shares(arena, pipeline)
     sets = ancestor_set_sizes(pipeline)
     if sets:
@@ -458,6 +502,7 @@ def write_report(run_dir: Path) -> dict[str, Any]:
     ]
     summary["figures"] = [str(p.relative_to(run_dir)) for p in made if p is not None]
     atomic_write_text(run_dir / "summary.json", json.dumps(summary, indent=1, default=float))
+    made_files += ["summary.json", *summary["figures"]]
     return summary
 
 
@@ -474,15 +519,32 @@ def main(argv: list[str] | None = None) -> int:
         return report_error(
             "report", f"{args.run_dir} has no config.yaml: not a run directory", USAGE_ERROR
         )
+    written: list[str] = []
     try:
-        summary = write_report(args.run_dir)
+        write_report(args.run_dir, written)
+    except RunFileError as error:  # a damaged population, ancestor set or results file
+        return report_error("report", error, USAGE_ERROR)
     except (ConfigError, OSError) as error:  # a broken config.yaml, an unreadable file
         return report_error("report", error, RUNTIME_ERROR)
-    print(
-        f"report: wrote {', '.join(['table2.md', 'table2.csv', *summary['figures']])} "
-        f"in {args.run_dir}"
-    )
+    print(f"report: wrote {', '.join(written)} in {args.run_dir}")
+    missing = [f for f in expected_files(args.run_dir) if f not in written]
+    if missing:
+        print(
+            f"report: not yet made: {', '.join(missing)} (the groups they need have not "
+            f"finished: the run is still going or was cut short; "
+            f"{user_command('evolve', '--resume', str(args.run_dir))} continues it)"
+        )
     return 0
+
+
+def expected_files(run_dir: Path) -> list[str]:
+    """What write_report makes of a finished run: REPORT_FILES, summary.json and the figures
+    (the source stage's only if the run has one)."""
+    config = load_run_config(Path(run_dir) / "config.yaml")
+    figures = ["figures/best_paths.png", "figures/convergence.png"]
+    if config.needs_source_stage:
+        figures.append("figures/source_fronts.png")
+    return [*REPORT_FILES, "summary.json", *figures]
 
 
 if __name__ == "__main__":
