@@ -35,18 +35,15 @@ from fb_evolution.stats import (
     table2_rows,
     write_table2_csv,
 )
+from fb_evolution.styles import FONT_SIZE, StartStyle, start_styles
 from fb_sim.arena import Arena
-from fb_sim.draw import PATH_COLOURS, draw_arena, draw_paths
+from fb_sim.draw import draw_arena, draw_paths
 from fb_sim.engine import evaluate_genomes
 
-ANCESTRY_COLOURS = {
-    "EMO": PATH_COLOURS[0],
-    "ESO": PATH_COLOURS[1],
-    "random": PATH_COLOURS[2],
-    "auto": PATH_COLOURS[3],
-    "EMO-CMA": PATH_COLOURS[4],
-}
 ANCESTRY_ORDER = ("EMO", "ESO", "EMO-CMA", "auto", "random")
+ANCESTRY_STYLES = start_styles(ANCESTRY_ORDER)
+"""Each ancestry's colour, marker and line style, the same in every figure of every run
+(fb_evolution.styles)."""
 RANK_TEST_PAIRS = (
     ("EMO", "ESO"),
     ("EMO", "random"),
@@ -144,7 +141,7 @@ def figure_best_paths(arena: Arena, pipeline: Pipeline, output: Path) -> Path | 
             draw_paths(
                 ax,
                 path,
-                colours=[ANCESTRY_COLOURS[group.ancestry]],
+                colours=[ANCESTRY_STYLES[group.ancestry].colour],
                 labels=[f"{group.ancestry}: {solved}"],
             )
         # Below the panel, so the legend hides no light.
@@ -153,41 +150,119 @@ def figure_best_paths(arena: Arena, pipeline: Pipeline, output: Path) -> Path | 
     for ax in axes.ravel()[len(tasks) :]:
         ax.axis("off")
     fig.tight_layout()
-    fig.savefig(output, dpi=110)
-    plt.close(fig)
-    return output
+    return save_figure(fig, output)
 
 
-def figure_convergence(pipeline: Pipeline, output: Path) -> Path | None:
+def convergence_figure(pipeline: Pipeline) -> Any:
+    """The target stage's convergence per task (columns): the best target time, median over
+    runs (top), and the share of the population solving, mean over runs (bottom), one curve per
+    ancestry in its style (ANCESTRY_STYLES). Curves that coincide stay visible (line styles,
+    markers staggered along each curve) and a note in the panel names them. None before any
+    target group has finished."""
     groups = [g for g in pipeline.groups if g.stage == "target" and pipeline.done(g)]
     if not groups:
         return None
     tasks = list(dict.fromkeys(g.task for g in groups))
     fig, axes = plt.subplots(
-        2, len(tasks), figsize=(3.0 * len(tasks), 5.2), squeeze=False, sharex=True
+        2,
+        len(tasks),
+        figsize=(max(3.4 * len(tasks), 5.0), 6.2),
+        squeeze=False,
+        sharex=True,
+        layout="constrained",
     )
     for column, task in enumerate(tasks):
-        for group in (g for g in groups if g.task == task):
+        in_task = sorted(
+            (g for g in groups if g.task == task), key=lambda g: ANCESTRY_ORDER.index(g.ancestry)
+        )
+        curves: list[dict[str, np.ndarray]] = [{}, {}]
+        for k, group in enumerate(in_task):
             with np.load(pipeline.files.population(group.name)) as data:
                 best = np.array(data["history_best"])[..., 0]  # (generations, runs)
                 solved = np.array(data["history_solved"])
+            curves[0][group.ancestry] = np.median(best, axis=1)
+            curves[1][group.ancestry] = 100 * solved.mean(axis=1)
             generations = np.arange(1, best.shape[0] + 1)
-            colour = ANCESTRY_COLOURS[group.ancestry]
-            axes[0, column].plot(
-                generations, np.median(best, axis=1), color=colour, label=group.ancestry
-            )
-            axes[1, column].plot(generations, 100 * solved.mean(axis=1), color=colour)
+            every = max(1, len(generations) // 6)
+            marks = (min(len(generations) - 1, k * every // max(1, len(in_task))), every)
+            for row in (0, 1):
+                _curve(
+                    axes[row, column],
+                    generations,
+                    curves[row][group.ancestry],
+                    ANCESTRY_STYLES[group.ancestry],
+                    group.ancestry,
+                    marks,
+                )
+        for row in (0, 1):
+            ax = axes[row, column]
+            note = _identical_note(curves[row])
+            if note:
+                ax.text(
+                    0.03,
+                    0.5,
+                    note,
+                    transform=ax.transAxes,
+                    fontsize=FONT_SIZE,
+                    va="center",
+                    bbox={"facecolor": "white", "edgecolor": "#999999", "alpha": 0.9},
+                )
+            ax.legend(fontsize=FONT_SIZE, loc="best", framealpha=0.85)
         axes[0, column].set_title(task, fontsize=10)
-        axes[0, column].set_ylim(0, 1.05)
-        axes[1, column].set_ylim(-2, 102)
+        axes[0, column].set_ylim(0, 1.08)
+        axes[1, column].set_ylim(-3, 103)
         axes[1, column].set_xlabel("generation")
-    axes[0, 0].set_ylabel("best target time\n(median over runs)")
+    axes[0, 0].set_ylabel("best target time, median over runs\n(normalised; 1: not solved)")
     axes[1, 0].set_ylabel("population solving, %\n(mean over runs)")
-    axes[0, 0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(output, dpi=110)
+    return fig
+
+
+def _curve(
+    ax: Any,
+    x: np.ndarray,
+    y: np.ndarray,
+    style: StartStyle,
+    label: str,
+    marks: tuple[int, int],
+) -> None:
+    ax.plot(
+        x,
+        y,
+        color=style.colour,
+        linestyle=style.linestyle,
+        marker=style.marker,
+        markevery=marks,
+        markersize=5,
+        linewidth=1.6,
+        label=label,
+    )
+
+
+def _identical_note(curves: dict[str, np.ndarray]) -> str:
+    """`identical: EMO, ESO, random` for every set of two or more curves with the same values
+    (drawn on top of each other), one set a line; "" if none."""
+    sets: list[list[str]] = []
+    for name, values in curves.items():
+        for same in sets:
+            if np.array_equal(curves[same[0]], values):
+                same.append(name)
+                break
+        else:
+            sets.append([name])
+    return "\n".join(f"identical: {', '.join(s)}" for s in sets if len(s) > 1)
+
+
+def save_figure(fig: Any, output: Path) -> Path:
+    """Save and close a figure: cropped to everything drawn (bbox_inches="tight": no legend
+    or label is cut off), at the reports' resolution."""
+    fig.savefig(output, dpi=110, bbox_inches="tight")
     plt.close(fig)
     return output
+
+
+def figure_convergence(pipeline: Pipeline, output: Path) -> Path | None:
+    fig = convergence_figure(pipeline)
+    return None if fig is None else save_figure(fig, output)
 
 
 def figure_source_fronts(pipeline: Pipeline, output: Path) -> Path | None:
@@ -204,7 +279,7 @@ def figure_source_fronts(pipeline: Pipeline, output: Path) -> Path | None:
             s=9,
             alpha=0.6,
             label="EMO final populations" if run == 0 else None,
-            color=ANCESTRY_COLOURS["EMO"],
+            color=ANCESTRY_STYLES["EMO"].colour,
         )
     for ancestry, marker in (("EMO", "x"), ("ESO", "+")):
         path = pipeline.files.ancestors(ancestry)
@@ -224,7 +299,7 @@ def figure_source_fronts(pipeline: Pipeline, output: Path) -> Path | None:
             s=9,
             alpha=0.6,
             label="EMO-CMA final populations",
-            color=ANCESTRY_COLOURS["EMO-CMA"],
+            color=ANCESTRY_STYLES["EMO-CMA"].colour,
         )
         path = pipeline.files.ancestors("EMO-CMA")
         if path.exists():
@@ -240,7 +315,7 @@ def figure_source_fronts(pipeline: Pipeline, output: Path) -> Path | None:
             f2,
             s=14,
             marker="_",
-            color=ANCESTRY_COLOURS["ESO"],
+            color=ANCESTRY_STYLES["ESO"].colour,
             label="ESO final F2 (no F1)",
         )
     ax.set_xlabel("F1 obstacle avoidance")
@@ -248,9 +323,7 @@ def figure_source_fronts(pipeline: Pipeline, output: Path) -> Path | None:
     ax.set_title("source stage: final populations", fontsize=10)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(output, dpi=110)
-    plt.close(fig)
-    return output
+    return save_figure(fig, output)
 
 
 PAPER_TASKS = ("T1", "T2", "T3", "T4", "T5", "T6")

@@ -27,6 +27,7 @@ from fb_evolution.fingerprints import run_fingerprints
 from fb_evolution.library import AncestorLibrary, AncestorSet, sets_from_run
 from fb_evolution.pipeline import LocalEvaluator, Pipeline, file_sha256, load_config_arena
 from fb_evolution.relatedness import trail_measures
+from fb_evolution.report import check_run_files
 from fb_evolution.study import (
     AUTO_PREFIX,
     StudyDirectory,
@@ -45,17 +46,8 @@ from fb_evolution.study import (
     trail_table_markdown,
     write_relatedness_csv,
 )
+from fb_evolution.styles import FONT_SIZE, StartStyle, start_styles
 from fb_sim.arena import Arena
-from fb_sim.draw import PATH_COLOURS
-
-
-def start_colour(start: str, starts: list[str]) -> str:
-    """EMO, ESO, random as in evolve's figures; other sources' starts take the next colours."""
-    fixed = {"EMO": PATH_COLOURS[0], "ESO": PATH_COLOURS[1], "random": PATH_COLOURS[2]}
-    if start in fixed:
-        return fixed[start]
-    others = [s for s in starts if s not in fixed]
-    return PATH_COLOURS[3 + others.index(start) % (len(PATH_COLOURS) - 3)]
 
 
 class _NoEvaluation:
@@ -123,34 +115,227 @@ def auto_choice(
     }
 
 
-def figure_outcomes(
-    outcomes: Mapping[str, Mapping[str, TrailOutcome]], trails: list[str], output: Path
-) -> Path:
-    """Per trail and start: share of runs solving (top) and mean P (bottom)."""
-    fig, axes = plt.subplots(2, 1, figsize=(max(6.0, 0.34 * len(trails) + 2), 5.4), sharex=True)
-    x = np.arange(len(trails))
+def save_figure(fig: Any, output: Path) -> Path:
+    """Save and close a figure, cropped to everything drawn (no legend or label cut off)."""
+    fig.savefig(output, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return output
+
+
+def _legend_columns(count: int, per_row: int = 5) -> int:
+    """Columns of a legend below a figure: rows of at most `per_row` entries, balanced."""
+    rows = -(-count // per_row)
+    return max(1, -(-count // max(1, rows)))
+
+
+def outcomes_figure(
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+    trails: list[str],
+    styles: Mapping[str, StartStyle] | None = None,
+) -> Any:
+    """Per trail and start: share of runs solving (top) and mean final P (bottom); each start
+    in its colour (`styles`, default start_styles of the starts), the legend below the panels
+    inside the figure."""
     starts = list(outcomes)
+    styles = start_styles(starts) if styles is None else styles
+    fig, axes = plt.subplots(
+        2,
+        1,
+        figsize=(max(7.0, 0.34 * len(trails) + 2), 6.0),
+        sharex=True,
+        layout="constrained",
+    )
+    x = np.arange(len(trails))
     width = 0.8 / max(1, len(starts))
     for k, start in enumerate(starts):
         offset = (k - (len(starts) - 1) / 2) * width
         rate = [outcomes[start][t].success_rate if t in outcomes[start] else np.nan for t in trails]
         p = [outcomes[start][t].mean_P if t in outcomes[start] else np.nan for t in trails]
-        axes[0].bar(x + offset, rate, width, color=start_colour(start, starts), label=start)
-        axes[1].bar(x + offset, p, width, color=start_colour(start, starts))
+        colour = styles[start].colour
+        axes[0].bar(x + offset, rate, width, color=colour, label=start)
+        axes[1].bar(x + offset, p, width, color=colour)
     axes[0].set_ylabel("runs solving (share)")
     axes[0].set_ylim(0, 1.05)
-    axes[1].set_ylabel("final P, % (mean over runs)")
+    axes[1].set_ylabel("final P, % of the population\n(mean over runs)")
     axes[1].set_ylim(0, 102)
     axes[1].set_xticks(x, trails, rotation=90, fontsize=7)
-    axes[0].legend(fontsize=7, ncol=len(starts), loc="upper center", bbox_to_anchor=(0.5, -0.02))
+    axes[1].set_xlabel("trail")
     axes[0].set_title("per-trail outcome of each start", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(output, dpi=110)
-    plt.close(fig)
-    return output
+    fig.legend(
+        *axes[0].get_legend_handles_labels(),
+        loc="outside lower center",
+        ncol=_legend_columns(len(starts)),
+        fontsize=FONT_SIZE,
+        title="start",
+        title_fontsize=FONT_SIZE,
+        frameon=False,
+    )
+    return fig
+
+
+def figure_outcomes(
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+    trails: list[str],
+    output: Path,
+    styles: Mapping[str, StartStyle] | None = None,
+) -> Path:
+    """outcomes_figure saved at `output`."""
+    return save_figure(outcomes_figure(outcomes, trails, styles), output)
 
 
 FIGURE_MEASURES = ("route_length_m", "random_at_least_3", "at_least_2", "path_overlap")
+MEASURE_LABELS = {
+    "light_to_source_m": "trail lights' distance to the\nnearest source light, m (mean)",
+    "route_overlap": "trail route near the source\ntask's routes (share)",
+    "route_length_m": "trail's shortest route, m",
+    "random_at_least_3": "random genomes reaching\n>= 3 trail lights (share)",
+    "at_least_1": "ancestors reaching >= 1\ntrail light at generation 0 (share)",
+    "at_least_2": "ancestors reaching >= 2\ntrail lights at generation 0 (share)",
+    "at_least_3": "ancestors reaching >= 3\ntrail lights at generation 0 (share)",
+    "at_least_4": "ancestors reaching all 4\ntrail lights at generation 0 (share)",
+    "path_overlap": "trail route near the ancestors'\nsource paths (share, mean)",
+}
+"""The relatedness measures (fb_evolution.relatedness) in words, with units, for axes."""
+
+
+def _measure_points(
+    measures: Mapping[str, Any],
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+    sources: Mapping[str, str],
+    measure: str,
+) -> dict[str, dict[str, float]]:
+    """start -> trail -> the measure's value (random starts: structural measures only)."""
+    points: dict[str, dict[str, float]] = {}
+    for start, per_trail in outcomes.items():
+        values = {
+            t: {
+                **measures[t]["structural"][sources[start]],
+                **measures[t]["behavioural"].get(start, {}),
+            }.get(measure)
+            for t in per_trail
+            if t in measures
+        }
+        found = {t: float(v) for t, v in values.items() if v is not None}
+        if found:
+            points[start] = found
+    return points
+
+
+def relatedness_figure(
+    measures: Mapping[str, Any],
+    outcomes: Mapping[str, Mapping[str, TrailOutcome]],
+    sources: Mapping[str, str],
+    styles: Mapping[str, StartStyle] | None = None,
+) -> Any:
+    """Scatter of relatedness measures (columns) against convergence (rows), one dot per trail
+    and start in the start's colour and marker. A measure with one value on every trail (it
+    tells nothing) is left out and the figure says so; the first solver of a start that never
+    solved a trail is drawn on the line "never solved" at generations + 1 (the median over runs
+    that count never-solving runs so), hollow."""
+    starts = list(outcomes)
+    styles = start_styles(starts) if styles is None else styles
+    points = {m: _measure_points(measures, outcomes, sources, m) for m in FIGURE_MEASURES}
+    shown, constant = [], []
+    for measure in FIGURE_MEASURES:
+        values = [v for per_trail in points[measure].values() for v in per_trail.values()]
+        if values and np.ptp(values) == 0:
+            constant.append((measure, values[0]))
+        elif values:
+            shown.append(measure)
+    generations = max((o.generations for per in outcomes.values() for o in per.values()), default=0)
+    never = generations + 1
+    outcome_rows = (
+        (
+            "first_solver_generation",
+            f"first solver, generation\n(median over runs; never solved: {never})",
+        ),
+        ("final_P", "final P, % of the population\n(mean over runs)"),
+    )
+    columns = max(1, len(shown))
+    fig, axes = plt.subplots(
+        len(outcome_rows),
+        columns,
+        figsize=(max(3.3 * columns, 6.0), 6.4),
+        squeeze=False,
+        layout="constrained",
+    )
+    handles: dict[str, Any] = {}
+    for column, measure in enumerate(shown):
+        for row, (outcome, label) in enumerate(outcome_rows):
+            ax = axes[row, column]
+            for start, per_trail in points[measure].items():
+                style = styles[start]
+                xs = np.array(list(per_trail.values()))
+                ys = np.array([getattr(outcomes[start][t], outcome) for t in per_trail])
+                censored = np.array(
+                    [
+                        outcome == "first_solver_generation"
+                        and outcomes[start][t].first_solver_generation
+                        > outcomes[start][t].generations
+                        for t in per_trail
+                    ],
+                    dtype=bool,
+                )
+                handles[start] = ax.scatter(
+                    xs[~censored],
+                    ys[~censored],
+                    s=18,
+                    alpha=0.75,
+                    color=style.colour,
+                    marker=style.marker,
+                    label=start,
+                )
+                if censored.any():
+                    ax.scatter(
+                        xs[censored],
+                        np.full(int(censored.sum()), never),
+                        s=18,
+                        alpha=0.75,
+                        facecolors="none",
+                        edgecolors=style.colour,
+                        marker=style.marker,
+                    )
+            if outcome == "first_solver_generation" and generations:
+                # "never solved" is a line and a tick of its own, not a generation
+                ax.axhline(never, color="#888888", linestyle=":", linewidth=1.0, zorder=0)
+                ax.set_ylim(-0.04 * never, never * 1.06)
+                ticks = [t for t in ax.get_yticks() if 0 <= t <= 0.92 * never]
+                ax.set_yticks([*ticks, never], [f"{t:g}" for t in ticks] + ["never"])
+            if row == len(outcome_rows) - 1:
+                ax.set_xlabel(MEASURE_LABELS.get(measure, measure), fontsize=9)
+            if column == 0:
+                ax.set_ylabel(label, fontsize=9)
+    if not shown:
+        for ax in axes.ravel():
+            ax.axis("off")
+    notes = [
+        f"not shown: {MEASURE_LABELS.get(m, m).replace(chr(10), ' ')} is {v:g} on every trail"
+        for m, v in constant
+    ]
+    if not shown:
+        notes.append("no relatedness measure varies across these trails")
+    fig.suptitle(
+        "\n".join(
+            [
+                "relatedness of each trail vs convergence (one dot per trail and start; "
+                "hollow: never solved in most runs)",
+                *notes,
+            ]
+        ),
+        fontsize=10,
+    )
+    if handles:
+        fig.legend(
+            list(handles.values()),
+            list(handles),
+            loc="outside lower center",
+            ncol=_legend_columns(len(handles)),
+            fontsize=FONT_SIZE,
+            title="start",
+            title_fontsize=FONT_SIZE,
+            frameon=False,
+        )
+    return fig
 
 
 def figure_relatedness(
@@ -158,50 +343,10 @@ def figure_relatedness(
     outcomes: Mapping[str, Mapping[str, TrailOutcome]],
     sources: Mapping[str, str],
     output: Path,
+    styles: Mapping[str, StartStyle] | None = None,
 ) -> Path:
-    """Scatter of relatedness measures (columns) against convergence (rows), one dot per trail
-    and start (random starts: structural measures only)."""
-    outcome_rows = (
-        ("first_solver_generation", "first solver\n(median generation)"),
-        ("final_P", "final P, %"),
-    )
-    starts = list(outcomes)
-    fig, axes = plt.subplots(
-        len(outcome_rows),
-        len(FIGURE_MEASURES),
-        figsize=(3.1 * len(FIGURE_MEASURES), 5.8),
-        squeeze=False,
-    )
-    for column, measure in enumerate(FIGURE_MEASURES):
-        for row, (outcome, label) in enumerate(outcome_rows):
-            ax = axes[row, column]
-            for start in starts:
-                values = {
-                    t: {
-                        **measures[t]["structural"][sources[start]],
-                        **measures[t]["behavioural"].get(start, {}),
-                    }.get(measure)
-                    for t in outcomes[start]
-                    if t in measures
-                }
-                trails = [t for t, v in values.items() if v is not None]
-                if not trails:
-                    continue
-                xs = [values[t] for t in trails]
-                ys = [getattr(outcomes[start][t], outcome) for t in trails]
-                ax.scatter(xs, ys, s=14, alpha=0.7, color=start_colour(start, starts), label=start)
-            if row == len(outcome_rows) - 1:
-                ax.set_xlabel(measure, fontsize=9)
-            if column == 0:
-                ax.set_ylabel(label, fontsize=9)
-    axes[0, 0].legend(fontsize=7)
-    fig.suptitle(
-        "relatedness of each trail vs convergence (one dot per trail and start)", fontsize=10
-    )
-    fig.tight_layout()
-    fig.savefig(output, dpi=110)
-    plt.close(fig)
-    return output
+    """relatedness_figure saved at `output`."""
+    return save_figure(relatedness_figure(measures, outcomes, sources, styles), output)
 
 
 def random_reach(arena: Arena) -> dict[str, float]:
@@ -227,6 +372,8 @@ def analyse_study(root: Path) -> dict[str, Any]:
         for d in files.experiments()
         if (d / "config.yaml").exists()
     ]
+    for run_dir in [*files.experiments(), *map(files.auto_experiment, study.auto_rules)]:
+        check_run_files(run_dir)  # a damaged file: one line naming it
     if not pipelines:
         raise ValueError(f"{root}: no experiment has started yet; nothing to analyse")
     main = pipelines[0]
@@ -327,10 +474,13 @@ def analyse_study(root: Path) -> dict[str, Any]:
     summary["correlations"] = correlation_rows(measures, fixed_outcomes, sources)
     write_relatedness_csv(files.relatedness_csv, measures, fixed_outcomes, sources)
     files.figures.mkdir(parents=True, exist_ok=True)
-    made = [figure_outcomes(outcomes, trails, files.figures / "outcomes.png")]
+    styles = start_styles(list(outcomes))  # each start drawn alike in every figure
+    made = [figure_outcomes(outcomes, trails, files.figures / "outcomes.png", styles)]
     if sets:
         made.append(
-            figure_relatedness(measures, fixed_outcomes, sources, files.figures / "relatedness.png")
+            figure_relatedness(
+                measures, fixed_outcomes, sources, files.figures / "relatedness.png", styles
+            )
         )
     summary["figures"] = [str(p.relative_to(files.root)) for p in made]
     atomic_write_text(files.summary_json, json.dumps(summary, indent=1, default=_plain))
