@@ -3,6 +3,7 @@ resume command as the user types it, the one-line error rule, the output directo
 the worker options' ranges."""
 
 import argparse
+import os
 from pathlib import Path
 
 import pytest
@@ -84,3 +85,15 @@ def test_the_worker_options_refuse_what_cannot_run(option, value, capsys):
     with pytest.raises(SystemExit):
         parser.parse_args([option, value])
     assert f"{option}: expected a positive" in capsys.readouterr().err
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes in a read-only directory")
+def test_a_read_only_output_is_a_config_error(tmp_path):
+    (tmp_path / "ro").mkdir()
+    (tmp_path / "ro").chmod(0o555)
+    try:
+        for output in (tmp_path / "ro", tmp_path / "ro" / "run"):
+            with pytest.raises(ConfigError, match=r"cannot be created or written .*Permission"):
+                make_output(output)
+    finally:
+        (tmp_path / "ro").chmod(0o755)
