@@ -26,15 +26,15 @@ COMMON=(--set 'experiment.overrides.target.ancestries=[EMO, ESO, random]'
   --set 'experiment.overrides.source.algorithms=[nsga2]'
   --set 'extra_sources=[]' --set 'auto_rules=[]')
 study() {  # study NAME SEED FAMILY [--set ...]: start it, or resume it
-  local dir="$RUNS/$1-seed$2" seed=$2 family=$3; shift 3
-  local start; start=$(date +%s)
+  local name=$1 seed=$2 family=$3; shift 3
+  local dir="$RUNS/$name-seed$seed" start; start=$(date +%s)
   if [ -f "$dir/study.yaml" ]; then
     ./run study --resume "$dir" --scheduler local --quiet
   else
     ./run study --preset study --seed "$seed" --family "$family" --scheduler local --quiet \
       "${COMMON[@]}" "$@" --output "$dir"
   fi
-  echo "$1-seed$2 $(( $(date +%s) - start )) s (this call; 0 if it was finished)" | tee -a "$COST"
+  echo "$name-seed$seed $(( $(date +%s) - start )) s (this call; 0 if it was finished)" | tee -a "$COST"
 }
 for SEED in "${SEEDS[@]}"; do study s1 "$SEED" "$FROZEN/study-seed1.yaml"; done
 for SEED in "${SEEDS[@]}"; do study sh "$SEED" "$FROZEN/heldout-seed2.yaml"; done
