@@ -460,7 +460,7 @@ def free_running(run_dir, tmp_path_factory):
         for name in ("monitor", "controller", "sim"):
             if name in started:
                 status = started[name].interrupt()
-                results[commands[name]] = (status, started[name].output())
+                results[canonical(commands[name])] = (status, started[name].output())
     return results
 
 
@@ -567,10 +567,11 @@ def test_run_dispatches_the_readme_executables():
         ("report", "fb_evolution"),
         ("families", "fb_sim"),
         ("acceptance", "fb_sim"),
+        ("sim", "fb_sim"),
+        ("monitor", "fb_sim"),
+        ("controller", "fb_controller"),
     ):
         assert table.get(name) == package, table
-    # sim, controller and monitor have no short name: ./run runs their path as given
-    assert "sim" not in table and "monitor" not in table
 
 
 def test_every_rule_matches_a_readme_command():
