@@ -27,6 +27,7 @@ from fb_common.files import atomic_write_text
 from fb_evolution.ancestors import union_fronts
 from fb_evolution.experiment import load_run_config
 from fb_evolution.fingerprints import run_fingerprints
+from fb_evolution.ownership import DirectoryInUse, own
 from fb_evolution.pipeline import OBJECTIVES, Pipeline, load_config_arena, reported_objectives
 from fb_evolution.stats import (
     format_table2_markdown,
@@ -594,8 +595,9 @@ def main(argv: list[str] | None = None) -> int:
         )
     written: list[str] = []
     try:
-        write_report(args.run_dir, written)
-    except RunFileError as error:  # a damaged population, ancestor set or results file
+        with own(args.run_dir, ["report", *(sys.argv[1:] if argv is None else argv)]):
+            write_report(args.run_dir, written)
+    except (RunFileError, DirectoryInUse) as error:  # a damaged run file; evolve working there
         return report_error("report", error, USAGE_ERROR)
     except (ConfigError, OSError) as error:  # a broken config.yaml, an unreadable file
         return report_error("report", error, RUNTIME_ERROR)

@@ -61,6 +61,7 @@ from fb_evolution.nodes.session import (
     run_failed,
     stopped,
 )
+from fb_evolution.ownership import DirectoryInUse, Ownership
 from fb_evolution.pipeline import (
     Pipeline,
     StopRequested,
@@ -228,6 +229,14 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of `ros2 run fb_evolution evolve`."""
     raw = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(rclpy.utilities.remove_ros_args(raw))
+    owner = Ownership()  # the run directory's lock, held until the end (fb_evolution.ownership)
+    try:
+        return _main(args, raw, owner)
+    finally:
+        owner.release()
+
+
+def _main(args: argparse.Namespace, raw: list[str], owner: Ownership) -> int:
     try:
         if args.scheduler:
             local_workers(args.scheduler)  # a bad local:N is bad usage
@@ -250,6 +259,7 @@ def main(argv: list[str] | None = None) -> int:
             run_dir = args.resume
             if not (run_dir / "config.yaml").exists():
                 raise ConfigError(str(run_dir), "config.yaml", "no run to resume here")
+            owner.take(run_dir, ["evolve", *raw])
             config = load_run_config(run_dir / "config.yaml")
             load_config_arena(config)  # a bad arena file or task name, before any work
             check_library(config, run_dir)
@@ -263,12 +273,13 @@ def main(argv: list[str] | None = None) -> int:
             check_new_output(run_dir)
             check_library(config, run_dir)
             make_output(run_dir)
+            owner.take(run_dir, ["evolve", *raw])
             write_config(
                 config,
                 run_dir,
                 session_record(["evolve", *raw], preset=args.preset),
             )
-    except (ConfigError, ValueError, LibraryError, OSError) as error:
+    except (ConfigError, ValueError, LibraryError, OSError, DirectoryInUse) as error:
         if cli.debugging():
             raise
         print(f"evolve: error: {cli.one_line(str(error))}", file=sys.stderr)

@@ -40,6 +40,7 @@ from fb_evolution.nodes.session import (
     run_failed,
     stopped,
 )
+from fb_evolution.ownership import DirectoryInUse, Ownership
 from fb_evolution.pipeline import Pipeline, StopRequested, load_config_arena, write_config
 from fb_evolution.provenance import session as session_record
 from fb_evolution.stop_signals import StopSignals
@@ -132,8 +133,9 @@ def _say(text: str) -> None:
     print(f"study: {text}", file=sys.stderr, flush=True)
 
 
-def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
-    """Validate the command line and create (or reopen) the study directory."""
+def _setup(args: argparse.Namespace, raw: list[str], owner: Ownership) -> Path:
+    """Validate the command line and create (or reopen) the study directory, owned by `owner`
+    from then on."""
     if args.resume:
         if (
             args.preset
@@ -152,6 +154,7 @@ def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
                 "--config, --set, --seed, --output, --trails, --family-seed or --family",
             )
         load_study_dir(args.resume)
+        owner.take(args.resume, ["study", *raw])
         return args.resume
     args.preset = args.preset or "study"
     assignments = list(args.assignments)
@@ -172,6 +175,7 @@ def _setup(args: argparse.Namespace, raw: list[str]) -> Path:
     root = args.output or Path("runs") / f"{args.preset}-seed{study.seed}-{stamp}"
     check_new_output(root)
     make_output(root)
+    owner.take(root, ["study", *raw])
     write_study_config(
         study,
         StudyDirectory(root),
@@ -184,13 +188,22 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of `ros2 run fb_evolution study`."""
     raw = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(rclpy.utilities.remove_ros_args(raw))
+    owner = Ownership()  # the study directory's lock, held until the end (fb_evolution.ownership)
+    try:
+        return _main(args, raw, owner)
+    finally:
+        owner.release()
+
+
+def _main(args: argparse.Namespace, raw: list[str], owner: Ownership) -> int:
     if args.analyse:
         from fb_evolution.study_report import analyse_study
 
         try:
             load_study_dir(args.analyse)
+            owner.take(args.analyse, ["study", *raw])
             summary = analyse_study(args.analyse)
-        except (ConfigError, ValueError, OSError) as error:
+        except (ConfigError, ValueError, OSError, DirectoryInUse) as error:
             if cli.debugging():
                 raise
             print(f"study: error: {cli.one_line(str(error))}", file=sys.stderr)
@@ -200,9 +213,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.scheduler:
             local_workers(args.scheduler)  # a bad local:N is bad usage
-        root = _setup(args, raw)
+        root = _setup(args, raw, owner)
         study = load_study_dir(root)
-    except (ConfigError, ValueError, OSError) as error:
+    except (ConfigError, ValueError, OSError, DirectoryInUse) as error:
         if cli.debugging():
             raise
         print(f"study: error: {cli.one_line(str(error))}", file=sys.stderr)
