@@ -57,6 +57,7 @@ from fb_evolution.pipeline import (
     evolve_step,
     load_config_arena,
 )
+from fb_evolution.processes import die_with_parent
 from fb_sim.arena import Arena
 from fb_sim.engine import EpisodeResults
 
@@ -486,10 +487,17 @@ def free_port(host: str = "127.0.0.1") -> int:
 
 
 class LocalDaskCluster:
-    """A real Dask cluster on this machine for tests and benchmarks: `dask scheduler` and K
-    `dask worker` processes as a user starts them, every server bound to 127.0.0.1 (the
-    dashboards' HTTP servers too), each in a process group of its own so that `kill_worker`,
-    `kill_scheduler` and `close` end exactly the processes started here.
+    """A real Dask cluster on this machine (`--scheduler local`, tests and benchmarks): `dask
+    scheduler` and K `dask worker` processes as a user starts them, every server bound to
+    127.0.0.1 (the dashboards' HTTP servers too), each in a process group of its own so that
+    `kill_worker`, `kill_scheduler` and `close` end exactly the processes started here.
+
+    The cluster ends with the process that started it, however that ends (SIGKILL included):
+    the scheduler and each `dask worker` (a nanny) get SIGKILL from the kernel when it dies
+    (processes.die_with_parent: Linux's parent-death signal), and what a nanny started ends
+    with the nanny (its worker process exits when the nanny's end of their pipe closes,
+    distributed.process.AsyncProcess; multiprocessing's resource tracker when its last writer
+    is gone). Start it from the main thread (the signal follows the starting thread).
 
         with LocalDaskCluster(workers=2) as cluster:
             run(["study", "--scheduler", cluster.address, ...])
@@ -526,6 +534,7 @@ class LocalDaskCluster:
                 stderr=log,
                 env=self.env,
                 start_new_session=True,
+                preexec_fn=die_with_parent(signal.SIGKILL),
             )
         finally:
             if not isinstance(log, int):  # a file opened here, not subprocess.DEVNULL

@@ -11,22 +11,31 @@ import os
 import signal
 import subprocess
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 
-def _die_with_parent(parent: int) -> None:
-    """In the child, before exec: SIGTERM when the parent dies, even by SIGKILL (Linux), so a
-    killed evolve leaves no simulator or controller behind. A parent that died between the fork
-    and the prctl would never send it: then the child ends itself at once."""
+def _die_with_parent(parent: int, signum: int) -> None:
+    """In the child, before exec: `signum` when the parent dies, even by SIGKILL (Linux: the
+    kernel's parent-death signal, kept across exec), so a killed evolve leaves no child behind.
+    A parent that died between the fork and the prctl would never send it: then the child
+    sends it to itself at once."""
     if sys.platform.startswith("linux"):
         libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+        libc.prctl(PR_SET_PDEATHSIG, signum)
         if os.getppid() != parent:
-            os.kill(os.getpid(), signal.SIGTERM)
+            os.kill(os.getpid(), signum)
 
 
 PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent(signum: int = signal.SIGTERM) -> Callable[[], None]:
+    """A `preexec_fn` for subprocess.Popen: the child gets `signum` when this process ends,
+    however it ends (`_die_with_parent`). The kernel sends it when the *thread* that started
+    the child ends, so start such children from a thread that lives as long as the process
+    (the main thread)."""
+    return functools.partial(_die_with_parent, os.getpid(), signum)
 
 
 class ChildProcess:
@@ -52,7 +61,7 @@ class ChildProcess:
             stdin=subprocess.DEVNULL,
             env={**os.environ, **(env or {})},
             start_new_session=True,
-            preexec_fn=functools.partial(_die_with_parent, os.getpid()),
+            preexec_fn=die_with_parent(signal.SIGTERM),
             pass_fds=tuple(pass_fds),
         )
 
