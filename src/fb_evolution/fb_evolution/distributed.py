@@ -301,6 +301,7 @@ class ClusterRunner:
         """A pipeline's groups onto the cluster: its source groups now, its target groups as
         their ancestors can be made (`release`). Also while `run` runs (from `after_source`)."""
         self.arenas[id(pipeline)] = load_config_arena(pipeline.config)
+        pipeline.rebuild_results()  # a finished group's lost results file
         source = [g for g in pipeline.groups if g.stage == "source"]
         self.source_left[id(pipeline)] = {g.name for g in source if not pipeline.done(g)}
         self.launched[id(pipeline)] = set()

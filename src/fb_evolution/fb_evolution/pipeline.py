@@ -829,6 +829,7 @@ class Pipeline:
         either: each run draws from its own generator, and an episode does not depend on its
         batch. Checkpoints: see __init__; whatever ends the loop early (a stop, an error, a
         KeyboardInterrupt) first writes every open group's last boundary state."""
+        self.rebuild_results(groups)
         queue = cohorts([g for g in groups if not self.done(g)])
         lanes = self.lanes if hasattr(self.evaluator, "submit") else 1
         running: list[tuple[list[Evolution], Pending]] = []
@@ -883,6 +884,28 @@ class Pipeline:
     ) -> None:
         X = np.stack([s.X for s in states])
         F = np.stack([reported_objectives(_told(s.F), group.objectives) for s in states])
+        summary = self.group_summary(group, F, history, timing)
+        atomic_write_text(self.files.results(group.name), json.dumps(summary, indent=1))
+        # Written last: its presence marks the group done.
+        atomic_write_npz(
+            self.files.population(group.name),
+            X=X,
+            F=F,
+            objectives=np.array(group.objectives),
+            **{f"history_{k}": v for k, v in history.items()},
+        )
+
+    def group_summary(
+        self,
+        group: Group,
+        F: np.ndarray,
+        history: dict[str, np.ndarray],
+        timing: dict[str, Any],
+    ) -> dict[str, Any]:
+        """A finished group's results/<group>.json: its plan, `timing`, and per run its best
+        objective, and for a target group its share solving (both readings of P) and first
+        solver's generation; F (runs, population, m) in the paper's sign, `history` as the
+        population file holds it."""
         summary: dict[str, Any] = {
             "group": group.name,
             "stage": group.stage,
@@ -910,15 +933,30 @@ class Pipeline:
             summary["first_solver_generation_per_run"] = solved_at
             # P's second reading: the share of the last generation's evaluated offspring
             summary["evaluated_solved_fraction_per_run"] = history["evaluated_solved"][-1].tolist()
-        atomic_write_text(self.files.results(group.name), json.dumps(summary, indent=1))
-        # Written last: its presence marks the group done.
-        atomic_write_npz(
-            self.files.population(group.name),
-            X=X,
-            F=F,
-            objectives=np.array(group.objectives),
-            **{f"history_{k}": v for k, v in history.items()},
-        )
+        return summary
+
+    def rebuild_results(self, groups: Sequence[Group] | None = None) -> list[str]:
+        """The results file of every finished group of `groups` (default: the run's) that has
+        none, rebuilt from its population file: `group_summary` of its F and history, with
+        `rebuilt_from` naming that file in place of the wall time, which only the session that
+        finished the group knew. A finished group's results are written before its population,
+        so a missing one was lost afterwards (deleted, a restored copy). -> the groups rebuilt.
+        Called wherever a run directory is worked in: a run and its resume (`run_groups`,
+        distributed.ClusterRunner), `report`, a study's analysis."""
+        rebuilt: list[str] = []
+        for group in self.groups if groups is None else groups:
+            path = self.files.results(group.name)
+            if not self.done(group) or path.exists():
+                continue
+            population = self.files.population(group.name)
+            with np.load(population) as data:
+                F = np.array(data["F"])
+                history = _history_from_npz(data)
+            timing = {"rebuilt_from": str(population.relative_to(self.files.root))}
+            summary = self.group_summary(group, F, history, timing)
+            atomic_write_text(path, json.dumps(summary, indent=1))
+            rebuilt.append(group.name)
+        return rebuilt
 
     def ensure_ancestors(self) -> None:
         """Family ancestors from the finished source groups (docs/DESIGN.md's definitions): the

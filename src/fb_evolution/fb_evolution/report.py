@@ -501,6 +501,7 @@ def write_report(run_dir: Path, written: list[str] | None = None) -> dict[str, A
     check_run_files(run_dir)
     made_files: list[str] = [] if written is None else written
     pipeline = Pipeline(config, run_dir, _NoEvaluation())
+    pipeline.rebuild_results()  # a finished group's lost results file, from its population
     arena = load_config_arena(config)
     times = pipeline.final_target_times()
     summary: dict[str, Any] = {"seed": config.seed, "arena_sha256": arena.sha256}

@@ -376,6 +376,8 @@ def analyse_study(root: Path) -> dict[str, Any]:
         check_run_files(run_dir)  # a damaged file: one line naming it
     if not pipelines:
         raise ValueError(f"{root}: no experiment has started yet; nothing to analyse")
+    for pipeline in pipelines:
+        pipeline.rebuild_results()  # a finished group's lost results file, from its population
     main = pipelines[0]
     main_source = main.config.source.task
     arena = load_config_arena(main.config)
@@ -395,6 +397,7 @@ def analyse_study(root: Path) -> dict[str, Any]:
         if not (run_dir / "config.yaml").exists():
             continue
         pipeline = Pipeline(load_run_config(run_dir / "config.yaml"), run_dir, _NoEvaluation())
+        pipeline.rebuild_results()
         label = f"{AUTO_PREFIX}{rule}"
         collect_outcomes(pipeline, main_source, into=outcomes, label=label)
         times[label] = pipeline.final_target_times().get("auto", {})
