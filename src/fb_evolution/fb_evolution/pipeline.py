@@ -39,7 +39,12 @@ from fb_controller.genome import GENE_LOWER, GENE_UPPER
 from fb_evolution.ancestors import emo_ancestors, eso_ancestors, union_fronts
 from fb_evolution.batch import RunStack, ask_stack, tell_stack
 from fb_evolution.evaluation import Evaluator, Pending, stage_cut, submit
-from fb_evolution.experiment import CMA_ANCESTRY, SOURCE_SEEDED, ExperimentConfig
+from fb_evolution.experiment import (
+    CMA_ANCESTRY,
+    SOURCE_SEEDED,
+    ExperimentConfig,
+    load_run_config,
+)
 from fb_evolution.library import (
     AncestorLibrary,
     AncestorSet,
@@ -48,6 +53,7 @@ from fb_evolution.library import (
     no_sets_message,
 )
 from fb_evolution.nsga2 import NSGA2Config, NSGA2State, initialize
+from fb_evolution.provenance import check_config_unchanged, config_record
 from fb_sim.arena import Arena, default_arena_path, load_arena
 from fb_sim.engine import EpisodeResults, evaluate_genomes
 
@@ -1182,7 +1188,8 @@ def library_candidates(
 
 
 def write_config(config: ExperimentConfig, run_dir: Path, provenance: dict[str, Any]) -> None:
-    """The run's config.yaml and provenance.json (seed, arena file and hash, commit, command)."""
+    """The run's config.yaml and provenance.json (seed, arena file and hash, commit, command,
+    and the config itself: its sha256 and values, which `load_recorded_config` checks)."""
     files = RunDirectory(run_dir)
     atomic_write_text(files.config_file, yaml.safe_dump(config.to_dict(), sort_keys=False))
     arena_path = Path(config.arena_file) if config.arena_file else default_arena_path()
@@ -1191,8 +1198,21 @@ def write_config(config: ExperimentConfig, run_dir: Path, provenance: dict[str, 
         "seed": config.seed,
         "arena_file": str(arena_path),
         "arena_sha256": file_sha256(arena_path),
+        **config_record(files.config_file, config.to_dict()),
     }
     atomic_write_text(run_dir / "provenance.json", json.dumps(provenance, indent=1))
+
+
+def load_recorded_config(run_dir: Path) -> ExperimentConfig:
+    """The config.yaml of a run that a session continues or reports (evolve --resume, a study's
+    experiments, report), refused with a ConfigError naming every changed field when its
+    values are no longer those recorded in provenance.json when the run was made
+    (provenance.check_config_unchanged): a hand-edited seed or generation count must not mix
+    into a run."""
+    files = RunDirectory(run_dir)
+    config = load_run_config(files.config_file)
+    check_config_unchanged(files.config_file, config.to_dict(), files.root / "provenance.json")
+    return config
 
 
 def load_config_arena(config: ExperimentConfig) -> Arena:

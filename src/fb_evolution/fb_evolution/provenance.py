@@ -5,15 +5,18 @@ floating-point result (pure library)."""
 
 from __future__ import annotations
 
+import hashlib
 import importlib
 import json
 import os
 import platform
 import subprocess
+from collections.abc import Mapping
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from fb_common.config import ConfigError
 from fb_common.files import atomic_write_text
 
 
@@ -201,9 +204,95 @@ def record_resume(provenance_file: Path, resumed: dict[str, Any]) -> None:
     atomic_write_text(path, json.dumps(data, indent=1))
 
 
+def config_record(config_file: Path, values: Mapping[str, Any]) -> dict[str, Any]:
+    """What provenance.json records of the config a run (or study) was made with: the sha256
+    of the config file's bytes and its values (`values`: the config's `to_dict()`), so that a
+    resume can tell whether the file was changed since and which fields
+    (`check_config_unchanged`)."""
+    return {
+        "config_sha256": hashlib.sha256(Path(config_file).read_bytes()).hexdigest(),
+        "config": _plain(values),
+    }
+
+
+def _plain(values: Mapping[str, Any]) -> dict[str, Any]:
+    """The values as JSON has them (tuples as lists), so a record compares with a reading."""
+    plain: dict[str, Any] = json.loads(json.dumps(values, default=str))
+    return plain
+
+
+def _flat(values: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Nested mappings as dotted field names: {"target": {"runs": 2}} -> {"target.runs": 2}."""
+    out: dict[str, Any] = {}
+    for key, value in values.items():
+        name = f"{prefix}.{key}" if prefix else str(key)
+        if isinstance(value, Mapping) and value:
+            out.update(_flat(value, name))
+        else:
+            out[name] = value
+    return out
+
+
+_ABSENT = object()
+
+
+def _shown(value: Any) -> str:
+    return "absent" if value is _ABSENT else json.dumps(value)
+
+
+def config_changes(recorded: Mapping[str, Any], values: Mapping[str, Any]) -> list[str]:
+    """Each field whose value differs between `recorded` and `values`, as "seed: recorded 7,
+    now 8" (dotted field names, in the recorded order, then new fields)."""
+    old, new = _flat(_plain(recorded)), _flat(_plain(values))
+    changes = []
+    for name in [*old, *(k for k in new if k not in old)]:
+        before, now = old.get(name, _ABSENT), new.get(name, _ABSENT)
+        if before != now:
+            changes.append(f"{name}: recorded {_shown(before)}, now {_shown(now)}")
+    return changes
+
+
+def check_config_unchanged(
+    config_file: Path, values: Mapping[str, Any], provenance_file: Path
+) -> None:
+    """The one rule for a config that a later session reads back (a resume, a report, a
+    study's analysis): its values (`values`, the file as parsed now) must be those
+    provenance.json recorded when the directory was made (`config_record`). ConfigError naming
+    every field that differs, with both values, otherwise. The same bytes pass at once; other
+    bytes with the same values (a comment, another layout) pass too. A directory made before
+    the record existed (no `config` in its provenance.json, or no provenance.json) is not
+    checked."""
+    path = Path(provenance_file)
+    if not path.is_file():
+        return
+    try:
+        record = json.loads(path.read_text())
+    except ValueError as error:
+        raise ConfigError(str(path), "", f"not valid JSON ({error})") from error
+    if not isinstance(record, dict) or "config" not in record:
+        return
+    if record.get("config_sha256") == hashlib.sha256(Path(config_file).read_bytes()).hexdigest():
+        return
+    changes = config_changes(record["config"], values)
+    if not changes:
+        return
+    names = [change.split(":", 1)[0] for change in changes]
+    raise ConfigError(
+        str(config_file),
+        names[0],
+        f"changed since the directory was made ({'; '.join(changes)}; {path.name} records the "
+        f"config it was made with): a resume continues with the recorded config, so put the "
+        f"recorded values back, or start a new run with the new ones",
+        where=f"field{'s' if len(names) > 1 else ''} {', '.join(names)}",
+    )
+
+
 __all__ = [
     "NUMERICS_VARIABLES",
+    "check_config_unchanged",
     "code_state",
+    "config_changes",
+    "config_record",
     "cpu_info",
     "git_commit",
     "libc_version",

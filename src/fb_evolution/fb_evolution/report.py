@@ -28,7 +28,13 @@ from fb_evolution.ancestors import union_fronts
 from fb_evolution.experiment import load_run_config
 from fb_evolution.fingerprints import run_fingerprints
 from fb_evolution.ownership import DirectoryInUse, own
-from fb_evolution.pipeline import OBJECTIVES, Pipeline, load_config_arena, reported_objectives
+from fb_evolution.pipeline import (
+    OBJECTIVES,
+    Pipeline,
+    load_config_arena,
+    load_recorded_config,
+    reported_objectives,
+)
 from fb_evolution.stats import (
     format_table2_markdown,
     rank_test_rows,
@@ -497,7 +503,7 @@ def write_report(run_dir: Path, written: list[str] | None = None) -> dict[str, A
     finished), summary.json and figures/ in `run_dir`; `written`, if given, gets the names of
     the files written (relative to `run_dir`). RunFileError for a damaged run file."""
     run_dir = Path(run_dir)
-    config = load_run_config(run_dir / "config.yaml")
+    config = load_recorded_config(run_dir)
     check_run_files(run_dir)
     made_files: list[str] = [] if written is None else written
     pipeline = Pipeline(config, run_dir, _NoEvaluation())

@@ -42,7 +42,7 @@ from fb_common.files import atomic_write_text
 from fb_evolution.experiment import ExperimentConfig, layered, merge, parse_experiment
 from fb_evolution.experiment import preset_path as experiment_preset_path
 from fb_evolution.pipeline import Pipeline
-from fb_evolution.provenance import code_state, numerics
+from fb_evolution.provenance import check_config_unchanged, code_state, config_record, numerics
 from fb_evolution.stats import (
     format_table2_cell,
     spearman,
@@ -361,14 +361,13 @@ def auto_experiment_configs(
     recorded config is kept (a resume). The population is the main experiment's."""
     if not study.auto_rules:
         return {}
-    from fb_evolution.experiment import load_run_config
-    from fb_evolution.pipeline import write_config
+    from fb_evolution.pipeline import load_recorded_config, write_config
     from fb_evolution.study_report import fill_library
 
     fill_library(files)
     # Only read (its target population): it evaluates nothing, so it is given no evaluator.
     main = Pipeline(
-        load_run_config(files.experiment / "config.yaml"),
+        load_recorded_config(files.experiment),
         files.experiment,
         evaluator=None,  # type: ignore[arg-type]
     )
@@ -379,7 +378,7 @@ def auto_experiment_configs(
     for rule in study.auto_rules:
         run_dir = files.auto_experiment(rule)
         if (run_dir / "config.yaml").exists():
-            configs[run_dir] = load_run_config(run_dir / "config.yaml")
+            configs[run_dir] = load_recorded_config(run_dir)
             continue
         config = auto_config(main.config, rule, files.library, population)
         run_dir.mkdir(parents=True, exist_ok=True)
@@ -502,15 +501,23 @@ class SessionTiming:
 def write_study_config(
     study: StudyConfig, files: StudyDirectory, provenance: dict[str, Any]
 ) -> None:
+    """The study's study.yaml and provenance.json, which records the config too (its sha256 and
+    values, provenance.config_record) for `load_study_dir` to check."""
     atomic_write_text(files.config_file, yaml.safe_dump(study.to_dict(), sort_keys=False))
+    provenance = {**provenance, **config_record(files.config_file, study.to_dict())}
     atomic_write_text(files.provenance, json.dumps(provenance, indent=1))
 
 
 def load_study_dir(root: Path) -> StudyConfig:
+    """The study.yaml of a study directory, refused (ConfigError naming the fields) when its
+    values are no longer those recorded when the study was made
+    (provenance.check_config_unchanged)."""
     files = StudyDirectory(root)
     if not files.config_file.exists():
         raise ConfigError(str(root), "study.yaml", "no study here (not a study directory)")
-    return parse_study(load_yaml(files.config_file), str(files.config_file))
+    study = parse_study(load_yaml(files.config_file), str(files.config_file))
+    check_config_unchanged(files.config_file, study.to_dict(), files.provenance)
+    return study
 
 
 def prepare_family(

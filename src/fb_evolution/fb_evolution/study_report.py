@@ -22,10 +22,15 @@ import numpy as np
 from fb_common.files import atomic_write_text
 from fb_evolution.choice import choose, probe_sets
 from fb_evolution.evaluation import Evaluator
-from fb_evolution.experiment import load_run_config
 from fb_evolution.fingerprints import run_fingerprints
 from fb_evolution.library import AncestorLibrary, AncestorSet, sets_from_run
-from fb_evolution.pipeline import LocalEvaluator, Pipeline, file_sha256, load_config_arena
+from fb_evolution.pipeline import (
+    LocalEvaluator,
+    Pipeline,
+    file_sha256,
+    load_config_arena,
+    load_recorded_config,
+)
 from fb_evolution.relatedness import trail_measures
 from fb_evolution.report import check_run_files
 from fb_evolution.study import (
@@ -368,7 +373,7 @@ def analyse_study(root: Path) -> dict[str, Any]:
     files = StudyDirectory(root)
     study = load_study_dir(root)
     pipelines = [
-        Pipeline(load_run_config(d / "config.yaml"), d, _NoEvaluation())
+        Pipeline(load_recorded_config(d), d, _NoEvaluation())
         for d in files.experiments()
         if (d / "config.yaml").exists()
     ]
@@ -396,7 +401,7 @@ def analyse_study(root: Path) -> dict[str, Any]:
         run_dir = files.auto_experiment(rule)
         if not (run_dir / "config.yaml").exists():
             continue
-        pipeline = Pipeline(load_run_config(run_dir / "config.yaml"), run_dir, _NoEvaluation())
+        pipeline = Pipeline(load_recorded_config(run_dir), run_dir, _NoEvaluation())
         pipeline.rebuild_results()
         label = f"{AUTO_PREFIX}{rule}"
         collect_outcomes(pipeline, main_source, into=outcomes, label=label)

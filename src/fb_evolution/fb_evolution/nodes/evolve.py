@@ -43,7 +43,7 @@ from fb_evolution.distributed import (
     local_workers,
     open_scheduler,
 )
-from fb_evolution.experiment import PRESETS, ConfigError, load_run_config
+from fb_evolution.experiment import PRESETS, ConfigError
 from fb_evolution.library import LibraryError
 from fb_evolution.library_runs import check_library, library_config, store_source_sets
 from fb_evolution.live import DEFAULT_PORT
@@ -66,6 +66,7 @@ from fb_evolution.pipeline import (
     Pipeline,
     StopRequested,
     load_config_arena,
+    load_recorded_config,
     write_config,
 )
 from fb_evolution.provenance import record_resume
@@ -260,7 +261,7 @@ def _main(args: argparse.Namespace, raw: list[str], owner: Ownership) -> int:
             if not (run_dir / "config.yaml").exists():
                 raise ConfigError(str(run_dir), "config.yaml", "no run to resume here")
             owner.take(run_dir, ["evolve", *raw])
-            config = load_run_config(run_dir / "config.yaml")
+            config = load_recorded_config(run_dir)  # refused if edited since the run was made
             load_config_arena(config)  # a bad arena file or task name, before any work
             check_library(config, run_dir)
             record_resume(run_dir / "provenance.json", session_record(["evolve", *raw]))

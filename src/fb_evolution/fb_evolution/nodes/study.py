@@ -27,7 +27,7 @@ from fb_evolution.distributed import (
     local_workers,
     open_scheduler,
 )
-from fb_evolution.experiment import ConfigError, ExperimentConfig, load_run_config
+from fb_evolution.experiment import ConfigError, ExperimentConfig
 from fb_evolution.nodes.session import (
     RUN_ERRORS,
     Progress,
@@ -41,7 +41,13 @@ from fb_evolution.nodes.session import (
     stopped,
 )
 from fb_evolution.ownership import DirectoryInUse, Ownership
-from fb_evolution.pipeline import Pipeline, StopRequested, load_config_arena, write_config
+from fb_evolution.pipeline import (
+    Pipeline,
+    StopRequested,
+    load_config_arena,
+    load_recorded_config,
+    write_config,
+)
 from fb_evolution.provenance import session as session_record
 from fb_evolution.stop_signals import StopSignals
 from fb_evolution.study import (
@@ -240,7 +246,7 @@ def _main(args: argparse.Namespace, raw: list[str], owner: Ownership) -> int:
         for name, config in experiment_configs(study, family, arena).items():
             run_dir = root / name
             if (run_dir / "config.yaml").exists():
-                config = load_run_config(run_dir / "config.yaml")
+                config = load_recorded_config(run_dir)
             else:
                 run_dir.mkdir(parents=True, exist_ok=True)
                 write_config(
