@@ -19,7 +19,7 @@ from __future__ import annotations
 import hashlib
 import json
 import sqlite3
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
@@ -201,26 +201,41 @@ def _unblob(data: bytes, length: int, what: str) -> np.ndarray:
 class AncestorLibrary:
     """An SQLite file of ancestor sets; a context manager (closes the connection).
 
-    AncestorLibrary(path) creates the file and its schema if missing (`create=False`: a missing
-    file is a LibraryError instead). A file that is not an ancestor library, or one written by a
-    newer schema, is refused with a LibraryError.
+    AncestorLibrary(path) creates the file and its schema if missing, or in an empty file
+    (`create=False`: a missing file is a LibraryError instead, and so is a file without the
+    schema). `readonly=True` (the read commands: list, show, probe, `auto`'s candidates) opens
+    the file read-only, so nothing is ever written into it (no schema, no journal). A file that
+    is not an ancestor library, a truncated one (not a whole number of pages, or fewer than
+    its header counts: SQLite itself would read the missing bytes as zeros), or one written by
+    a newer schema, is refused with a LibraryError.
     """
 
-    def __init__(self, path: str | Path, create: bool = True) -> None:
+    def __init__(self, path: str | Path, create: bool = True, readonly: bool = False) -> None:
         self.path = Path(path)
+        self.create = create and not readonly
         if self.path.is_dir():
             raise LibraryError(f"{self.path}: is a directory, not an ancestor library file")
-        if not create and not self.path.is_file():
+        if not self.create and not self.path.is_file():
             raise LibraryError(f"{self.path}: no such ancestor library file")
         try:
-            self._db = sqlite3.connect(self.path, isolation_level=None, timeout=30.0)
+            if readonly:
+                uri = f"{self.path.resolve().as_uri()}?mode=ro"
+                self._db = sqlite3.connect(uri, uri=True, isolation_level=None, timeout=30.0)
+            else:
+                self._db = sqlite3.connect(self.path, isolation_level=None, timeout=30.0)
         except sqlite3.Error as error:
             raise LibraryError(f"{self.path}: cannot open the library: {error}") from error
         try:
             self._db.execute("PRAGMA foreign_keys = ON")
+            self._check_whole()
             self._check_or_create()
         except sqlite3.DatabaseError as error:
             self._db.close()
+            if getattr(error, "sqlite_errorname", "") == "SQLITE_CORRUPT":
+                raise LibraryError(
+                    f"{self.path}: a damaged ancestor library ({error}: the file was "
+                    f"truncated or overwritten); restore it from a copy"
+                ) from error
             raise LibraryError(f"{self.path}: not an ancestor library ({error})") from error
         except BaseException:
             self._db.close()
@@ -241,7 +256,32 @@ class AncestorLibrary:
             for row in self._db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")
         }
 
+    def _check_whole(self) -> None:
+        """LibraryError for a truncated file: SQLite writes whole pages and its header counts
+        them, but it reads a short last page as zeros (a stored fitness of 0.3305 came back as
+        1.2e-304 from a file missing its last byte). Checked in a read transaction, so that no
+        writer is changing the file meanwhile."""
+        with self._db:
+            self._db.execute("BEGIN")
+            self._tables()  # takes the shared lock
+            page_size = int(self._db.execute("PRAGMA page_size").fetchone()[0])
+            pages = int(self._db.execute("PRAGMA page_count").fetchone()[0])
+            size = self.path.stat().st_size
+        if size % page_size or size < pages * page_size:
+            raise LibraryError(
+                f"{self.path}: a damaged ancestor library: {size} bytes, not the whole "
+                f"{page_size}-byte pages it should hold ({pages} pages: {pages * page_size} "
+                f"bytes; the file was truncated); restore it from a copy"
+            )
+
     def _check_or_create(self) -> None:
+        if not self._tables() and not self.create:
+            size = self.path.stat().st_size
+            raise LibraryError(
+                f"{self.path}: "
+                + ("an empty file (0 bytes)" if size == 0 else "an SQLite file without tables")
+                + ", not an ancestor library (`library add` or `evolve --library` make one)"
+            )
         if not self._tables():
             with self._transaction() as db:
                 if not self._tables():  # another process may have created it meanwhile
@@ -294,7 +334,15 @@ class AncestorLibrary:
     def add(self, ancestor_set: AncestorSet, replace: bool = False) -> int:
         """Store a set; -> its row id. A name already stored is a LibraryError unless
         `replace` (the old set is then removed in the same transaction)."""
-        s = ancestor_set
+        return self.add_all([ancestor_set], replace)[0]
+
+    def add_all(self, sets: Sequence[AncestorSet], replace: bool = False) -> list[int]:
+        """Store every set of `sets` in one transaction: all of them or, on any error (a name
+        already stored and not `replace`, an interruption), none; -> their row ids."""
+        with self._transaction() as db:
+            return [self._insert(db, s, replace) for s in sets]
+
+    def _insert(self, db: sqlite3.Connection, s: AncestorSet, replace: bool) -> int:
         row = (
             s.name,
             s.ancestry,
@@ -313,29 +361,28 @@ class AncestorLibrary:
             json.dumps(s.config, sort_keys=False, default=str),
             s.created or datetime.now(UTC).isoformat(),
         )
-        with self._transaction() as db:
-            old = db.execute("SELECT id FROM ancestor_sets WHERE name = ?", (s.name,)).fetchone()
-            if old is not None:
-                if not replace:
-                    raise LibraryError(
-                        f"{self.path}: a set named {s.name!r} is already stored; "
-                        f"remove it first or replace it"
-                    )
-                db.execute("DELETE FROM ancestor_sets WHERE id = ?", (old[0],))
-            cursor = db.execute(
-                f"INSERT INTO ancestor_sets ({', '.join(_COLUMNS)}) "
-                f"VALUES ({', '.join('?' * len(_COLUMNS))})",
-                row,
-            )
-            assert cursor.lastrowid is not None  # an INSERT sets it
-            set_id = int(cursor.lastrowid)
-            db.executemany(
-                "INSERT INTO genomes (set_id, idx, x, f) VALUES (?, ?, ?, ?)",
-                (
-                    (set_id, i, _blob(x), _blob(f))
-                    for i, (x, f) in enumerate(zip(s.X, s.F, strict=True))
-                ),
-            )
+        old = db.execute("SELECT id FROM ancestor_sets WHERE name = ?", (s.name,)).fetchone()
+        if old is not None:
+            if not replace:
+                raise LibraryError(
+                    f"{self.path}: a set named {s.name!r} is already stored; "
+                    f"remove it first or replace it"
+                )
+            db.execute("DELETE FROM ancestor_sets WHERE id = ?", (old[0],))
+        cursor = db.execute(
+            f"INSERT INTO ancestor_sets ({', '.join(_COLUMNS)}) "
+            f"VALUES ({', '.join('?' * len(_COLUMNS))})",
+            row,
+        )
+        assert cursor.lastrowid is not None  # an INSERT sets it
+        set_id = int(cursor.lastrowid)
+        db.executemany(
+            "INSERT INTO genomes (set_id, idx, x, f) VALUES (?, ?, ?, ?)",
+            (
+                (set_id, i, _blob(x), _blob(f))
+                for i, (x, f) in enumerate(zip(s.X, s.F, strict=True))
+            ),
+        )
         return set_id
 
     def names(self, maze: str | None = None) -> list[str]:

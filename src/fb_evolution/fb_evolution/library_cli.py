@@ -154,11 +154,13 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "add":
             sets = sets_from_run(args.run_dir, args.prefix)
             with AncestorLibrary(args.db) as library:
-                for s in sets:
-                    library.add(s, replace=args.replace)
-                    print(f"added {s.name} ({len(s)} genomes, {s.ancestry})")
+                library.add_all(sets, replace=args.replace)  # all or none: one transaction
+            for s in sets:
+                print(f"added {s.name} ({len(s)} genomes, {s.ancestry})")
             return 0
-        with AncestorLibrary(args.db, create=False) as library:
+        # every command but remove only reads: the file is opened read-only
+        readonly = args.command != "remove"
+        with AncestorLibrary(args.db, create=False, readonly=readonly) as library:
             if args.command == "list":
                 _list(library)
             elif args.command == "show":

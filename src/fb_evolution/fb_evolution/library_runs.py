@@ -73,7 +73,10 @@ def check_library(config: ExperimentConfig, run_dir: Path | None) -> None:
     )
     if not needs_sets and not config.needs_source_stage:
         return
-    with AncestorLibrary(config.ancestor_library, create=not needs_sets) as library:
+    # only read when the run seeds from it; else made here if missing, for the run to fill
+    with AncestorLibrary(
+        config.ancestor_library, create=not needs_sets, readonly=needs_sets
+    ) as library:
         if needs_sets and not library.names(maze=maze_sha256(arena)):
             raise LibraryError(no_sets_message(library, arena))
         if (
@@ -110,10 +113,9 @@ def store_source_sets(pipeline: Pipeline, quiet: bool) -> None:
     sets = sets_from_run(pipeline.files.root)
     with AncestorLibrary(library_path) as library:
         held = {r["name"]: r["run_dir"] for r in library.info()}
-        for ancestor_set in sets:
-            if held.get(ancestor_set.name) == ancestor_set.run_dir:
-                continue
-            library.add(ancestor_set)
+        new = [s for s in sets if held.get(s.name) != s.run_dir]
+        library.add_all(new)  # all or none: one transaction
+        for ancestor_set in new:
             if not quiet:
                 print(
                     f"evolve: stored ancestor set {ancestor_set.name} ({len(ancestor_set)} "

@@ -1180,7 +1180,7 @@ def library_candidates(
     if config.ancestor_library is None:
         raise LibraryError("ancestors.library names no ancestor library")
     arena = load_config_arena(config)
-    with AncestorLibrary(Path(config.ancestor_library), create=False) as library:
+    with AncestorLibrary(Path(config.ancestor_library), create=False, readonly=True) as library:
         stored = library.load_all(maze=maze_sha256(arena))
         if not stored:
             raise LibraryError(no_sets_message(library, arena))

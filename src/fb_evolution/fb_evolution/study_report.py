@@ -67,9 +67,8 @@ def fill_library(files: StudyDirectory) -> list[str]:
         for run_dir in files.experiments():
             if not (run_dir / "ancestors").exists():
                 continue
-            for ancestor_set in sets_from_run(run_dir):
-                if ancestor_set.name not in known:
-                    library.add(ancestor_set)
+            # a run's sets all or none (one transaction)
+            library.add_all([s for s in sets_from_run(run_dir) if s.name not in known])
         return library.names()
 
 
@@ -447,7 +446,7 @@ def analyse_study(root: Path) -> dict[str, Any]:
     library_sets: list[AncestorSet] = []
     if any((d / "ancestors").exists() for d in files.experiments()):
         fill_library(files)
-        with AncestorLibrary(files.library) as library:
+        with AncestorLibrary(files.library, create=False, readonly=True) as library:
             library_sets = library.load_all()
     labels = {s.name: start_label(s.ancestry, s.source_task, main_source) for s in library_sets}
     sets = [
