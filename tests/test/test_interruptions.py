@@ -29,8 +29,11 @@ SMALL = [
 
 
 def evolve(*args):
+    """evolve with the smoke preset, or a --resume (which takes the run's recorded config and
+    refuses a preset)."""
+    preset = [] if "--resume" in args else ["--preset", "smoke"]
     return subprocess.Popen(
-        [sys.executable, "-m", "fb_evolution.nodes.evolve", "--preset", "smoke", "--quiet", *args],
+        [sys.executable, "-m", "fb_evolution.nodes.evolve", *preset, "--quiet", *args],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
