@@ -216,6 +216,10 @@ def _main(args: argparse.Namespace, raw: list[str], owner: Ownership) -> int:
             return 2
         _say(f"{summary['trails']} trails analysed; summary in {args.analyse / 'summary.md'}")
         return 0
+    # A signal is a flag from here on: one that lands while the study directory is being made
+    # stops the study at its first safe point, with the resume command, not with a traceback.
+    stop = StopSignals()
+    stop.install()
     try:
         if args.scheduler:
             local_workers(args.scheduler)  # a bad local:N is bad usage
@@ -227,8 +231,6 @@ def _main(args: argparse.Namespace, raw: list[str], owner: Ownership) -> int:
         print(f"study: error: {cli.one_line(str(error))}", file=sys.stderr)
         return cli.USAGE_ERROR
     files = StudyDirectory(root)
-    stop = StopSignals()
-    stop.install()
     session = progress = client = cluster = None
     timing = SessionTiming(args.scheduler or f"simulator nodes ({args.workers} worker(s))")
     resume = resume_command("study", root, args.scheduler)
