@@ -468,7 +468,7 @@ def study(out: Path, parts: dict[str, Sequence[Path]]) -> None:
     for root in dirs:
         to = folder / "runs" / root.name
         copy_published(root / "experiment", to / "experiment")
-        for name in ("study.yaml", "provenance.json", "summary.json"):
+        for name in ("study.yaml", "provenance.json", "summary.json", "timing.json"):
             if (root / name).exists():
                 shutil.copy2(root / name, to / name)
     print(f"publish_replicated: wrote {folder} (commit {commit[:10]})")
