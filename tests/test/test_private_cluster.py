@@ -7,10 +7,11 @@ import re
 import signal
 import subprocess
 import sys
-
-import psutil
+from pathlib import Path
 
 from fb_system_tests.processes import wait_for
+
+PROC = Path("/proc")
 
 SMALL = [
     "--set",
@@ -29,16 +30,44 @@ def evolve(*args, stderr=subprocess.PIPE):
     )
 
 
+def pids():
+    """Every process id in /proc now (Linux)."""
+    return [int(p.name) for p in PROC.iterdir() if p.name.isdigit()]
+
+
+def stat(pid):
+    """(state, parent pid) of a process from /proc/PID/stat, or None once it is gone."""
+    try:
+        text = (PROC / str(pid) / "stat").read_text()
+    except OSError:
+        return None
+    fields = text.rsplit(")", 1)[1].split()  # after "pid (comm)": state ppid ...
+    return fields[0], int(fields[1])
+
+
+def cmdline(pid):
+    try:
+        return (PROC / str(pid) / "cmdline").read_bytes().replace(b"\0", b" ").decode().strip()
+    except OSError:
+        return ""
+
+
+def descendants(pid):
+    """Every process below `pid` (children, their children, ...)."""
+    parents = {p: s[1] for p in pids() if (s := stat(p)) is not None}
+    found, frontier = [], [pid]
+    while frontier:
+        here = frontier.pop()
+        children = [p for p, parent in parents.items() if parent == here]
+        found += children
+        frontier += children
+    return found
+
+
 def running(processes):
-    """Those of `processes` still running (a zombie runs nothing: it only waits to be reaped)."""
-    out = []
-    for process in processes:
-        try:
-            if process.is_running() and process.status() != psutil.STATUS_ZOMBIE:
-                out.append(process)
-        except psutil.NoSuchProcess:
-            pass
-    return out
+    """Those of `processes` (pids) still running (a zombie runs nothing: it only waits to be
+    reaped)."""
+    return [p for p in processes if (s := stat(p)) is not None and s[0] != "Z"]
 
 
 def naming(address):
@@ -46,10 +75,10 @@ def naming(address):
     --port, the workers' address)."""
     port = address.rsplit(":", 1)[1]
     found = []
-    for process in psutil.process_iter(["cmdline"]):
-        line = " ".join(process.info["cmdline"] or [])
+    for pid in pids():
+        line = cmdline(pid)
         if "dask" in line and (address in line or f"--port {port}" in line):
-            found.append(process)
+            found.append(pid)
     return running(found)
 
 
@@ -75,8 +104,8 @@ def test_a_sigkilled_evolve_leaves_no_process_of_its_private_cluster(tmp_path):
         )
         assert first.poll() is None, log.read_text()
         address = re.search(r"at (tcp://127\.0\.0\.1:\d+)", log.read_text()).group(1)
-        cluster = psutil.Process(first.pid).children(recursive=True)
-        lines = [" ".join(p.cmdline()) for p in cluster]
+        cluster = descendants(first.pid)
+        lines = [cmdline(p) for p in cluster]
         assert sum("dask scheduler" in line for line in lines) == 1, lines
         assert sum("dask worker" in line for line in lines) == 2, lines
         assert len(cluster) == 7, lines  # + 2 worker processes, 2 resource trackers
