@@ -83,15 +83,33 @@ def one_commit(run_dirs: Sequence[Path]) -> str:
     return next(iter(commits.values()))
 
 
+def checkout_root(path: Path) -> Path | None:
+    """The git checkout holding `path` (the nearest parent with .git), or None."""
+    for parent in [path.resolve(), *path.resolve().parents]:
+        if (parent / ".git").exists():
+            return parent
+    return None
+
+
+def copy_text(source: Path, to: Path, root: Path | None) -> None:
+    """Copy a text file, with paths inside the checkout that made it written relative to the
+    checkout (a published file names no path of the machine that ran it)."""
+    text = source.read_text()
+    if root is not None:
+        text = text.replace(f"{root}/", "")
+    to.write_text(text)
+
+
 def copy_published(run_dir: Path, to: Path) -> None:
     """The files `verify` needs to re-run a group of a run: config, provenance, summary (with
     fingerprints), results, the EMO and ESO ancestor sets."""
     if to.exists():
         shutil.rmtree(to)
     (to / "results").mkdir(parents=True)
+    root = checkout_root(run_dir)
     for name in PUBLISHED_FILES:
         if (run_dir / name).exists():
-            shutil.copy2(run_dir / name, to / name)
+            copy_text(run_dir / name, to / name, root)
     for path in sorted((run_dir / "results").glob("*.json")):
         shutil.copy2(path, to / "results" / path.name)
     (to / "ancestors").mkdir()
@@ -470,7 +488,7 @@ def study(out: Path, parts: dict[str, Sequence[Path]]) -> None:
         copy_published(root / "experiment", to / "experiment")
         for name in ("study.yaml", "provenance.json", "summary.json", "timing.json"):
             if (root / name).exists():
-                shutil.copy2(root / name, to / name)
+                copy_text(root / name, to / name, checkout_root(root))
     print(f"publish_replicated: wrote {folder} (commit {commit[:10]})")
 
 

@@ -1,7 +1,7 @@
 seed: 2018
 arena_file: null
 family:
-  file: /work/published/docs/results/families/frozen/study-seed1.yaml
+  file: docs/results/families/frozen/study-seed1.yaml
   trails: 30
   seed: 1
   settings:

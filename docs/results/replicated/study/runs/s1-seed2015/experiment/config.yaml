@@ -1,5 +1,5 @@
 seed: 2015
-arena_file: /work/published/runs/replicated/s1-seed2015/family.yaml
+arena_file: runs/replicated/s1-seed2015/family.yaml
 source:
   task: source
   runs: 10

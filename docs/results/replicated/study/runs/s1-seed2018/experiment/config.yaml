@@ -1,5 +1,5 @@
 seed: 2018
-arena_file: /work/published/runs/replicated/s1-seed2018/family.yaml
+arena_file: runs/replicated/s1-seed2018/family.yaml
 source:
   task: source
   runs: 10

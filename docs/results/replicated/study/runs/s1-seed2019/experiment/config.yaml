@@ -1,5 +1,5 @@
 seed: 2019
-arena_file: /work/published/runs/replicated/s1-seed2019/family.yaml
+arena_file: runs/replicated/s1-seed2019/family.yaml
 source:
   task: source
   runs: 10
